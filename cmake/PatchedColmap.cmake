@@ -1,0 +1,27 @@
+# Builds COLMAP 3.8 from Debian's source package with colmap_patches/ applied (scripts/build_colmap.sh,
+# cached per machine outside the build tree) and defines the interface target `colmap_patched`.
+set(_colmap_patch_dir ${CMAKE_CURRENT_SOURCE_DIR}/colmap_patches)
+file(GLOB _colmap_patches CONFIGURE_DEPENDS ${_colmap_patch_dir}/*)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+             ${_colmap_patches} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/build_colmap.sh)
+
+message(STATUS "Building or finding the cached patched COLMAP (scripts/build_colmap.sh)")
+execute_process(
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/build_colmap.sh
+  OUTPUT_VARIABLE _colmap_output
+  RESULT_VARIABLE _colmap_result)
+if(NOT _colmap_result EQUAL 0)
+  message(FATAL_ERROR "scripts/build_colmap.sh failed (exit ${_colmap_result}); see the messages above")
+endif()
+string(STRIP "${_colmap_output}" _colmap_output)
+string(REGEX REPLACE ".*\n" "" COLMAP_PREFIX "${_colmap_output}")
+message(STATUS "Patched COLMAP: ${COLMAP_PREFIX}")
+
+find_package(COLMAP REQUIRED PATHS ${COLMAP_PREFIX}/share/colmap NO_DEFAULT_PATH)
+find_package(OpenMP REQUIRED)
+
+add_library(colmap_patched INTERFACE)
+target_include_directories(colmap_patched SYSTEM INTERFACE ${COLMAP_INCLUDE_DIRS})
+target_link_directories(colmap_patched INTERFACE ${COLMAP_LINK_DIRS})
+target_link_libraries(colmap_patched INTERFACE ${COLMAP_LIBRARIES} OpenMP::OpenMP_CXX)
+target_compile_definitions(colmap_patched INTERFACE OPENMP_ENABLED)

@@ -1,0 +1,14 @@
+# plugin/ ties model/ and priors/ to COLMAP.
+add_library(colmapx_plugin
+  atomic_file.cc
+  commands.cc
+  connected_components.cc
+  view_graph_analysis.cc
+  view_graph_analyzer_command.cc)
+target_include_directories(colmapx_plugin PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(colmapx_plugin PUBLIC colmapx_model colmapx_priors colmap_patched
+                      nlohmann_json::nlohmann_json ${OpenCV_LIBS})
+
+add_executable(colmap-extended main.cc)
+target_link_libraries(colmap-extended PRIVATE colmapx_plugin)
+install(TARGETS colmap-extended DESTINATION bin)

@@ -1,0 +1,11 @@
+#include "plugin/commands.h"
+
+#include "exe/colmap.h"
+
+namespace colmapx {
+
+void RegisterPluginCommands() {
+  colmap::RegisterCommand("view_graph_analyzer", &RunViewGraphAnalyzer);
+}
+
+}  // namespace colmapx

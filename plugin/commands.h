@@ -1,0 +1,11 @@
+// The commands colmap-extended adds to COLMAP's command table.
+#pragma once
+
+namespace colmapx {
+
+// Adds every plugin command to COLMAP's command table (colmap_patches/0001).
+void RegisterPluginCommands();
+
+int RunViewGraphAnalyzer(int argc, char** argv);
+
+}  // namespace colmapx

@@ -1,0 +1,40 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+find_program(DEBIAN_COLMAP colmap PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+set(COLMAPX_SCENES ${CMAKE_BINARY_DIR}/scenes)
+
+add_library(colmapx_test_support STATIC test_support.cc)
+target_link_libraries(colmapx_test_support PUBLIC colmapx_plugin GTest::gtest)
+target_compile_definitions(colmapx_test_support PUBLIC
+  COLMAPX_BINARY="$<TARGET_FILE:colmap-extended>"
+  COLMAPX_DEBIAN_COLMAP="${DEBIAN_COLMAP}"
+  COLMAPX_TEST_SCRATCH="${CMAKE_BINARY_DIR}/test_scratch"
+  COLMAPX_SCENES="${COLMAPX_SCENES}")
+
+# Unit and component tests: seconds each, no rendered scenes.
+add_executable(fast_tests
+  quaternion_loss_test.cc
+  rotation_conventions_test.cc
+  rotation_priors_database_test.cc
+  view_graph_analyzer_test.cc)
+target_link_libraries(fast_tests PRIVATE colmapx_test_support GTest::gtest_main)
+add_dependencies(fast_tests colmap-extended)
+gtest_discover_tests(fast_tests PROPERTIES LABELS "fast;full" DISCOVERY_TIMEOUT 60)
+
+# Rendered scenes (POV-Ray, cached per machine by content hash) as CTest fixtures.
+foreach(scene room_turn tripod)
+  add_test(NAME render_${scene}
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/scenes/render_scene.py ${scene}
+                   ${COLMAPX_SCENES}/${scene})
+  set_tests_properties(render_${scene} PROPERTIES FIXTURES_SETUP scene_${scene} LABELS full TIMEOUT 1200)
+endforeach()
+
+add_executable(scene_tests
+  room_turn_reconstruction_test.cc
+  scene_ground_truth_test.cc)
+target_link_libraries(scene_tests PRIVATE colmapx_test_support GTest::gtest_main)
+add_dependencies(scene_tests colmap-extended)
+gtest_discover_tests(scene_tests PROPERTIES LABELS full FIXTURES_REQUIRED "scene_room_turn;scene_tripod"
+                     TIMEOUT 1800 DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,25 @@
+// Helpers shared by the tests: running the real executables and scratch folders.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+namespace colmapx::testing {
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr together
+};
+
+// Runs a shell command headless (QT_QPA_PLATFORM=offscreen) and captures its output.
+CommandResult RunCommand(const std::string& command);
+
+// A fresh folder under the build tree's test scratch space, removed first if it exists.
+std::filesystem::path ScratchFolder(const std::string& name);
+
+// The executables under test, from compile definitions.
+std::string ColmapExtended();   // ours
+std::string DebianColmap();     // the stock Debian binary, an independent reader
+std::filesystem::path SceneFolder(const std::string& scene);  // rendered by the scene fixtures
+
+}  // namespace colmapx::testing
