@@ -48,25 +48,11 @@ exec 9>"$cache/build.lock"
 flock 9  # one build per machine at a time; a second caller waits and then finds it cached
 if [[ -f $prefix/install/.complete ]]; then echo "$prefix/install"; exit 0; fi
 
-# Applies one patch, or skips it when it is already applied; any other state fails loudly.
-apply_patch() {
-  local tree=$1 patch_file=$2
-  if patch -d "$tree" -p1 --dry-run --reverse --force --silent <"$patch_file" >/dev/null 2>&1; then
-    echo "[build_colmap] already applied: $(basename "$patch_file")" >&2
-  elif patch -d "$tree" -p1 --dry-run --forward --silent <"$patch_file" >/dev/null 2>&1; then
-    patch -d "$tree" -p1 --forward --silent <"$patch_file"
-    echo "[build_colmap] applied: $(basename "$patch_file")" >&2
-  else
-    patch -d "$tree" -p1 --dry-run --forward <"$patch_file" >&2 || true
-    fail "patch $(basename "$patch_file") does not apply to COLMAP $(cat "$source_dir/.colmap-extended-version")"
-  fi
-}
-
 mkdir -p "$prefix"
 if [[ ! -f $prefix/src/.patched ]]; then
   rm -rf "$prefix/src.tmp"
   cp -a "$source_dir" "$prefix/src.tmp"
-  for p in "${patches[@]}"; do apply_patch "$prefix/src.tmp" "$patch_dir/$p"; done
+  bash "$repo/scripts/apply_patch_series.sh" "$prefix/src.tmp" "$patch_dir"
   touch "$prefix/src.tmp/.patched"
   rm -rf "$prefix/src"
   mv "$prefix/src.tmp" "$prefix/src"

@@ -15,20 +15,23 @@ target_compile_definitions(colmapx_test_support PUBLIC
 
 # Unit and component tests: seconds each, no rendered scenes.
 add_executable(fast_tests
+  linked_libraries_test.cc
   quaternion_loss_test.cc
   rotation_conventions_test.cc
   rotation_priors_database_test.cc
   view_graph_analyzer_test.cc)
 target_link_libraries(fast_tests PRIVATE colmapx_test_support GTest::gtest_main)
 add_dependencies(fast_tests colmap-extended)
-gtest_discover_tests(fast_tests PROPERTIES LABELS "fast;full" DISCOVERY_TIMEOUT 60)
+# Added at configure time (not discovered) so that the list-valued LABELS survive.
+gtest_add_tests(TARGET fast_tests TEST_LIST fast_test_names)
+set_tests_properties(${fast_test_names} PROPERTIES LABELS "fast;full")
 
 # Rendered scenes (POV-Ray, cached per machine by content hash) as CTest fixtures.
 foreach(scene room_turn tripod)
   add_test(NAME render_${scene}
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/scenes/render_scene.py ${scene}
                    ${COLMAPX_SCENES}/${scene})
-  set_tests_properties(render_${scene} PROPERTIES FIXTURES_SETUP scene_${scene} LABELS full TIMEOUT 1200)
+  set_tests_properties(render_${scene} PROPERTIES FIXTURES_SETUP rendered_scenes LABELS full TIMEOUT 1200)
 endforeach()
 
 add_executable(scene_tests
@@ -36,5 +39,9 @@ add_executable(scene_tests
   scene_ground_truth_test.cc)
 target_link_libraries(scene_tests PRIVATE colmapx_test_support GTest::gtest_main)
 add_dependencies(scene_tests colmap-extended)
-gtest_discover_tests(scene_tests PROPERTIES LABELS full FIXTURES_REQUIRED "scene_room_turn;scene_tripod"
+gtest_discover_tests(scene_tests PROPERTIES LABELS full FIXTURES_REQUIRED rendered_scenes
                      TIMEOUT 1800 DISCOVERY_TIMEOUT 60)
+
+add_test(NAME patch_series COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/patch_series_test.sh
+                                   ${CMAKE_BINARY_DIR}/test_scratch/patch_series)
+set_tests_properties(patch_series PROPERTIES LABELS "fast;full")
