@@ -9,7 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "plugin/connected_components.h"
+#include "priors/connected_components.h"
 
 namespace colmapx {
 

@@ -77,7 +77,8 @@ TEST(LinkedLibraries, ColmapTorchOpenCvAndCeresShareOneProcess) {
   options.logging_type = ceres::SILENT;
   ceres::Solver::Summary summary;
   ceres::Solve(options, &problem, &summary);
-  EXPECT_LT(GeodesicErrorDeg(RotationMatrixFromAngleAxis(Eigen::Vector3d(estimate)), R), 1e-6)
+  // 1e-4 deg: the acos of the geodesic error cannot resolve less than about 1e-6 deg.
+  EXPECT_LT(GeodesicErrorDeg(RotationMatrixFromAngleAxis(Eigen::Vector3d(estimate)), R), 1e-4)
       << summary.BriefReport();
 }
 

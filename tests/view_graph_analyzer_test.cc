@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "base/database.h"
-#include "plugin/connected_components.h"
+#include "priors/connected_components.h"
 #include "tests/test_support.h"
 
 namespace colmapx {

@@ -1,4 +1,4 @@
-#include "plugin/connected_components.h"
+#include "priors/connected_components.h"
 
 #include <algorithm>
 #include <numeric>
