@@ -20,8 +20,20 @@ message(STATUS "Patched COLMAP: ${COLMAP_PREFIX}")
 find_package(COLMAP REQUIRED PATHS ${COLMAP_PREFIX}/share/colmap NO_DEFAULT_PATH)
 find_package(OpenMP REQUIRED)
 
-add_library(colmap_patched INTERFACE)
+# An imported static library, so that CMake knows what libcolmap.a needs and orders the link line by it
+# (Ceres, for one, must come after it even when another target linked Ceres first).
+set(_colmap_lib_dir ${COLMAP_PREFIX}/lib/colmap)
+set(_colmap_internal_libraries)
+foreach(_lib ${COLMAP_INTERNAL_LIBRARIES})
+  if(EXISTS ${_colmap_lib_dir}/lib${_lib}.a)
+    list(APPEND _colmap_internal_libraries ${_colmap_lib_dir}/lib${_lib}.a)
+  else()
+    list(APPEND _colmap_internal_libraries ${_lib})  # a system library, e.g. sqlite3
+  endif()
+endforeach()
+add_library(colmap_patched STATIC IMPORTED GLOBAL)
+set_target_properties(colmap_patched PROPERTIES IMPORTED_LOCATION ${_colmap_lib_dir}/libcolmap.a)
 target_include_directories(colmap_patched SYSTEM INTERFACE ${COLMAP_INCLUDE_DIRS})
-target_link_directories(colmap_patched INTERFACE ${COLMAP_LINK_DIRS})
-target_link_libraries(colmap_patched INTERFACE ${COLMAP_LIBRARIES} OpenMP::OpenMP_CXX)
+target_link_libraries(colmap_patched INTERFACE ${_colmap_internal_libraries} ${COLMAP_EXTERNAL_LIBRARIES}
+                      OpenMP::OpenMP_CXX)
 target_compile_definitions(colmap_patched INTERFACE OPENMP_ENABLED)

@@ -5,7 +5,7 @@ find_program(DEBIAN_COLMAP colmap PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 set(COLMAPX_SCENES ${CMAKE_BINARY_DIR}/scenes)
 
-add_library(colmapx_test_support STATIC test_support.cc)
+add_library(colmapx_test_support STATIC synthetic_view_graph.cc test_support.cc)
 target_link_libraries(colmapx_test_support PUBLIC colmapx_plugin GTest::gtest)
 target_compile_definitions(colmapx_test_support PUBLIC
   COLMAPX_BINARY="$<TARGET_FILE:colmap-extended>"
@@ -17,6 +17,7 @@ target_compile_definitions(colmapx_test_support PUBLIC
 add_executable(fast_tests
   linked_libraries_test.cc
   quaternion_loss_test.cc
+  rotation_averaging_test.cc
   rotation_conventions_test.cc
   rotation_priors_database_test.cc
   view_graph_analyzer_test.cc)

@@ -1,0 +1,292 @@
+#include "priors/rotation_averaging.h"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+
+#include <Eigen/Geometry>
+#include <Eigen/SVD>
+#include <Eigen/SparseCholesky>
+
+#include "priors/cost_functions.h"
+#include "priors/rotation_conventions.h"
+
+namespace colmapx {
+namespace {
+
+using Rotations = std::unordered_map<ImageId, Eigen::Matrix3d>;
+
+void ValidateEdges(const std::vector<RelativeRotationEdge>& edges) {
+  for (size_t e = 0; e < edges.size(); ++e) {
+    const RelativeRotationEdge& edge = edges[e];
+    const std::string name = "edge " + std::to_string(e) + " (images " + std::to_string(edge.image_id1) + ", " +
+                             std::to_string(edge.image_id2) + ")";
+    if (edge.image_id1 == edge.image_id2) throw std::invalid_argument(name + " joins an image to itself");
+    const Eigen::Matrix3d& R = edge.cam2_from_cam1;
+    if (!R.allFinite() || (R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > 1e-6 ||
+        R.determinant() < 0.0) {
+      throw std::invalid_argument(name + ": measurement is not a rotation");
+    }
+    if (!(std::isfinite(edge.sigma_rad) && edge.sigma_rad > 0.0)) {
+      throw std::invalid_argument(name + ": sigma must be positive and finite");
+    }
+  }
+}
+
+// The error rotation of an edge, M = R_j R_i^T R_ij^T, as an angle-axis vector.
+Eigen::Vector3d EdgeError(const RelativeRotationEdge& edge, const Rotations& rotations) {
+  const Eigen::Matrix3d M = rotations.at(edge.image_id2) * rotations.at(edge.image_id1).transpose() *
+                            edge.cam2_from_cam1.transpose();
+  return AngleAxisFromRotationMatrix(M);
+}
+
+// One Gauss-Newton step of sum_e w_e |log(R_j R_i^T R_ij^T)|^2 with left updates R <- Exp(d) R:
+// d_j - Q d_i = -log(M), Q = R_j R_i^T. Returns the mean |d| over free images.
+double LinearizedStep(const std::vector<RelativeRotationEdge>& edges, const std::vector<size_t>& active,
+                      const std::vector<double>& weights, const std::unordered_map<ImageId, int>& free_index,
+                      Rotations* rotations) {
+  const int n = static_cast<int>(free_index.size());
+  if (n == 0) return 0.0;
+  std::vector<Eigen::Triplet<double>> triplets;
+  Eigen::VectorXd gradient = Eigen::VectorXd::Zero(3 * n);
+  const auto add_block = [&](int row, int col, const Eigen::Matrix3d& block) {
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) triplets.emplace_back(3 * row + r, 3 * col + c, block(r, c));
+  };
+  for (size_t k = 0; k < active.size(); ++k) {
+    const RelativeRotationEdge& edge = edges[active[k]];
+    const double w = weights[k];
+    const Eigen::Matrix3d Q = rotations->at(edge.image_id2) * rotations->at(edge.image_id1).transpose();
+    const Eigen::Vector3d b = -EdgeError(edge, *rotations);
+    const int i = free_index.count(edge.image_id1) ? free_index.at(edge.image_id1) : -1;
+    const int j = free_index.count(edge.image_id2) ? free_index.at(edge.image_id2) : -1;
+    if (i >= 0) {
+      add_block(i, i, w * Eigen::Matrix3d::Identity());
+      gradient.segment<3>(3 * i) -= w * Q.transpose() * b;
+    }
+    if (j >= 0) {
+      add_block(j, j, w * Eigen::Matrix3d::Identity());
+      gradient.segment<3>(3 * j) += w * b;
+    }
+    if (i >= 0 && j >= 0) {
+      add_block(i, j, -w * Q.transpose());
+      add_block(j, i, -w * Q);
+    }
+  }
+  for (int k = 0; k < 3 * n; ++k) triplets.emplace_back(k, k, 1e-12);  // keeps isolated blocks solvable
+  Eigen::SparseMatrix<double> H(3 * n, 3 * n);
+  H.setFromTriplets(triplets.begin(), triplets.end());
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(H);
+  if (solver.info() != Eigen::Success) throw std::runtime_error("rotation averaging: factorization failed");
+  const Eigen::VectorXd step = solver.solve(gradient);
+  double total = 0.0;
+  for (const auto& [id, index] : free_index) {
+    const Eigen::Vector3d d = step.segment<3>(3 * index);
+    total += d.norm();
+    rotations->at(id) = RotationMatrixFromAngleAxis(d) * rotations->at(id);
+  }
+  return total / n;
+}
+
+// Iteratively reweighted least squares with weight(normalized residual) * 1 / sigma^2.
+void ReweightedStage(const std::vector<RelativeRotationEdge>& edges, const std::vector<size_t>& active,
+                     const std::unordered_map<ImageId, int>& free_index, int max_iterations,
+                     double convergence, const std::function<double(double)>& weight_of_normalized,
+                     Rotations* rotations) {
+  std::vector<double> weights(active.size());
+  for (int iteration = 0; iteration < max_iterations; ++iteration) {
+    for (size_t k = 0; k < active.size(); ++k) {
+      const RelativeRotationEdge& edge = edges[active[k]];
+      const double normalized = EdgeError(edge, *rotations).norm() / edge.sigma_rad;
+      weights[k] = weight_of_normalized(normalized) / (edge.sigma_rad * edge.sigma_rad);
+    }
+    if (LinearizedStep(edges, active, weights, free_index, rotations) < convergence) break;
+  }
+}
+
+void RefineWithCeres(const std::vector<RelativeRotationEdge>& edges, const std::vector<size_t>& active,
+                     const std::vector<ImageId>& gauges, const RotationAveragingOptions& options,
+                     Rotations* rotations) {
+  std::unordered_map<ImageId, Eigen::Vector4d> quaternions;  // Eigen coefficient order x, y, z, w
+  for (const auto& [id, R] : *rotations) quaternions[id] = Eigen::Quaterniond(R).coeffs();
+  ceres::Problem problem;
+  for (const size_t e : active) {
+    const RelativeRotationEdge& edge = edges[e];
+    problem.AddResidualBlock(RelativeRotationCost::Create(edge.cam2_from_cam1, edge.sigma_rad),
+                             new ceres::CauchyLoss(options.ceres_loss_scale_sigmas),
+                             quaternions.at(edge.image_id1).data(), quaternions.at(edge.image_id2).data());
+  }
+  for (auto& [id, q] : quaternions) {
+    if (!problem.HasParameterBlock(q.data())) continue;
+    problem.SetManifold(q.data(), new ceres::EigenQuaternionManifold);
+  }
+  for (const ImageId gauge : gauges) {
+    if (problem.HasParameterBlock(quaternions.at(gauge).data())) {
+      problem.SetParameterBlockConstant(quaternions.at(gauge).data());
+    }
+  }
+  ceres::Solver::Options solver_options;
+  solver_options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  solver_options.max_num_iterations = options.ceres_max_num_iterations;
+  solver_options.num_threads = options.num_threads;
+  solver_options.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver_options, &problem, &summary);
+  for (auto& [id, q] : quaternions) rotations->at(id) = Eigen::Quaterniond(q).normalized().toRotationMatrix();
+}
+
+// One full pass on the active edges: components, tree, L1, Geman-McClure, Ceres.
+Rotations SolvePass(const std::vector<RelativeRotationEdge>& edges, const std::vector<size_t>& active,
+                    const std::vector<ImageId>& images, const RotationAveragingOptions& options,
+                    const Rotations& initial, ConnectedComponents* components, std::vector<ImageId>* gauges) {
+  std::vector<std::pair<ImageId, ImageId>> links;
+  std::vector<RelativeRotationEdge> active_edges;
+  for (const size_t e : active) {
+    links.emplace_back(edges[e].image_id1, edges[e].image_id2);
+    active_edges.push_back(edges[e]);
+  }
+  *components = FindConnectedComponents(images, links);
+  Rotations rotations = InitializeRotationsFromSpanningTree(active_edges, *components, initial, gauges);
+
+  std::unordered_map<ImageId, int> free_index;
+  for (const ImageId id : images) {
+    if (std::find(gauges->begin(), gauges->end(), id) == gauges->end()) {
+      free_index.emplace(id, static_cast<int>(free_index.size()));
+    }
+  }
+  ReweightedStage(edges, active, free_index, options.max_num_l1_iterations, options.step_convergence_rad,
+                  [](double r) { return 1.0 / std::max(r, 1e-2); }, &rotations);
+  const double c2 = options.robust_scale_sigmas * options.robust_scale_sigmas;
+  ReweightedStage(edges, active, free_index, options.max_num_robust_iterations, options.step_convergence_rad,
+                  [c2](double r) { return std::pow(c2 / (c2 + r * r), 2); }, &rotations);
+  if (options.refine_with_ceres) RefineWithCeres(edges, active, *gauges, options, &rotations);
+  return rotations;
+}
+
+}  // namespace
+
+const char* EdgeSourceName(EdgeSource source) {
+  switch (source) {
+    case EdgeSource::kTwoViewGeometry: return "two_view_geometry";
+    case EdgeSource::kModel: return "model";
+    case EdgeSource::kRotationPrior: return "rotation_prior";
+  }
+  return "?";
+}
+
+double EdgeResidualDeg(const RelativeRotationEdge& edge, const Rotations& cam_from_world) {
+  return GeodesicErrorDeg(
+      RelativeRotation(cam_from_world.at(edge.image_id1), cam_from_world.at(edge.image_id2)),
+      edge.cam2_from_cam1);
+}
+
+RotationAveragingResult AverageRotations(const std::vector<RelativeRotationEdge>& edges,
+                                         const RotationAveragingOptions& options,
+                                         const Rotations& initial_cam_from_world) {
+  ValidateEdges(edges);
+  std::vector<ImageId> images;
+  for (const RelativeRotationEdge& edge : edges) {
+    images.push_back(edge.image_id1);
+    images.push_back(edge.image_id2);
+  }
+  std::sort(images.begin(), images.end());
+  images.erase(std::unique(images.begin(), images.end()), images.end());
+
+  std::vector<size_t> active(edges.size());
+  std::iota(active.begin(), active.end(), 0);
+  RotationAveragingResult result;
+  for (int pass = 0; pass < 2; ++pass) {
+    result.cam_from_world = SolvePass(edges, active, images, options, initial_cam_from_world,
+                                      &result.components, &result.gauge_image_ids);
+    std::vector<size_t> inliers;
+    for (const size_t e : active) {
+      const double threshold = std::max(options.max_edge_error_deg,
+                                        options.outlier_sigma_multiple * edges[e].sigma_rad * 180.0 / M_PI);
+      if (EdgeResidualDeg(edges[e], result.cam_from_world) <= threshold) inliers.push_back(e);
+    }
+    const bool converged = inliers.size() == active.size();
+    active = std::move(inliers);
+    if (converged) break;
+    if (pass == 1) {  // the last rejection changed the graph: its components are those of the inliers
+      std::vector<std::pair<ImageId, ImageId>> links;
+      for (const size_t e : active) links.emplace_back(edges[e].image_id1, edges[e].image_id2);
+      result.components = FindConnectedComponents(images, links);
+    }
+  }
+  result.edge_is_inlier.assign(edges.size(), false);
+  for (const size_t e : active) result.edge_is_inlier[e] = true;
+  result.edge_residual_deg.resize(edges.size());
+  for (size_t e = 0; e < edges.size(); ++e) {
+    const auto& component_of = result.components.component_of;
+    const bool same = component_of.at(edges[e].image_id1) == component_of.at(edges[e].image_id2);
+    result.edge_residual_deg[e] =
+        same ? EdgeResidualDeg(edges[e], result.cam_from_world) : std::numeric_limits<double>::quiet_NaN();
+  }
+  return result;
+}
+
+Rotations ChordalL2Rotations(const std::vector<RelativeRotationEdge>& edges) {
+  ValidateEdges(edges);
+  std::vector<ImageId> images;
+  std::vector<std::pair<ImageId, ImageId>> links;
+  for (const RelativeRotationEdge& edge : edges) {
+    images.push_back(edge.image_id1);
+    images.push_back(edge.image_id2);
+    links.emplace_back(edge.image_id1, edge.image_id2);
+  }
+  std::sort(images.begin(), images.end());
+  images.erase(std::unique(images.begin(), images.end()), images.end());
+  const ConnectedComponents components = FindConnectedComponents(images, links);
+  std::unordered_map<ImageId, int> free_index;
+  std::unordered_map<ImageId, bool> is_gauge;
+  for (const auto& members : components.components) is_gauge[members.front()] = true;
+  for (const ImageId id : images) {
+    if (!is_gauge.count(id)) free_index.emplace(id, static_cast<int>(free_index.size()));
+  }
+  // Every column c of the rotations obeys R_j c = R_ij R_i c: one sparse system, three right-hand sides.
+  const int n = static_cast<int>(free_index.size());
+  std::vector<Eigen::Triplet<double>> triplets;
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(3 * n, 3);
+  const auto add_block = [&](int row, int col, const Eigen::Matrix3d& block) {
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) triplets.emplace_back(3 * row + r, 3 * col + c, block(r, c));
+  };
+  for (const RelativeRotationEdge& edge : edges) {
+    const double w = 1.0 / (edge.sigma_rad * edge.sigma_rad);
+    const Eigen::Matrix3d& Rij = edge.cam2_from_cam1;
+    // residual x_j - Rij x_i; a gauge image contributes its identity rotation to the right-hand side.
+    const int i = free_index.count(edge.image_id1) ? free_index.at(edge.image_id1) : -1;
+    const int j = free_index.count(edge.image_id2) ? free_index.at(edge.image_id2) : -1;
+    if (i >= 0) add_block(i, i, w * Eigen::Matrix3d::Identity());
+    if (j >= 0) add_block(j, j, w * Eigen::Matrix3d::Identity());
+    if (i >= 0 && j >= 0) {
+      add_block(i, j, -w * Rij.transpose());
+      add_block(j, i, -w * Rij);
+    } else if (i >= 0) {  // j fixed at I: minimize |I - Rij x_i|^2
+      rhs.middleRows<3>(3 * i) += w * Rij.transpose();
+    } else if (j >= 0) {  // i fixed at I: minimize |x_j - Rij|^2
+      rhs.middleRows<3>(3 * j) += w * Rij;
+    }
+  }
+  Rotations rotations;
+  for (const auto& [id, gauge] : is_gauge) rotations[id] = Eigen::Matrix3d::Identity();
+  if (n == 0) return rotations;
+  Eigen::SparseMatrix<double> H(3 * n, 3 * n);
+  H.setFromTriplets(triplets.begin(), triplets.end());
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(H);
+  const Eigen::MatrixXd solution = solver.solve(rhs);
+  for (const auto& [id, index] : free_index) {
+    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(solution.middleRows<3>(3 * index),
+                                                Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
+    D(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1.0 : 1.0;
+    rotations[id] = svd.matrixU() * D * svd.matrixV().transpose();
+  }
+  return rotations;
+}
+
+}  // namespace colmapx
