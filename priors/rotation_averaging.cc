@@ -10,6 +10,7 @@
 
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
+#include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCholesky>
 
 #include "priors/cost_functions.h"
@@ -37,6 +38,23 @@ void ValidateEdges(const std::vector<RelativeRotationEdge>& edges) {
   }
 }
 
+// Sparse Cholesky while the fill-in stays affordable, else conjugate gradients: view graphs with many
+// long-range edges make the Cholesky factor nearly dense, but also make CG converge in few iterations.
+Eigen::MatrixXd SolveNormalEquations(const Eigen::SparseMatrix<double>& H, const Eigen::MatrixXd& rhs,
+                                     int max_direct_images) {
+  if (H.rows() <= 3 * max_direct_images) {
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(H);
+    if (solver.info() != Eigen::Success) throw std::runtime_error("rotation averaging: factorization failed");
+    return solver.solve(rhs);
+  }
+  Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper> solver(H);
+  solver.setTolerance(1e-10);
+  solver.setMaxIterations(5000);
+  Eigen::MatrixXd solution(rhs.rows(), rhs.cols());
+  for (int c = 0; c < rhs.cols(); ++c) solution.col(c) = solver.solve(rhs.col(c));
+  return solution;
+}
+
 // The error rotation of an edge, M = R_j R_i^T R_ij^T, as an angle-axis vector.
 Eigen::Vector3d EdgeError(const RelativeRotationEdge& edge, const Rotations& rotations) {
   const Eigen::Matrix3d M = rotations.at(edge.image_id2) * rotations.at(edge.image_id1).transpose() *
@@ -48,7 +66,7 @@ Eigen::Vector3d EdgeError(const RelativeRotationEdge& edge, const Rotations& rot
 // d_j - Q d_i = -log(M), Q = R_j R_i^T. Returns the mean |d| over free images.
 double LinearizedStep(const std::vector<RelativeRotationEdge>& edges, const std::vector<size_t>& active,
                       const std::vector<double>& weights, const std::unordered_map<ImageId, int>& free_index,
-                      Rotations* rotations) {
+                      int max_direct_images, Rotations* rotations) {
   const int n = static_cast<int>(free_index.size());
   if (n == 0) return 0.0;
   std::vector<Eigen::Triplet<double>> triplets;
@@ -80,9 +98,7 @@ double LinearizedStep(const std::vector<RelativeRotationEdge>& edges, const std:
   for (int k = 0; k < 3 * n; ++k) triplets.emplace_back(k, k, 1e-12);  // keeps isolated blocks solvable
   Eigen::SparseMatrix<double> H(3 * n, 3 * n);
   H.setFromTriplets(triplets.begin(), triplets.end());
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(H);
-  if (solver.info() != Eigen::Success) throw std::runtime_error("rotation averaging: factorization failed");
-  const Eigen::VectorXd step = solver.solve(gradient);
+  const Eigen::VectorXd step = SolveNormalEquations(H, gradient, max_direct_images);
   double total = 0.0;
   for (const auto& [id, index] : free_index) {
     const Eigen::Vector3d d = step.segment<3>(3 * index);
@@ -95,8 +111,8 @@ double LinearizedStep(const std::vector<RelativeRotationEdge>& edges, const std:
 // Iteratively reweighted least squares with weight(normalized residual) * 1 / sigma^2.
 void ReweightedStage(const std::vector<RelativeRotationEdge>& edges, const std::vector<size_t>& active,
                      const std::unordered_map<ImageId, int>& free_index, int max_iterations,
-                     double convergence, const std::function<double(double)>& weight_of_normalized,
-                     Rotations* rotations) {
+                     const RotationAveragingOptions& options,
+                     const std::function<double(double)>& weight_of_normalized, Rotations* rotations) {
   std::vector<double> weights(active.size());
   for (int iteration = 0; iteration < max_iterations; ++iteration) {
     for (size_t k = 0; k < active.size(); ++k) {
@@ -104,7 +120,10 @@ void ReweightedStage(const std::vector<RelativeRotationEdge>& edges, const std::
       const double normalized = EdgeError(edge, *rotations).norm() / edge.sigma_rad;
       weights[k] = weight_of_normalized(normalized) / (edge.sigma_rad * edge.sigma_rad);
     }
-    if (LinearizedStep(edges, active, weights, free_index, rotations) < convergence) break;
+    if (LinearizedStep(edges, active, weights, free_index, options.max_direct_solver_images, rotations) <
+        options.step_convergence_rad) {
+      break;
+    }
   }
 }
 
@@ -130,7 +149,8 @@ void RefineWithCeres(const std::vector<RelativeRotationEdge>& edges, const std::
     }
   }
   ceres::Solver::Options solver_options;
-  solver_options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  const bool direct = static_cast<int>(rotations->size()) <= options.max_direct_solver_images;
+  solver_options.linear_solver_type = direct ? ceres::SPARSE_NORMAL_CHOLESKY : ceres::CGNR;
   solver_options.max_num_iterations = options.ceres_max_num_iterations;
   solver_options.num_threads = options.num_threads;
   solver_options.logging_type = ceres::SILENT;
@@ -158,10 +178,10 @@ Rotations SolvePass(const std::vector<RelativeRotationEdge>& edges, const std::v
       free_index.emplace(id, static_cast<int>(free_index.size()));
     }
   }
-  ReweightedStage(edges, active, free_index, options.max_num_l1_iterations, options.step_convergence_rad,
+  ReweightedStage(edges, active, free_index, options.max_num_l1_iterations, options,
                   [](double r) { return 1.0 / std::max(r, 1e-2); }, &rotations);
   const double c2 = options.robust_scale_sigmas * options.robust_scale_sigmas;
-  ReweightedStage(edges, active, free_index, options.max_num_robust_iterations, options.step_convergence_rad,
+  ReweightedStage(edges, active, free_index, options.max_num_robust_iterations, options,
                   [c2](double r) { return std::pow(c2 / (c2 + r * r), 2); }, &rotations);
   if (options.refine_with_ceres) RefineWithCeres(edges, active, *gauges, options, &rotations);
   return rotations;
@@ -229,7 +249,7 @@ RotationAveragingResult AverageRotations(const std::vector<RelativeRotationEdge>
   return result;
 }
 
-Rotations ChordalL2Rotations(const std::vector<RelativeRotationEdge>& edges) {
+Rotations ChordalL2Rotations(const std::vector<RelativeRotationEdge>& edges, int max_direct_solver_images) {
   ValidateEdges(edges);
   std::vector<ImageId> images;
   std::vector<std::pair<ImageId, ImageId>> links;
@@ -277,8 +297,7 @@ Rotations ChordalL2Rotations(const std::vector<RelativeRotationEdge>& edges) {
   if (n == 0) return rotations;
   Eigen::SparseMatrix<double> H(3 * n, 3 * n);
   H.setFromTriplets(triplets.begin(), triplets.end());
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(H);
-  const Eigen::MatrixXd solution = solver.solve(rhs);
+  const Eigen::MatrixXd solution = SolveNormalEquations(H, rhs, max_direct_solver_images);
   for (const auto& [id, index] : free_index) {
     const Eigen::JacobiSVD<Eigen::Matrix3d> svd(solution.middleRows<3>(3 * index),
                                                 Eigen::ComputeFullU | Eigen::ComputeFullV);

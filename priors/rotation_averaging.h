@@ -27,6 +27,8 @@ struct RotationAveragingOptions {
   double max_edge_error_deg = 5.0;       // an edge is an outlier above max(this, multiple * sigma)
   double outlier_sigma_multiple = 4.0;
   int num_threads = 1;
+  // Above this many images the linear systems are solved iteratively (CG; CGNR in Ceres).
+  int max_direct_solver_images = 300;
 };
 
 struct RotationAveragingResult {
@@ -56,7 +58,8 @@ std::unordered_map<ImageId, Eigen::Matrix3d> InitializeRotationsFromSpanningTree
 
 // The classic chordal L2 solution (relaxation over 3x3 matrices, rows weighted by 1 / sigma, projected to
 // SO(3)); no robustness. A baseline for benchmarks and tests.
-std::unordered_map<ImageId, Eigen::Matrix3d> ChordalL2Rotations(const std::vector<RelativeRotationEdge>& edges);
+std::unordered_map<ImageId, Eigen::Matrix3d> ChordalL2Rotations(const std::vector<RelativeRotationEdge>& edges,
+                                                               int max_direct_solver_images = 300);
 
 // Residual angle of one edge for the given rotations, degrees.
 double EdgeResidualDeg(const RelativeRotationEdge& edge,

@@ -46,3 +46,7 @@ gtest_discover_tests(scene_tests PROPERTIES LABELS full FIXTURES_REQUIRED render
 add_test(NAME patch_series COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/patch_series_test.sh
                                    ${CMAKE_BINARY_DIR}/test_scratch/patch_series)
 set_tests_properties(patch_series PROPERTIES LABELS "fast;full")
+
+# Benchmarks print tables; they are run by scripts/bench_*.sh, not by CTest.
+add_executable(bench_rotation_averaging bench_rotation_averaging.cc)
+target_link_libraries(bench_rotation_averaging PRIVATE colmapx_test_support)
