@@ -2,6 +2,7 @@
 add_library(colmapx_plugin
   atomic_file.cc
   commands.cc
+  sparse_models.cc
   view_graph_analysis.cc
   view_graph_analyzer_command.cc)
 target_include_directories(colmapx_plugin PUBLIC ${PROJECT_SOURCE_DIR})

@@ -6,59 +6,11 @@
 #include <stdexcept>
 
 #include "base/database.h"
-#include "base/reconstruction.h"
+#include "plugin/sparse_models.h"
 
 namespace colmapx {
-namespace {
 
 namespace fs = std::filesystem;
-
-bool IsModelFolder(const fs::path& path) {
-  return fs::is_regular_file(path / "cameras.bin") || fs::is_regular_file(path / "cameras.txt");
-}
-
-// Model folders in mapper's numeric order (0, 1, ..., 10), else by name.
-std::vector<fs::path> FindModelFolders(const fs::path& models_path) {
-  if (!fs::is_directory(models_path)) {
-    throw std::runtime_error(models_path.string() + ": not a folder of sparse models");
-  }
-  if (IsModelFolder(models_path)) return {models_path};
-  std::vector<fs::path> folders;
-  for (const auto& entry : fs::directory_iterator(models_path)) {
-    if (entry.is_directory() && IsModelFolder(entry.path())) folders.push_back(entry.path());
-  }
-  const auto numeric = [](const fs::path& p) {
-    const std::string name = p.filename().string();
-    return !name.empty() && std::all_of(name.begin(), name.end(), ::isdigit) ? std::stol(name) : -1L;
-  };
-  std::sort(folders.begin(), folders.end(), [&](const fs::path& a, const fs::path& b) {
-    return numeric(a) != numeric(b) ? numeric(a) < numeric(b) : a < b;
-  });
-  return folders;
-}
-
-ModelSummary ReadModel(const fs::path& folder, const std::map<ImageId, std::string>& image_names,
-                       const std::string& database_path) {
-  colmap::Reconstruction reconstruction;
-  reconstruction.Read(folder.string());
-  ModelSummary model;
-  model.path = folder.string();
-  model.num_points3D = reconstruction.NumPoints3D();
-  for (const colmap::image_t image_id : reconstruction.RegImageIds()) {
-    const std::string& name = reconstruction.Image(image_id).Name();
-    const auto it = image_names.find(image_id);
-    if (it == image_names.end() || it->second != name) {
-      throw std::runtime_error(folder.string() + ": image " + std::to_string(image_id) + " (" + name +
-                               ") is not in " + database_path + " under that id; the model belongs to "
-                               "another database");
-    }
-    model.registered_image_ids.push_back(image_id);
-  }
-  std::sort(model.registered_image_ids.begin(), model.registered_image_ids.end());
-  return model;
-}
-
-}  // namespace
 
 const char* TwoViewConfigName(int config) {
   static const char* const kNames[] = {"UNDEFINED", "DEGENERATE", "CALIBRATED", "UNCALIBRATED", "PLANAR",
@@ -100,15 +52,16 @@ ViewGraphReport AnalyzeViewGraph(const std::string& database_path, const std::st
 
   std::vector<ImageId> registered;
   std::vector<std::pair<ImageId, ImageId>> model_edges;
-  if (!models_path.empty()) {
-    for (const fs::path& folder : FindModelFolders(models_path)) {
-      ModelSummary model = ReadModel(folder, report.image_names, database_path);
-      for (size_t k = 0; k < model.registered_image_ids.size(); ++k) {
-        registered.push_back(model.registered_image_ids[k]);
-        if (k > 0) model_edges.emplace_back(model.registered_image_ids[0], model.registered_image_ids[k]);
-      }
-      report.models.push_back(std::move(model));
+  for (const SparseModel& sparse : ReadModelsOfDatabase(models_path, report.image_names, database_path)) {
+    ModelSummary model;
+    model.path = sparse.path;
+    model.registered_image_ids = sparse.registered_image_ids;
+    model.num_points3D = sparse.reconstruction.NumPoints3D();
+    for (size_t k = 0; k < model.registered_image_ids.size(); ++k) {
+      registered.push_back(model.registered_image_ids[k]);
+      if (k > 0) model_edges.emplace_back(model.registered_image_ids[0], model.registered_image_ids[k]);
     }
+    report.models.push_back(std::move(model));
   }
   std::sort(registered.begin(), registered.end());
   registered.erase(std::unique(registered.begin(), registered.end()), registered.end());
