@@ -2,7 +2,9 @@
 add_library(colmapx_plugin
   atomic_file.cc
   commands.cc
+  rotation_averager_command.cc
   sparse_models.cc
+  view_graph.cc
   view_graph_analysis.cc
   view_graph_analyzer_command.cc)
 target_include_directories(colmapx_plugin PUBLIC ${PROJECT_SOURCE_DIR})

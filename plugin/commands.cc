@@ -5,6 +5,7 @@
 namespace colmapx {
 
 void RegisterPluginCommands() {
+  colmap::RegisterCommand("rotation_averager", &RunRotationAverager);
   colmap::RegisterCommand("view_graph_analyzer", &RunViewGraphAnalyzer);
 }
 

@@ -6,6 +6,7 @@ namespace colmapx {
 // Adds every plugin command to COLMAP's command table (colmap_patches/0001).
 void RegisterPluginCommands();
 
+int RunRotationAverager(int argc, char** argv);
 int RunViewGraphAnalyzer(int argc, char** argv);
 
 }  // namespace colmapx

@@ -9,6 +9,7 @@
 #include <string>
 
 #include <Eigen/Geometry>
+#include <glog/logging.h>
 #include <Eigen/SVD>
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCholesky>
@@ -155,7 +156,13 @@ void RefineWithCeres(const std::vector<RelativeRotationEdge>& edges, const std::
   solver_options.num_threads = options.num_threads;
   solver_options.logging_type = ceres::SILENT;
   ceres::Solver::Summary summary;
-  ceres::Solve(solver_options, &problem, &summary);
+  {
+    // Ceres prints CHOLMOD's analysis at VLOG(2), which COLMAP's OptionManager turns on by default.
+    const int verbosity = FLAGS_v;
+    FLAGS_v = std::min(verbosity, 1);
+    ceres::Solve(solver_options, &problem, &summary);
+    FLAGS_v = verbosity;
+  }
   for (auto& [id, q] : quaternions) rotations->at(id) = Eigen::Quaterniond(q).normalized().toRotationMatrix();
 }
 

@@ -5,7 +5,7 @@ find_program(DEBIAN_COLMAP colmap PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 set(COLMAPX_SCENES ${CMAKE_BINARY_DIR}/scenes)
 
-add_library(colmapx_test_support STATIC synthetic_view_graph.cc test_support.cc)
+add_library(colmapx_test_support STATIC ground_truth_priors.cc synthetic_view_graph.cc test_support.cc)
 target_link_libraries(colmapx_test_support PUBLIC colmapx_plugin GTest::gtest)
 target_compile_definitions(colmapx_test_support PUBLIC
   COLMAPX_BINARY="$<TARGET_FILE:colmap-extended>"
@@ -35,13 +35,22 @@ foreach(scene room_turn tripod)
   set_tests_properties(render_${scene} PROPERTIES FIXTURES_SETUP rendered_scenes LABELS full TIMEOUT 1200)
 endforeach()
 
-add_executable(scene_tests
-  room_turn_reconstruction_test.cc
-  scene_ground_truth_test.cc)
+add_executable(scene_tests scene_ground_truth_test.cc)
 target_link_libraries(scene_tests PRIVATE colmapx_test_support GTest::gtest_main)
-add_dependencies(scene_tests colmap-extended)
-gtest_discover_tests(scene_tests PROPERTIES LABELS full FIXTURES_REQUIRED rendered_scenes
-                     TIMEOUT 1800 DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(scene_tests PROPERTIES LABELS full FIXTURES_REQUIRED rendered_scenes DISCOVERY_TIMEOUT 60)
+
+# Stock reconstruction of room_turn; its workspace is the fixture of the tests that need a real database.
+add_executable(room_turn_reconstruction_tests room_turn_reconstruction_test.cc)
+target_link_libraries(room_turn_reconstruction_tests PRIVATE colmapx_test_support GTest::gtest_main)
+add_dependencies(room_turn_reconstruction_tests colmap-extended)
+gtest_discover_tests(room_turn_reconstruction_tests PROPERTIES LABELS full FIXTURES_REQUIRED rendered_scenes
+                     FIXTURES_SETUP room_turn_workspace TIMEOUT 1800 DISCOVERY_TIMEOUT 60)
+
+add_executable(room_turn_workspace_tests rotation_averager_scene_test.cc)
+target_link_libraries(room_turn_workspace_tests PRIVATE colmapx_test_support GTest::gtest_main)
+add_dependencies(room_turn_workspace_tests colmap-extended)
+gtest_discover_tests(room_turn_workspace_tests PROPERTIES LABELS full FIXTURES_REQUIRED room_turn_workspace
+                     TIMEOUT 600 DISCOVERY_TIMEOUT 60)
 
 add_test(NAME patch_series COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/patch_series_test.sh
                                    ${CMAKE_BINARY_DIR}/test_scratch/patch_series)

@@ -48,7 +48,9 @@ double MaxRelativeRotationErrorDeg(const colmap::Reconstruction& model, const co
 TEST(RoomTurnReconstruction, StockMappingGivesSeveralModelsThatDebianColmapReads) {
   const fs::path scene = testing::SceneFolder("room_turn");
   const nlohmann::json info = nlohmann::json::parse(std::ifstream(scene / "scene.json"));
-  const fs::path workspace = testing::ScratchFolder("room_turn_reconstruction");
+  const fs::path workspace = testing::RoomTurnWorkspace();
+  fs::remove_all(workspace);
+  fs::create_directories(workspace);
   const std::string database = (workspace / "database.db").string();
   const std::string images = (scene / "images").string();
   const std::string ours = testing::ColmapExtended();

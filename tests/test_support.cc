@@ -33,4 +33,8 @@ std::filesystem::path SceneFolder(const std::string& scene) {
   return std::filesystem::path(COLMAPX_SCENES) / scene;
 }
 
+std::filesystem::path RoomTurnWorkspace() {
+  return std::filesystem::path(COLMAPX_TEST_SCRATCH) / "room_turn_workspace";
+}
+
 }  // namespace colmapx::testing

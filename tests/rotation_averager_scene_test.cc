@@ -1,0 +1,160 @@
+// rotation_averager through colmap-extended on room_turn: stock mapping leaves two models (group A, group
+// B) with no verified pair between them; priors between the groups (test-only, from the ground truth with
+// 5 deg noise) let rotation averaging put every image into one rotation frame.
+#include <fstream>
+#include <map>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "base/database.h"
+#include "base/reconstruction.h"
+#include "priors/rotation_conventions.h"
+#include "tests/ground_truth_priors.h"
+#include "tests/test_support.h"
+
+namespace colmapx {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::RunCommand;
+
+struct AveragedRotation {
+  Eigen::Matrix3d cam_from_world;
+  int component = -1;
+};
+
+std::map<std::string, AveragedRotation> ReadRotations(const fs::path& path) {
+  std::map<std::string, AveragedRotation> rotations;
+  std::ifstream in(path);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream fields(line);
+    int id;
+    QuaternionWxyz q;
+    AveragedRotation rotation;
+    std::string name;
+    fields >> id >> q(0) >> q(1) >> q(2) >> q(3) >> rotation.component >> name;
+    rotation.cam_from_world = RotationMatrixFromQuaternion(q);
+    rotations[name] = rotation;
+  }
+  return rotations;
+}
+
+class RoomTurnRotationAveraging : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    scene_ = testing::SceneFolder("room_turn");
+    ground_truth_.ReadText((scene_ / "ground_truth").string());
+    folder_ = testing::ScratchFolder(std::string("RoomTurnRotationAveraging_") +
+                                     ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    database_ = (folder_ / "database.db").string();
+    ASSERT_TRUE(fs::exists(testing::RoomTurnWorkspace() / "database.db")) << "run the room_turn fixture first";
+    fs::copy_file(testing::RoomTurnWorkspace() / "database.db", database_);
+  }
+
+  // Priors between the last frames of group A and the first frames of group B (120 deg apart: no overlap).
+  std::vector<std::pair<std::string, std::string>> BridgePairs() const {
+    std::vector<std::pair<std::string, std::string>> pairs;
+    for (const char* a : {"010_A.png", "011_A.png", "012_A.png"})
+      for (const char* b : {"013_B.png", "014_B.png", "015_B.png"}) pairs.emplace_back(a, b);
+    return pairs;
+  }
+
+  std::map<std::string, AveragedRotation> Average(const std::string& extra_options = "") {
+    const auto run = RunCommand(testing::ColmapExtended() + " rotation_averager --database_path " + database_ +
+                                " --input_path " + (testing::RoomTurnWorkspace() / "sparse").string() +
+                                " --output_path " + (folder_ / "averaged").string() + extra_options);
+    EXPECT_EQ(run.exit_code, 0) << run.output;
+    std::cout << run.output;
+    return ReadRotations(folder_ / "averaged" / "rotations.txt");
+  }
+
+  fs::path scene_, folder_;
+  std::string database_;
+  colmap::Reconstruction ground_truth_;
+};
+
+TEST_F(RoomTurnRotationAveraging, PriorsBetweenTheModelsGiveOneRotationFrame) {
+  testing::WriteGroundTruthPriors(database_, ground_truth_, BridgePairs(), testing::GroundTruthPriorOptions());
+  const auto rotations = Average();
+  ASSERT_EQ(rotations.size(), ground_truth_.NumImages());
+  double within = 0.0, across = 0.0;
+  for (const auto& [name1, r1] : rotations) {
+    EXPECT_EQ(r1.component, 0) << name1;
+    for (const auto& [name2, r2] : rotations) {
+      const double error = GeodesicErrorDeg(
+          RelativeRotation(r1.cam_from_world, r2.cam_from_world),
+          RelativeRotation(ground_truth_.FindImageWithName(name1)->RotationMatrix(),
+                           ground_truth_.FindImageWithName(name2)->RotationMatrix()));
+      double& worst = name1[4] == name2[4] ? within : across;
+      worst = std::max(worst, error);
+    }
+  }
+  // Within a group the models' own rotations (0.05 deg, measured under 0.02 deg) hold; across the groups
+  // the error is that of nine 5-deg priors averaged: about 5 / sqrt(9) deg, bounded here at 5 deg.
+  EXPECT_LT(within, 0.3);
+  EXPECT_LT(across, 5.0);
+  std::cout << "worst relative-rotation error: within groups " << within << " deg, across " << across << " deg\n";
+
+  // The per-edge report names every edge with its source.
+  std::ifstream edges(folder_ / "averaged" / "edges.csv");
+  std::string header, line;
+  std::getline(edges, header);
+  EXPECT_EQ(header, "image_id1,image_id2,name1,name2,source,sigma_deg,num_inliers,residual_deg,inlier");
+  int priors = 0;
+  while (std::getline(edges, line)) priors += line.find(",rotation_prior,") != std::string::npos;
+  EXPECT_EQ(priors, 9);
+}
+
+TEST_F(RoomTurnRotationAveraging, WithoutPriorsTheModelsStayApart) {
+  const auto rotations = Average();
+  std::set<int> components;
+  for (const auto& [name, rotation] : rotations) components.insert(rotation.component);
+  EXPECT_GE(components.size(), 2u);
+}
+
+TEST_F(RoomTurnRotationAveraging, OutlierPriorsAreRejected) {
+  testing::GroundTruthPriorOptions options;
+  testing::WriteGroundTruthPriors(database_, ground_truth_, BridgePairs(), options);
+  // Two more priors that are plainly wrong (random rotations).
+  options.outlier_ratio = 1.0;
+  options.seed = 7;
+  const int outliers =
+      testing::WriteGroundTruthPriors(database_, ground_truth_, {{"009_A.png", "016_B.png"}, {"008_A.png", "017_B.png"}}, options);
+  ASSERT_EQ(outliers, 2);
+  Average();
+  std::ifstream edges(folder_ / "averaged" / "edges.csv");
+  std::string line;
+  int rejected_priors = 0, kept_priors = 0;
+  while (std::getline(edges, line)) {
+    if (line.find(",rotation_prior,") == std::string::npos) continue;
+    const bool wrong = line.find("009_A.png,016_B.png") != std::string::npos ||
+                       line.find("008_A.png,017_B.png") != std::string::npos;
+    const bool inlier = line.back() == '1';
+    if (wrong) rejected_priors += !inlier;
+    else kept_priors += inlier;
+  }
+  EXPECT_EQ(rejected_priors, 2);
+  EXPECT_EQ(kept_priors, 9);
+}
+
+TEST_F(RoomTurnRotationAveraging, InfinitePriorFailsAndWritesNothing) {
+  {
+    colmap::Database database(database_);
+    colmap::RotationPrior prior;
+    prior.qvec = Eigen::Vector4d(INFINITY, 0, 0, 0);  // SQLite stores NaN as NULL, which the table rejects
+    prior.source = "test";
+    database.WriteRotationPrior(1, 2, prior);
+  }
+  const auto run = RunCommand(testing::ColmapExtended() + " rotation_averager --database_path " + database_ +
+                              " --output_path " + (folder_ / "averaged").string());
+  EXPECT_NE(run.exit_code, 0);
+  EXPECT_NE(run.output.find("non-finite"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find(database_), std::string::npos) << run.output;
+  EXPECT_FALSE(fs::exists(folder_ / "averaged"));
+}
+
+}  // namespace
+}  // namespace colmapx
