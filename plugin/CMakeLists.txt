@@ -3,6 +3,7 @@ add_library(colmapx_plugin
   atomic_file.cc
   commands.cc
   rotation_averager_command.cc
+  rotation_prior_io_commands.cc
   sparse_models.cc
   view_graph.cc
   view_graph_analysis.cc

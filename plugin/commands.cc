@@ -6,6 +6,8 @@ namespace colmapx {
 
 void RegisterPluginCommands() {
   colmap::RegisterCommand("rotation_averager", &RunRotationAverager);
+  colmap::RegisterCommand("rotation_prior_exporter", &RunRotationPriorExporter);
+  colmap::RegisterCommand("rotation_prior_importer", &RunRotationPriorImporter);
   colmap::RegisterCommand("view_graph_analyzer", &RunViewGraphAnalyzer);
 }
 

@@ -7,6 +7,8 @@ namespace colmapx {
 void RegisterPluginCommands();
 
 int RunRotationAverager(int argc, char** argv);
+int RunRotationPriorExporter(int argc, char** argv);
+int RunRotationPriorImporter(int argc, char** argv);
 int RunViewGraphAnalyzer(int argc, char** argv);
 
 }  // namespace colmapx

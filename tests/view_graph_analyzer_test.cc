@@ -141,7 +141,10 @@ TEST(ColmapExtendedBinary, HelpListsStockAndPluginCommands) {
     EXPECT_NE(run.output.find("\n" + line + "\n"), std::string::npos) << "missing stock command" << line;
   }
   EXPECT_GT(num_stock, 40);
-  EXPECT_NE(run.output.find("\n  view_graph_analyzer\n"), std::string::npos) << run.output;
+  for (const char* plugin : {"rotation_averager", "rotation_prior_exporter", "rotation_prior_importer",
+                             "view_graph_analyzer"}) {
+    EXPECT_NE(run.output.find(std::string("\n  ") + plugin + "\n"), std::string::npos) << plugin;
+  }
   const auto unknown = RunCommand(testing::ColmapExtended() + " no_such_command");
   EXPECT_NE(unknown.exit_code, 0);
 }
