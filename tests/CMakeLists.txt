@@ -48,6 +48,12 @@ add_dependencies(room_turn_reconstruction_tests colmap-extended)
 gtest_discover_tests(room_turn_reconstruction_tests PROPERTIES LABELS full FIXTURES_REQUIRED rendered_scenes
                      FIXTURES_SETUP room_turn_workspace TIMEOUT 1800 DISCOVERY_TIMEOUT 60)
 
+add_executable(tripod_tests tripod_rotation_averaging_test.cc)
+target_link_libraries(tripod_tests PRIVATE colmapx_test_support GTest::gtest_main)
+add_dependencies(tripod_tests colmap-extended)
+gtest_discover_tests(tripod_tests PROPERTIES LABELS full FIXTURES_REQUIRED rendered_scenes TIMEOUT 1800
+                     DISCOVERY_TIMEOUT 60)
+
 add_executable(room_turn_workspace_tests rotation_averager_scene_test.cc)
 target_link_libraries(room_turn_workspace_tests PRIVATE colmapx_test_support GTest::gtest_main)
 add_dependencies(room_turn_workspace_tests colmap-extended)

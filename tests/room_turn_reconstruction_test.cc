@@ -55,12 +55,7 @@ TEST(RoomTurnReconstruction, StockMappingGivesSeveralModelsThatDebianColmapReads
   const std::string images = (scene / "images").string();
   const std::string ours = testing::ColmapExtended();
 
-  auto run = RunCommand(ours + " feature_extractor --database_path " + database + " --image_path " + images +
-                        " --ImageReader.single_camera 1 --ImageReader.camera_model PINHOLE"
-                        " --ImageReader.camera_params " + info["camera_params"].get<std::string>() +
-                        " --SiftExtraction.use_gpu 0");
-  ASSERT_EQ(run.exit_code, 0) << run.output;
-  run = RunCommand(ours + " exhaustive_matcher --database_path " + database + " --SiftMatching.use_gpu 0");
+  auto run = testing::ExtractAndMatchScene(scene, database);
   ASSERT_EQ(run.exit_code, 0) << run.output;
   fs::create_directories(workspace / "sparse");
   run = RunCommand(ours + " mapper --database_path " + database + " --image_path " + images +

@@ -92,10 +92,11 @@ TEST_F(RoomTurnRotationAveraging, PriorsBetweenTheModelsGiveOneRotationFrame) {
       worst = std::max(worst, error);
     }
   }
-  // Within a group the models' own rotations (0.05 deg, measured under 0.02 deg) hold; across the groups
-  // the error is that of nine 5-deg priors averaged: about 5 / sqrt(9) deg, bounded here at 5 deg.
+  // Within a group the models' own rotations hold (measured 0.16 deg). Across: nine priors of 5 deg per
+  // axis average to 5 / 3 deg per axis; 7 deg is the 99.9% quantile of the angle of such an error (chi
+  // with 3 degrees of freedom: 4.03 sigma). Measured: 2.5 deg.
   EXPECT_LT(within, 0.3);
-  EXPECT_LT(across, 5.0);
+  EXPECT_LT(across, 7.0);
   std::cout << "worst relative-rotation error: within groups " << within << " deg, across " << across << " deg\n";
 
   // The per-edge report names every edge with its source.

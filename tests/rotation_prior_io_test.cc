@@ -11,19 +11,7 @@ namespace {
 
 using testing::RunCommand;
 
-// A database with the given image names, written in that order (so ids follow the order).
-void MakeDatabase(const std::string& path, const std::vector<std::string>& names) {
-  colmap::Database database(path);
-  colmap::Camera camera;
-  camera.InitializeWithName("PINHOLE", 500.0, 640, 480);
-  const colmap::camera_t camera_id = database.WriteCamera(camera);
-  for (const std::string& name : names) {
-    colmap::Image image;
-    image.SetName(name);
-    image.SetCameraId(camera_id);
-    database.WriteImage(image);
-  }
-}
+using testing::MakeDatabaseWithImages;
 
 class RotationPriorIo : public ::testing::Test {
  protected:
@@ -31,7 +19,7 @@ class RotationPriorIo : public ::testing::Test {
     folder_ = testing::ScratchFolder(std::string("RotationPriorIo_") +
                                      ::testing::UnitTest::GetInstance()->current_test_info()->name());
     source_ = (folder_ / "source.db").string();
-    MakeDatabase(source_, {"a.png", "b.png", "c.png", "d.png"});
+    MakeDatabaseWithImages(source_, {"a.png", "b.png", "c.png", "d.png"});
     std::mt19937 rng(8);
     colmap::Database database(source_);
     for (const auto& [id1, id2] : std::vector<std::pair<int, int>>{{1, 2}, {3, 1}, {2, 4}}) {
@@ -54,7 +42,7 @@ TEST_F(RotationPriorIo, EveryFormatRoundTripsIntoADatabaseWithOtherIds) {
                           " --output_path " + exported + " --format " + format);
     ASSERT_EQ(run.exit_code, 0) << run.output;
     const std::string target = (folder_ / ("target_" + format + ".db")).string();
-    MakeDatabase(target, {"d.png", "c.png", "b.png", "a.png"});  // same names, other ids
+    MakeDatabaseWithImages(target, {"d.png", "c.png", "b.png", "a.png"});  // same names, other ids
     run = RunCommand(testing::ColmapExtended() + " rotation_prior_importer --database_path " + target +
                      " --input_path " + exported + " --format " + format);
     ASSERT_EQ(run.exit_code, 0) << run.output;
@@ -79,7 +67,7 @@ TEST_F(RotationPriorIo, UnknownImageFailsAndWritesNothing) {
   ASSERT_EQ(RunCommand(testing::ColmapExtended() + " rotation_prior_exporter --database_path " + source_ +
                        " --output_path " + exported).exit_code, 0);
   const std::string target = (folder_ / "target.db").string();
-  MakeDatabase(target, {"a.png", "b.png", "c.png"});  // no d.png
+  MakeDatabaseWithImages(target, {"a.png", "b.png", "c.png"});  // no d.png
   const auto run = RunCommand(testing::ColmapExtended() + " rotation_prior_importer --database_path " + target +
                               " --input_path " + exported);
   EXPECT_NE(run.exit_code, 0);

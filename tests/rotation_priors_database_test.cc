@@ -63,16 +63,8 @@ class RotationPriorsDatabase : public ::testing::Test {
   void SetUp() override {
     folder_ = testing::ScratchFolder(::testing::UnitTest::GetInstance()->current_test_info()->name());
     path_ = (folder_ / "database.db").string();
-    colmap::Database database(path_);
-    colmap::Camera camera;
-    camera.InitializeWithName("PINHOLE", 500.0, 640, 480);
-    const colmap::camera_t camera_id = database.WriteCamera(camera);
-    for (int i = 0; i < 3; ++i) {
-      colmap::Image image;
-      image.SetName("image" + std::to_string(i) + ".png");
-      image.SetCameraId(camera_id);
-      image_ids_.push_back(database.WriteImage(image));
-    }
+    testing::MakeDatabaseWithImages(path_, {"image0.png", "image1.png", "image2.png"});
+    image_ids_ = {1, 2, 3};
   }
 
   std::filesystem::path folder_;

@@ -3,7 +3,12 @@
 #include <array>
 #include <cstdio>
 #include <stdexcept>
+#include <fstream>
 #include <sys/wait.h>
+
+#include <nlohmann/json.hpp>
+
+#include "base/database.h"
 
 namespace colmapx::testing {
 
@@ -18,6 +23,31 @@ CommandResult RunCommand(const std::string& command) {
   const int status = pclose(pipe);
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return result;
+}
+
+CommandResult ExtractAndMatchScene(const std::filesystem::path& scene, const std::string& database_path) {
+  const nlohmann::json info = nlohmann::json::parse(std::ifstream(scene / "scene.json"));
+  CommandResult result = RunCommand(ColmapExtended() + " feature_extractor --database_path " + database_path +
+                                    " --image_path " + (scene / "images").string() +
+                                    " --ImageReader.single_camera 1 --ImageReader.camera_model PINHOLE"
+                                    " --ImageReader.camera_params " + info["camera_params"].get<std::string>() +
+                                    " --SiftExtraction.use_gpu 0");
+  if (result.exit_code != 0) return result;
+  return RunCommand(ColmapExtended() + " exhaustive_matcher --database_path " + database_path +
+                    " --SiftMatching.use_gpu 0");
+}
+
+void MakeDatabaseWithImages(const std::string& path, const std::vector<std::string>& names) {
+  colmap::Database database(path);
+  colmap::Camera camera;
+  camera.InitializeWithName("PINHOLE", 500.0, 640, 480);
+  const colmap::camera_t camera_id = database.WriteCamera(camera);
+  for (const std::string& name : names) {
+    colmap::Image image;
+    image.SetName(name);
+    image.SetCameraId(camera_id);
+    database.WriteImage(image);
+  }
 }
 
 std::filesystem::path ScratchFolder(const std::string& name) {

@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace colmapx::testing {
 
@@ -13,6 +14,13 @@ struct CommandResult {
 
 // Runs a shell command headless (QT_QPA_PLATFORM=offscreen) and captures its output.
 CommandResult RunCommand(const std::string& command);
+
+// Runs feature_extractor (one PINHOLE camera with the rendered scene's intrinsics) and exhaustive_matcher
+// through colmap-extended, on the CPU. Returns the first failing command's result, else a success.
+CommandResult ExtractAndMatchScene(const std::filesystem::path& scene, const std::string& database_path);
+
+// Creates a database with one PINHOLE camera and images of these names, in this order (ids 1, 2, ...).
+void MakeDatabaseWithImages(const std::string& path, const std::vector<std::string>& names);
 
 // A fresh folder under the build tree's test scratch space, removed first if it exists.
 std::filesystem::path ScratchFolder(const std::string& name);

@@ -38,16 +38,9 @@ class ViewGraphAnalyzer : public ::testing::Test {
     folder_ = testing::ScratchFolder(std::string("ViewGraphAnalyzer_") +
                                      ::testing::UnitTest::GetInstance()->current_test_info()->name());
     database_path_ = (folder_ / "database.db").string();
+    testing::MakeDatabaseWithImages(database_path_, {"img1.png", "img2.png", "img3.png", "img4.png", "img5.png",
+                                                     "img6.png"});
     colmap::Database database(database_path_);
-    colmap::Camera camera;
-    camera.InitializeWithName("PINHOLE", 500.0, 640, 480);
-    const colmap::camera_t camera_id = database.WriteCamera(camera);
-    for (int i = 1; i <= 6; ++i) {
-      colmap::Image image;
-      image.SetName("img" + std::to_string(i) + ".png");
-      image.SetCameraId(camera_id);
-      database.WriteImage(image);
-    }
     const auto add_pair = [&](colmap::image_t a, colmap::image_t b, int inliers, int config) {
       colmap::TwoViewGeometry geometry;
       geometry.config = config;

@@ -1,0 +1,87 @@
+// The tripod scene (pure rotation, three groups of 12 views that never overlap): stock mapper finds no
+// initial pair and makes no model; rotation_averager, with the verified homography pairs inside the groups
+// and test-only priors between them, recovers every rotation.
+#include <fstream>
+#include <map>
+
+#include <gtest/gtest.h>
+
+#include "base/reconstruction.h"
+#include "priors/rotation_conventions.h"
+#include "tests/ground_truth_priors.h"
+#include "tests/test_support.h"
+
+namespace colmapx {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::RunCommand;
+
+std::string FrameName(int index) {
+  return (index < 10 ? "00" : "0") + std::to_string(index) + "_" + "ABC"[index / 12] + ".png";
+}
+
+TEST(TripodRotationAveraging, RecoversEveryRotationWhereStockMappingMakesNoModel) {
+  const fs::path scene = testing::SceneFolder("tripod");
+  const fs::path workspace = testing::ScratchFolder("tripod_workspace");
+  const std::string database = (workspace / "database.db").string();
+  const std::string images = (scene / "images").string();
+  const std::string ours = testing::ColmapExtended();
+
+  auto run = testing::ExtractAndMatchScene(scene, database);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  fs::create_directories(workspace / "sparse");
+  run = RunCommand(ours + " mapper --database_path " + database + " --image_path " + images + " --output_path " +
+                   (workspace / "sparse").string());
+  EXPECT_TRUE(fs::is_empty(workspace / "sparse")) << "stock mapping reconstructed the tripod: " << run.output;
+
+  colmap::Reconstruction ground_truth;
+  ground_truth.ReadText((scene / "ground_truth").string());
+  std::vector<std::pair<std::string, std::string>> bridges;
+  for (int group = 0; group < 3; ++group) {
+    const int next = (group + 1) % 3;
+    for (int a = 9; a < 12; ++a)
+      for (int b = 0; b < 3; ++b) bridges.emplace_back(FrameName(12 * group + a), FrameName(12 * next + b));
+  }
+  testing::WriteGroundTruthPriors(database, ground_truth, bridges, testing::GroundTruthPriorOptions());
+
+  run = RunCommand(ours + " rotation_averager --database_path " + database + " --output_path " +
+                   (workspace / "averaged").string());
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  std::cout << run.output;
+
+  std::map<std::string, Eigen::Matrix3d> averaged;
+  std::ifstream in(workspace / "averaged" / "rotations.txt");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream fields(line);
+    int id, component;
+    QuaternionWxyz q;
+    std::string name;
+    fields >> id >> q(0) >> q(1) >> q(2) >> q(3) >> component >> name;
+    EXPECT_EQ(component, 0) << name;
+    averaged[name] = RotationMatrixFromQuaternion(q);
+  }
+  ASSERT_EQ(averaged.size(), 36u);
+  double within = 0.0, across = 0.0;
+  for (const auto& [name1, R1] : averaged) {
+    for (const auto& [name2, R2] : averaged) {
+      const double error = GeodesicErrorDeg(RelativeRotation(R1, R2),
+                                            RelativeRotation(ground_truth.FindImageWithName(name1)->RotationMatrix(),
+                                                             ground_truth.FindImageWithName(name2)->RotationMatrix()));
+      double& worst = name1[4] == name2[4] ? within : across;
+      worst = std::max(worst, error);
+    }
+  }
+  std::cout << "tripod worst relative-rotation error: within groups " << within << " deg, across " << across
+            << " deg\n";
+  // Inside a group: homography rotations of pure-rotation pairs with thousands of inliers (measured
+  // 0.15 deg). Across: each link averages nine priors of 5 deg per axis, 5 / 3 deg per axis; 7 deg is the
+  // 99.9% quantile of the angle of such an error (chi with 3 degrees of freedom: 4.03 sigma).
+  EXPECT_LT(within, 0.5);
+  EXPECT_LT(across, 7.0);
+}
+
+}  // namespace
+}  // namespace colmapx
