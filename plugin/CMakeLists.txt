@@ -2,6 +2,8 @@
 add_library(colmapx_plugin
   atomic_file.cc
   commands.cc
+  model_bridger_command.cc
+  model_bridging.cc
   rotation_averager_command.cc
   rotation_prior_io_commands.cc
   sparse_models.cc

@@ -5,6 +5,7 @@
 namespace colmapx {
 
 void RegisterPluginCommands() {
+  colmap::RegisterCommand("model_bridger", &RunModelBridger);
   colmap::RegisterCommand("rotation_averager", &RunRotationAverager);
   colmap::RegisterCommand("rotation_prior_exporter", &RunRotationPriorExporter);
   colmap::RegisterCommand("rotation_prior_importer", &RunRotationPriorImporter);

@@ -6,6 +6,7 @@ namespace colmapx {
 // Adds every plugin command to COLMAP's command table (colmap_patches/0001).
 void RegisterPluginCommands();
 
+int RunModelBridger(int argc, char** argv);
 int RunRotationAverager(int argc, char** argv);
 int RunRotationPriorExporter(int argc, char** argv);
 int RunRotationPriorImporter(int argc, char** argv);

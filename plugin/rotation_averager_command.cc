@@ -103,7 +103,9 @@ int RunRotationAverager(int argc, char** argv) {
     if (fs::exists(output_path) && !fs::is_directory(output_path)) {
       throw std::runtime_error(output_path + ": exists and is not a folder");
     }
-    const ViewGraph graph = BuildViewGraph(database_path, input_path, graph_options);
+    const std::vector<SparseModel> models =
+        ReadModelsOfDatabase(input_path, ReadDatabaseImageNames(database_path), database_path);
+    const ViewGraph graph = BuildViewGraph(database_path, models, graph_options);
     if (graph.edges.empty()) {
       throw std::runtime_error(database_path + ": the view graph has no edges (no verified pairs, models or priors)");
     }

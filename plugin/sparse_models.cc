@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "base/database.h"
+
 namespace colmapx {
 namespace {
 
@@ -13,6 +15,15 @@ bool IsModelFolder(const fs::path& path) {
 }
 
 }  // namespace
+
+std::map<ImageId, std::string> ReadDatabaseImageNames(const std::string& database_path) {
+  if (!fs::is_regular_file(database_path)) throw std::runtime_error(database_path + ": database does not exist");
+  std::map<ImageId, std::string> names;
+  for (const colmap::Image& image : colmap::Database(database_path).ReadAllImages()) {
+    names[image.ImageId()] = image.Name();
+  }
+  return names;
+}
 
 std::vector<fs::path> FindModelFolders(const fs::path& models_path) {
   if (!fs::is_directory(models_path)) {

@@ -17,6 +17,10 @@ struct SparseModel {
   std::vector<ImageId> registered_image_ids;  // sorted
 };
 
+// The names of a database's images by id. Throws std::runtime_error when the database does not exist
+// (opening it would create an empty one).
+std::map<ImageId, std::string> ReadDatabaseImageNames(const std::string& database_path);
+
 // The model folders under `models_path` in mapper's numeric order (0, 1, ..., 10), or `models_path`
 // itself when it holds a model. Throws std::runtime_error when it is not a folder.
 std::vector<std::filesystem::path> FindModelFolders(const std::filesystem::path& models_path);

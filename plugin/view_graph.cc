@@ -6,7 +6,6 @@
 #include <stdexcept>
 
 #include "base/database.h"
-#include "plugin/sparse_models.h"
 #include "priors/rotation_conventions.h"
 
 namespace colmapx {
@@ -133,11 +132,8 @@ double TwoViewSigmaRad(int num_inliers, const ViewGraphOptions& options) {
   return std::max(sigma_deg, options.min_two_view_sigma_deg) * kDegToRad;
 }
 
-ViewGraph BuildViewGraph(const std::string& database_path, const std::string& models_path,
+ViewGraph BuildViewGraph(const std::string& database_path, const std::vector<SparseModel>& models,
                          const ViewGraphOptions& options) {
-  if (!std::filesystem::is_regular_file(database_path)) {
-    throw std::runtime_error(database_path + ": database does not exist");
-  }
   ViewGraph graph;
   colmap::Database database(database_path);
   std::map<ImageId, colmap::Image> images;
@@ -145,7 +141,6 @@ ViewGraph BuildViewGraph(const std::string& database_path, const std::string& mo
     images.emplace(image.ImageId(), image);
     graph.image_names[image.ImageId()] = image.Name();
   }
-  const std::vector<SparseModel> models = ReadModelsOfDatabase(models_path, graph.image_names, database_path);
   if (options.use_two_view_geometries) AddTwoViewEdges(database, images, options, &graph);
   if (options.use_models) AddModelEdges(models, options, &graph);
   if (options.use_rotation_priors) AddPriorEdges(database, database_path, options, &graph);

@@ -9,6 +9,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "plugin/sparse_models.h"
 #include "priors/relative_rotation_edge.h"
 
 namespace colmapx {
@@ -36,9 +37,9 @@ struct ViewGraph {
   std::vector<std::string> model_paths;
 };
 
-// Throws std::runtime_error naming the file and the problem: a missing database, a model from another
-// database, a prior naming an unknown image or holding a non-finite rotation.
-ViewGraph BuildViewGraph(const std::string& database_path, const std::string& models_path,
+// Throws std::runtime_error naming the file and the problem: a prior naming an unknown image or holding
+// a non-finite rotation. `models` are the workspace's sparse models (ReadModelsOfDatabase).
+ViewGraph BuildViewGraph(const std::string& database_path, const std::vector<SparseModel>& models,
                          const ViewGraphOptions& options);
 
 // Sigma of a two-view geometry edge with this many inliers, radians.

@@ -81,6 +81,22 @@ TEST(TripodRotationAveraging, RecoversEveryRotationWhereStockMappingMakesNoModel
   // 99.9% quantile of the angle of such an error (chi with 3 degrees of freedom: 4.03 sigma).
   EXPECT_LT(within, 0.5);
   EXPECT_LT(across, 7.0);
+
+  // model_bridger turns it into a rotation-only model with every image, which the stock colmap reads.
+  run = RunCommand(ours + " model_bridger --database_path " + database + " --image_path " + images +
+                   " --input_path " + (workspace / "sparse").string() + " --output_path " +
+                   (workspace / "bridged").string());
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  colmap::Reconstruction bridged;
+  bridged.Read((workspace / "bridged").string());
+  EXPECT_EQ(bridged.NumRegImages(), 36u);
+  for (const colmap::image_t id : bridged.RegImageIds()) {
+    EXPECT_LT(bridged.Image(id).ProjectionCenter().norm(), 1e-9);
+    EXPECT_LT(GeodesicErrorDeg(bridged.Image(id).RotationMatrix(), averaged.at(bridged.Image(id).Name())), 1e-6);
+  }
+  const auto analyzed = RunCommand(testing::DebianColmap() + " model_analyzer --path " + (workspace / "bridged").string());
+  ASSERT_EQ(analyzed.exit_code, 0) << analyzed.output;
+  EXPECT_NE(analyzed.output.find("Registered images: 36"), std::string::npos) << analyzed.output;
 }
 
 }  // namespace
