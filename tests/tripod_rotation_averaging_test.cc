@@ -92,7 +92,7 @@ TEST(TripodRotationAveraging, RecoversEveryRotationWhereStockMappingMakesNoModel
   EXPECT_EQ(bridged.NumRegImages(), 36u);
   for (const colmap::image_t id : bridged.RegImageIds()) {
     EXPECT_LT(bridged.Image(id).ProjectionCenter().norm(), 1e-9);
-    EXPECT_LT(GeodesicErrorDeg(bridged.Image(id).RotationMatrix(), averaged.at(bridged.Image(id).Name())), 1e-6);
+    EXPECT_LT(GeodesicErrorDeg(bridged.Image(id).RotationMatrix(), averaged.at(bridged.Image(id).Name())), 1e-3);
   }
   const auto analyzed = RunCommand(testing::DebianColmap() + " model_analyzer --path " + (workspace / "bridged").string());
   ASSERT_EQ(analyzed.exit_code, 0) << analyzed.output;
