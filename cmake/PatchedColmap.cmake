@@ -17,7 +17,9 @@ string(STRIP "${_colmap_output}" _colmap_output)
 string(REGEX REPLACE ".*\n" "" COLMAP_PREFIX "${_colmap_output}")
 message(STATUS "Patched COLMAP: ${COLMAP_PREFIX}")
 
-find_package(COLMAP REQUIRED PATHS ${COLMAP_PREFIX}/share/colmap NO_DEFAULT_PATH)
+# The prefix changes with the patch series: never reuse a COLMAP_DIR cached by an earlier configure.
+unset(COLMAP_DIR CACHE)
+find_package(COLMAP REQUIRED CONFIG PATHS ${COLMAP_PREFIX}/share/colmap NO_DEFAULT_PATH)
 find_package(OpenMP REQUIRED)
 
 # An imported static library, so that CMake knows what libcolmap.a needs and orders the link line by it

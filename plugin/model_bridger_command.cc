@@ -4,9 +4,11 @@
 #include <stdexcept>
 
 #include "exe/sfm.h"
+#include "optim/bundle_adjustment.h"
 #include "plugin/atomic_file.h"
 #include "plugin/commands.h"
 #include "plugin/model_bridging.h"
+#include "priors/rotation_conventions.h"
 #include "util/option_manager.h"
 
 namespace colmapx {
@@ -32,6 +34,33 @@ void PrintPlacements(const BridgingResult& result, std::ostream& out) {
   for (const std::string& what : result.unbridged) out << "  not bridged: " << what << "\n";
 }
 
+// Global bundle adjustment of the bridged model with the rotation priors that survived averaging: across
+// a bridge the models share no points, and the priors are what holds the bridge's rotation.
+void BundleAdjustWithPriors(const BridgingResult& result, const colmap::BundleAdjustmentOptions& options,
+                            colmap::Reconstruction* reconstruction) {
+  const std::vector<colmap::image_t>& ids = reconstruction->RegImageIds();
+  colmap::BundleAdjustmentConfig config;
+  for (const colmap::image_t id : ids) config.AddImage(id);
+  config.SetConstantPose(ids[0]);
+  config.SetConstantTvec(ids[1], {0});
+  int num_priors = 0;
+  for (size_t e = 0; e < result.graph.edges.size(); ++e) {
+    const RelativeRotationEdge& edge = result.graph.edges[e];
+    if (edge.source != EdgeSource::kRotationPrior || !result.rotations.edge_is_inlier[e]) continue;
+    colmap::RelativeRotationPrior prior;
+    prior.image_id1 = edge.image_id1;
+    prior.image_id2 = edge.image_id2;
+    prior.qvec = QuaternionFromRotationMatrix(edge.cam2_from_cam1);
+    prior.sigma = edge.sigma_rad;
+    config.AddRotationPrior(prior);
+    ++num_priors;
+  }
+  std::cout << "Bundle adjustment with " << num_priors << " rotation priors" << std::endl;
+  reconstruction->FilterObservationsWithNegativeDepth();
+  colmap::BundleAdjuster adjuster(options, config);
+  if (!adjuster.Solve(reconstruction)) throw std::runtime_error("bundle adjustment of the bridged model failed");
+}
+
 }  // namespace
 
 int RunModelBridger(int argc, char** argv) {
@@ -47,7 +76,10 @@ int RunModelBridger(int argc, char** argv) {
   options.AddDefaultOption("ViewGraph.min_num_inliers", &bridging.view_graph.min_num_inliers);
   options.AddDefaultOption("ViewGraph.default_prior_sigma_deg", &bridging.view_graph.default_prior_sigma_deg);
   options.AddDefaultOption("RotationAveraging.max_edge_error_deg", &bridging.rotation_averaging.max_edge_error_deg);
+  bool bundle_adjust = true;
+  options.AddDefaultOption("Bridging.bundle_adjust", &bundle_adjust, "prior-aware bundle adjustment at the end");
   options.AddMapperOptions();
+  options.AddBundleAdjustmentOptions();
   options.Parse(argc, argv);
 
   const fs::path staging = output_path + ".tmp";
@@ -63,9 +95,15 @@ int RunModelBridger(int argc, char** argv) {
     fs::create_directories(staging);
     if (result.all_co_located || result.reconstruction.NumRegImages() < 2) {
       result.reconstruction.Write(staging.string());  // no baseline: nothing to triangulate
-    } else if (colmap::RunPointTriangulatorImpl(result.reconstruction, database_path, image_path, staging.string(),
-                                                *options.mapper, /*clear_points=*/false) != EXIT_SUCCESS) {
-      throw std::runtime_error("triangulation of the bridged model failed");
+    } else {
+      if (colmap::RunPointTriangulatorImpl(result.reconstruction, database_path, image_path, staging.string(),
+                                           *options.mapper, /*clear_points=*/false) != EXIT_SUCCESS) {
+        throw std::runtime_error("triangulation of the bridged model failed");
+      }
+      if (bundle_adjust && result.reconstruction.NumPoints3D() > 0) {
+        BundleAdjustWithPriors(result, *options.bundle_adjustment, &result.reconstruction);
+        result.reconstruction.Write(staging.string());
+      }
     }
     WriteFileAtomically((staging / "bridges.json").string(), BridgesToJson(result).dump(2) + "\n");
     fs::remove_all(output_path);

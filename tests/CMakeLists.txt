@@ -54,7 +54,10 @@ add_dependencies(tripod_tests colmap-extended)
 gtest_discover_tests(tripod_tests PROPERTIES LABELS full FIXTURES_REQUIRED rendered_scenes TIMEOUT 1800
                      DISCOVERY_TIMEOUT 60)
 
-add_executable(room_turn_workspace_tests model_bridger_scene_test.cc rotation_averager_scene_test.cc)
+add_executable(room_turn_workspace_tests
+  bundle_adjuster_priors_test.cc
+  model_bridger_scene_test.cc
+  rotation_averager_scene_test.cc)
 target_link_libraries(room_turn_workspace_tests PRIVATE colmapx_test_support GTest::gtest_main)
 add_dependencies(room_turn_workspace_tests colmap-extended)
 gtest_discover_tests(room_turn_workspace_tests PROPERTIES LABELS full FIXTURES_REQUIRED room_turn_workspace
