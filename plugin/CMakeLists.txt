@@ -4,6 +4,8 @@ add_library(colmapx_plugin
   commands.cc
   model_bridger_command.cc
   model_bridging.cc
+  prior_pair_selection.cc
+  prior_pair_selector_command.cc
   rotation_averager_command.cc
   rotation_prior_io_commands.cc
   sparse_models.cc

@@ -6,6 +6,7 @@ namespace colmapx {
 
 void RegisterPluginCommands() {
   colmap::RegisterCommand("model_bridger", &RunModelBridger);
+  colmap::RegisterCommand("prior_pair_selector", &RunPriorPairSelector);
   colmap::RegisterCommand("rotation_averager", &RunRotationAverager);
   colmap::RegisterCommand("rotation_prior_exporter", &RunRotationPriorExporter);
   colmap::RegisterCommand("rotation_prior_importer", &RunRotationPriorImporter);

@@ -7,6 +7,7 @@ namespace colmapx {
 void RegisterPluginCommands();
 
 int RunModelBridger(int argc, char** argv);
+int RunPriorPairSelector(int argc, char** argv);
 int RunRotationAverager(int argc, char** argv);
 int RunRotationPriorExporter(int argc, char** argv);
 int RunRotationPriorImporter(int argc, char** argv);

@@ -17,6 +17,7 @@ target_compile_definitions(colmapx_test_support PUBLIC
 add_executable(fast_tests
   linked_libraries_test.cc
   prior_formats_test.cc
+  prior_pair_selector_test.cc
   quaternion_loss_test.cc
   rotation_averaging_test.cc
   rotation_conventions_test.cc

@@ -113,6 +113,26 @@ TEST_F(RoomTurnBridging, WithoutPriorsTheSecondModelStaysUnbridged) {
   EXPECT_EQ(bridges["unbridged"].size(), 1u);
 }
 
+TEST_F(RoomTurnBridging, PriorPairsStartAtTheTurn) {
+  const fs::path pairs = folder_ / "pairs.txt";
+  const auto run = RunCommand(testing::ColmapExtended() + " prior_pair_selector --database_path " + database_ +
+                              " --input_path " + (testing::RoomTurnWorkspace() / "sparse").string() +
+                              " --output_path " + pairs.string());
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  std::ifstream in(pairs);
+  std::string line;
+  std::vector<std::string> lines;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line[0] != '#') lines.push_back(line);
+  }
+  ASSERT_EQ(lines.size(), 10u);  // max_pairs_per_component_pair between the two models
+  EXPECT_EQ(lines.front(), "012_A.png 013_B.png");  // the last frame before the turn and the first after
+  for (const std::string& pair : lines) {  // every pair joins the two models
+    EXPECT_NE(pair.find("_A.png"), std::string::npos) << pair;
+    EXPECT_NE(pair.find("_B.png"), std::string::npos) << pair;
+  }
+}
+
 TEST_F(RoomTurnBridging, ModelOfAnotherDatabaseFailsAndWritesNothing) {
   const fs::path foreign = folder_ / "foreign" / "0";
   fs::create_directories(foreign);

@@ -1,0 +1,100 @@
+#include "plugin/prior_pair_selection.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <unordered_map>
+
+#include "base/database.h"
+
+namespace colmapx {
+
+std::vector<PriorPairCandidate> SelectPriorPairs(const std::string& database_path,
+                                                 const std::vector<SparseModel>& models,
+                                                 const PriorPairSelectionOptions& options) {
+  const std::map<ImageId, std::string> names = ReadDatabaseImageNames(database_path);
+
+  // Components: models joined when they share images; every unregistered image on its own (-1).
+  std::vector<ImageId> registered;
+  std::vector<std::pair<ImageId, ImageId>> links;
+  for (const SparseModel& model : models) {
+    for (const ImageId id : model.registered_image_ids) {
+      registered.push_back(id);
+      links.emplace_back(model.registered_image_ids.front(), id);
+    }
+  }
+  std::sort(registered.begin(), registered.end());
+  registered.erase(std::unique(registered.begin(), registered.end()), registered.end());
+  const ConnectedComponents components = FindConnectedComponents(registered, links);
+  const auto component = [&](ImageId id) {
+    const auto it = components.component_of.find(id);
+    return it == components.component_of.end() ? -1 : it->second;
+  };
+
+  std::vector<ImageId> by_name;
+  for (const auto& [id, name] : names) by_name.push_back(id);
+  std::sort(by_name.begin(), by_name.end(), [&](ImageId a, ImageId b) { return names.at(a) < names.at(b); });
+  std::unordered_map<ImageId, int> rank;
+  for (size_t k = 0; k < by_name.size(); ++k) rank[by_name[k]] = static_cast<int>(k);
+
+  std::map<std::pair<ImageId, ImageId>, int> matches;
+  for (const auto& [pair_id, pair_matches] : colmap::Database(database_path).ReadAllMatches()) {
+    ImageId a, b;
+    colmap::Database::PairIdToImagePair(pair_id, &a, &b);
+    matches[{a, b}] = static_cast<int>(pair_matches.size());
+  }
+
+  std::map<std::pair<ImageId, ImageId>, PriorPairCandidate> candidates;
+  const auto consider = [&](ImageId a, ImageId b) {
+    if (a == b) return;
+    const int ca = component(a), cb = component(b);
+    if (ca >= 0 && ca == cb) return;  // already in one model
+    if (a > b) std::swap(a, b);
+    PriorPairCandidate candidate;
+    candidate.image_id1 = a;
+    candidate.image_id2 = b;
+    candidate.name_distance = std::abs(rank.at(a) - rank.at(b));
+    const auto it = matches.find({a, b});
+    candidate.num_matches = it == matches.end() ? 0 : it->second;
+    candidate.score = std::log1p(candidate.num_matches) + 2.0 / (1.0 + candidate.name_distance);
+    candidates[{a, b}] = candidate;
+  };
+  for (size_t k = 0; k < by_name.size(); ++k) {
+    for (size_t d = 1; d <= static_cast<size_t>(options.name_order_window) && k + d < by_name.size(); ++d) {
+      consider(by_name[k], by_name[k + d]);
+    }
+  }
+  for (const auto& [pair, count] : matches) consider(pair.first, pair.second);
+
+  std::vector<PriorPairCandidate> ranked;
+  for (const auto& [pair, candidate] : candidates) ranked.push_back(candidate);
+  std::sort(ranked.begin(), ranked.end(), [](const PriorPairCandidate& a, const PriorPairCandidate& b) {
+    if (a.score != b.score) return a.score > b.score;
+    return std::make_pair(a.image_id1, a.image_id2) < std::make_pair(b.image_id1, b.image_id2);
+  });
+  std::map<std::pair<int, int>, int> per_component_pair;
+  std::unordered_map<ImageId, int> per_unregistered;
+  std::vector<PriorPairCandidate> selected;
+  for (const PriorPairCandidate& candidate : ranked) {
+    if (static_cast<int>(selected.size()) >= options.max_pairs) break;
+    const int ca = component(candidate.image_id1), cb = component(candidate.image_id2);
+    bool keep;
+    if (ca >= 0 && cb >= 0) {
+      keep = per_component_pair[{std::min(ca, cb), std::max(ca, cb)}]++ < options.max_pairs_per_component_pair;
+    } else {
+      keep = false;
+      for (const ImageId id : {candidate.image_id1, candidate.image_id2}) {
+        if (component(id) < 0 && per_unregistered[id] < options.max_pairs_per_unregistered_image) keep = true;
+      }
+      if (keep) {
+        for (const ImageId id : {candidate.image_id1, candidate.image_id2}) {
+          if (component(id) < 0) ++per_unregistered[id];
+        }
+      }
+    }
+    if (keep) selected.push_back(candidate);
+  }
+  return selected;
+}
+
+}  // namespace colmapx

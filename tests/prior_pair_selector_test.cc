@@ -1,0 +1,63 @@
+// prior_pair_selector through the colmap-extended binary on a small database with two models, weak raw
+// matches between them and an unregistered image.
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "base/database.h"
+#include "tests/test_support.h"
+
+namespace colmapx {
+namespace {
+
+void WriteTextModel(const std::filesystem::path& folder, const std::vector<std::pair<int, std::string>>& images) {
+  std::filesystem::create_directories(folder);
+  std::ofstream(folder / "cameras.txt") << "1 PINHOLE 640 480 500 500 320 240\n";
+  std::ofstream out(folder / "images.txt");
+  for (const auto& [id, name] : images) out << id << " 1 0 0 0 0 0 " << id << " 1 " << name << "\n\n";
+  std::ofstream(folder / "points3D.txt") << "";
+}
+
+std::vector<std::string> PairLines(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::vector<std::string> lines;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line[0] != '#') lines.push_back(line);
+  }
+  return lines;
+}
+
+TEST(PriorPairSelector, RanksByNameOrderAndWeakMatchesUnderCaps) {
+  const auto folder = testing::ScratchFolder("PriorPairSelector");
+  const std::string database_path = (folder / "database.db").string();
+  testing::MakeDatabaseWithImages(database_path, {"a1.png", "a2.png", "a3.png", "a4.png", "b1.png", "b2.png",
+                                                  "b3.png", "b4.png", "u1.png"});
+  {
+    colmap::Database database(database_path);
+    const auto write_matches = [&](colmap::image_t a, colmap::image_t b, int n) {
+      colmap::FeatureMatches matches;
+      for (int k = 0; k < n; ++k) matches.emplace_back(k, k);
+      database.WriteMatches(a, b, matches);
+    };
+    write_matches(4, 5, 8);  // a4 - b1
+    write_matches(2, 7, 3);  // a2 - b3
+    write_matches(1, 2, 500);  // inside model A: never a candidate
+  }
+  WriteTextModel(folder / "sparse" / "0", {{1, "a1.png"}, {2, "a2.png"}, {3, "a3.png"}, {4, "a4.png"}});
+  WriteTextModel(folder / "sparse" / "1", {{5, "b1.png"}, {6, "b2.png"}, {7, "b3.png"}, {8, "b4.png"}});
+
+  const auto pairs_path = folder / "pairs.txt";
+  const auto run = testing::RunCommand(testing::ColmapExtended() + " prior_pair_selector --database_path " +
+                                       database_path + " --input_path " + (folder / "sparse").string() +
+                                       " --output_path " + pairs_path.string() +
+                                       " --PriorPairs.max_pairs_per_component_pair 3");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  // A-B: a4-b1 (adjacent, 8 matches), a2-b3 (3 matches), then the nearest in name order (a3-b1 before
+  // a4-b2 on ids). u1, unregistered: its three nearest neighbours in name order.
+  EXPECT_EQ(PairLines(pairs_path), (std::vector<std::string>{"a4.png b1.png", "a2.png b3.png", "b4.png u1.png",
+                                                             "a3.png b1.png", "b3.png u1.png", "b2.png u1.png"}));
+}
+
+}  // namespace
+}  // namespace colmapx
