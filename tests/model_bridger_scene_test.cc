@@ -119,12 +119,7 @@ TEST_F(RoomTurnBridging, PriorPairsStartAtTheTurn) {
                               " --input_path " + (testing::RoomTurnWorkspace() / "sparse").string() +
                               " --output_path " + pairs.string());
   ASSERT_EQ(run.exit_code, 0) << run.output;
-  std::ifstream in(pairs);
-  std::string line;
-  std::vector<std::string> lines;
-  while (std::getline(in, line)) {
-    if (!line.empty() && line[0] != '#') lines.push_back(line);
-  }
+  const std::vector<std::string> lines = testing::ReadDataLines(pairs);
   ASSERT_EQ(lines.size(), 10u);  // max_pairs_per_component_pair between the two models
   EXPECT_EQ(lines.front(), "012_A.png 013_B.png");  // the last frame before the turn and the first after
   for (const std::string& pair : lines) {  // every pair joins the two models
@@ -134,11 +129,7 @@ TEST_F(RoomTurnBridging, PriorPairsStartAtTheTurn) {
 }
 
 TEST_F(RoomTurnBridging, ModelOfAnotherDatabaseFailsAndWritesNothing) {
-  const fs::path foreign = folder_ / "foreign" / "0";
-  fs::create_directories(foreign);
-  std::ofstream(foreign / "cameras.txt") << "1 PINHOLE 640 480 500 500 320 240\n";
-  std::ofstream(foreign / "images.txt") << "1 1 0 0 0 0 0 0 1 not_in_this_database.png\n\n";
-  std::ofstream(foreign / "points3D.txt") << "";
+  testing::WriteTextModelWithoutPoints(folder_ / "foreign" / "0", {{1, "not_in_this_database.png"}});
   const auto run = Bridge(folder_ / "foreign");
   EXPECT_NE(run.exit_code, 0);
   EXPECT_NE(run.output.find("belongs to another database"), std::string::npos) << run.output;

@@ -10,24 +10,6 @@
 namespace colmapx {
 namespace {
 
-void WriteTextModel(const std::filesystem::path& folder, const std::vector<std::pair<int, std::string>>& images) {
-  std::filesystem::create_directories(folder);
-  std::ofstream(folder / "cameras.txt") << "1 PINHOLE 640 480 500 500 320 240\n";
-  std::ofstream out(folder / "images.txt");
-  for (const auto& [id, name] : images) out << id << " 1 0 0 0 0 0 " << id << " 1 " << name << "\n\n";
-  std::ofstream(folder / "points3D.txt") << "";
-}
-
-std::vector<std::string> PairLines(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  std::vector<std::string> lines;
-  std::string line;
-  while (std::getline(in, line)) {
-    if (!line.empty() && line[0] != '#') lines.push_back(line);
-  }
-  return lines;
-}
-
 TEST(PriorPairSelector, RanksByNameOrderAndWeakMatchesUnderCaps) {
   const auto folder = testing::ScratchFolder("PriorPairSelector");
   const std::string database_path = (folder / "database.db").string();
@@ -44,8 +26,8 @@ TEST(PriorPairSelector, RanksByNameOrderAndWeakMatchesUnderCaps) {
     write_matches(2, 7, 3);  // a2 - b3
     write_matches(1, 2, 500);  // inside model A: never a candidate
   }
-  WriteTextModel(folder / "sparse" / "0", {{1, "a1.png"}, {2, "a2.png"}, {3, "a3.png"}, {4, "a4.png"}});
-  WriteTextModel(folder / "sparse" / "1", {{5, "b1.png"}, {6, "b2.png"}, {7, "b3.png"}, {8, "b4.png"}});
+  testing::WriteTextModelWithoutPoints(folder / "sparse" / "0", {{1, "a1.png"}, {2, "a2.png"}, {3, "a3.png"}, {4, "a4.png"}});
+  testing::WriteTextModelWithoutPoints(folder / "sparse" / "1", {{5, "b1.png"}, {6, "b2.png"}, {7, "b3.png"}, {8, "b4.png"}});
 
   const auto pairs_path = folder / "pairs.txt";
   const auto run = testing::RunCommand(testing::ColmapExtended() + " prior_pair_selector --database_path " +
@@ -55,7 +37,7 @@ TEST(PriorPairSelector, RanksByNameOrderAndWeakMatchesUnderCaps) {
   ASSERT_EQ(run.exit_code, 0) << run.output;
   // A-B: a4-b1 (adjacent, 8 matches), a2-b3 (3 matches), then the nearest in name order (a3-b1 before
   // a4-b2 on ids). u1, unregistered: its three nearest neighbours in name order.
-  EXPECT_EQ(PairLines(pairs_path), (std::vector<std::string>{"a4.png b1.png", "a2.png b3.png", "b4.png u1.png",
+  EXPECT_EQ(testing::ReadDataLines(pairs_path), (std::vector<std::string>{"a4.png b1.png", "a2.png b3.png", "b4.png u1.png",
                                                              "a3.png b1.png", "b3.png u1.png", "b2.png u1.png"}));
 }
 

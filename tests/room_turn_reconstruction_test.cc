@@ -55,12 +55,9 @@ TEST(RoomTurnReconstruction, StockMappingGivesSeveralModelsThatDebianColmapReads
   const std::string images = (scene / "images").string();
   const std::string ours = testing::ColmapExtended();
 
-  auto run = testing::ExtractAndMatchScene(scene, database);
-  ASSERT_EQ(run.exit_code, 0) << run.output;
-  fs::create_directories(workspace / "sparse");
-  run = RunCommand(ours + " mapper --database_path " + database + " --image_path " + images +
-                   " --output_path " + (workspace / "sparse").string());
-  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const testing::StockReconstruction stock = testing::RunStockReconstruction(scene, workspace);
+  ASSERT_EQ(stock.features.exit_code, 0) << stock.features.output;
+  ASSERT_EQ(stock.mapping.exit_code, 0) << stock.mapping.output;
 
   colmap::Reconstruction ground_truth;
   ground_truth.ReadText((scene / "ground_truth").string());
@@ -81,7 +78,7 @@ TEST(RoomTurnReconstruction, StockMappingGivesSeveralModelsThatDebianColmapReads
 
   // view_graph_analyzer explains the split: no verified pair links the models.
   const std::string report_path = (workspace / "view_graph.json").string();
-  run = RunCommand(ours + " view_graph_analyzer --database_path " + database + " --input_path " +
+  auto run = RunCommand(ours + " view_graph_analyzer --database_path " + database + " --input_path " +
                    (workspace / "sparse").string() + " --output_path " + report_path);
   ASSERT_EQ(run.exit_code, 0) << run.output;
   std::cout << run.output;

@@ -19,29 +19,6 @@ namespace {
 namespace fs = std::filesystem;
 using testing::RunCommand;
 
-struct AveragedRotation {
-  Eigen::Matrix3d cam_from_world;
-  int component = -1;
-};
-
-std::map<std::string, AveragedRotation> ReadRotations(const fs::path& path) {
-  std::map<std::string, AveragedRotation> rotations;
-  std::ifstream in(path);
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream fields(line);
-    int id;
-    QuaternionWxyz q;
-    AveragedRotation rotation;
-    std::string name;
-    fields >> id >> q(0) >> q(1) >> q(2) >> q(3) >> rotation.component >> name;
-    rotation.cam_from_world = RotationMatrixFromQuaternion(q);
-    rotations[name] = rotation;
-  }
-  return rotations;
-}
-
 class RoomTurnRotationAveraging : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -62,13 +39,13 @@ class RoomTurnRotationAveraging : public ::testing::Test {
     return pairs;
   }
 
-  std::map<std::string, AveragedRotation> Average(const std::string& extra_options = "") {
+  std::map<std::string, testing::AveragedRotation> Average(const std::string& extra_options = "") {
     const auto run = RunCommand(testing::ColmapExtended() + " rotation_averager --database_path " + database_ +
                                 " --input_path " + (testing::RoomTurnWorkspace() / "sparse").string() +
                                 " --output_path " + (folder_ / "averaged").string() + extra_options);
     EXPECT_EQ(run.exit_code, 0) << run.output;
     std::cout << run.output;
-    return ReadRotations(folder_ / "averaged" / "rotations.txt");
+    return testing::ReadAveragedRotations(folder_ / "averaged" / "rotations.txt");
   }
 
   fs::path scene_, folder_;

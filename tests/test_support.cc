@@ -4,11 +4,13 @@
 #include <cstdio>
 #include <stdexcept>
 #include <fstream>
+#include <sstream>
 #include <sys/wait.h>
 
 #include <nlohmann/json.hpp>
 
 #include "base/database.h"
+#include "priors/rotation_conventions.h"
 
 namespace colmapx::testing {
 
@@ -25,16 +27,59 @@ CommandResult RunCommand(const std::string& command) {
   return result;
 }
 
-CommandResult ExtractAndMatchScene(const std::filesystem::path& scene, const std::string& database_path) {
+StockReconstruction RunStockReconstruction(const std::filesystem::path& scene,
+                                           const std::filesystem::path& workspace) {
   const nlohmann::json info = nlohmann::json::parse(std::ifstream(scene / "scene.json"));
-  CommandResult result = RunCommand(ColmapExtended() + " feature_extractor --database_path " + database_path +
-                                    " --image_path " + (scene / "images").string() +
-                                    " --ImageReader.single_camera 1 --ImageReader.camera_model PINHOLE"
-                                    " --ImageReader.camera_params " + info["camera_params"].get<std::string>() +
-                                    " --SiftExtraction.use_gpu 0");
-  if (result.exit_code != 0) return result;
-  return RunCommand(ColmapExtended() + " exhaustive_matcher --database_path " + database_path +
-                    " --SiftMatching.use_gpu 0");
+  const std::string database = (workspace / "database.db").string();
+  const std::string images = (scene / "images").string();
+  StockReconstruction result;
+  result.features = RunCommand(ColmapExtended() + " feature_extractor --database_path " + database +
+                               " --image_path " + images +
+                               " --ImageReader.single_camera 1 --ImageReader.camera_model PINHOLE"
+                               " --ImageReader.camera_params " + info["camera_params"].get<std::string>() +
+                               " --SiftExtraction.use_gpu 0");
+  if (result.features.exit_code != 0) return result;
+  result.features =
+      RunCommand(ColmapExtended() + " exhaustive_matcher --database_path " + database + " --SiftMatching.use_gpu 0");
+  if (result.features.exit_code != 0) return result;
+  std::filesystem::create_directories(workspace / "sparse");
+  result.mapping = RunCommand(ColmapExtended() + " mapper --database_path " + database + " --image_path " + images +
+                              " --output_path " + (workspace / "sparse").string());
+  return result;
+}
+
+void WriteTextModelWithoutPoints(const std::filesystem::path& folder,
+                                 const std::vector<std::pair<int, std::string>>& ids_and_names) {
+  std::filesystem::create_directories(folder);
+  std::ofstream(folder / "cameras.txt") << "1 PINHOLE 640 480 500 500 320 240\n";
+  std::ofstream out(folder / "images.txt");
+  for (const auto& [id, name] : ids_and_names) out << id << " 1 0 0 0 0 0 " << id << " 1 " << name << "\n\n";
+  std::ofstream(folder / "points3D.txt") << "";
+}
+
+std::vector<std::string> ReadDataLines(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::vector<std::string> lines;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line[0] != '#') lines.push_back(line);
+  }
+  return lines;
+}
+
+std::map<std::string, AveragedRotation> ReadAveragedRotations(const std::filesystem::path& path) {
+  std::map<std::string, AveragedRotation> rotations;
+  for (const std::string& line : ReadDataLines(path)) {
+    std::istringstream fields(line);
+    int id;
+    QuaternionWxyz q;
+    AveragedRotation rotation;
+    std::string name;
+    fields >> id >> q(0) >> q(1) >> q(2) >> q(3) >> rotation.component >> name;
+    rotation.cam_from_world = RotationMatrixFromQuaternion(q);
+    rotations[name] = rotation;
+  }
+  return rotations;
 }
 
 void MakeDatabaseWithImages(const std::string& path, const std::vector<std::string>& names) {

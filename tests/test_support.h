@@ -2,8 +2,11 @@
 #pragma once
 
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
+
+#include <Eigen/Core>
 
 namespace colmapx::testing {
 
@@ -15,9 +18,28 @@ struct CommandResult {
 // Runs a shell command headless (QT_QPA_PLATFORM=offscreen) and captures its output.
 CommandResult RunCommand(const std::string& command);
 
-// Runs feature_extractor (one PINHOLE camera with the rendered scene's intrinsics) and exhaustive_matcher
-// through colmap-extended, on the CPU. Returns the first failing command's result, else a success.
-CommandResult ExtractAndMatchScene(const std::filesystem::path& scene, const std::string& database_path);
+struct StockReconstruction {
+  CommandResult features;  // feature_extractor, then exhaustive_matcher: the first failing one, else the last
+  CommandResult mapping;   // mapper (not run when the features failed)
+};
+
+// The stock pipeline through colmap-extended on the CPU, on a rendered scene: one PINHOLE camera with the
+// scene's intrinsics, exhaustive matching, mapper into workspace/sparse (database: workspace/database.db).
+StockReconstruction RunStockReconstruction(const std::filesystem::path& scene, const std::filesystem::path& workspace);
+
+// Writes a sparse model in COLMAP's text format with identity poses and no points.
+void WriteTextModelWithoutPoints(const std::filesystem::path& folder,
+                                 const std::vector<std::pair<int, std::string>>& ids_and_names);
+
+// The lines of a text file that are neither empty nor comments (#).
+std::vector<std::string> ReadDataLines(const std::filesystem::path& path);
+
+// rotations.txt of rotation_averager, by image name.
+struct AveragedRotation {
+  Eigen::Matrix3d cam_from_world;
+  int component = -1;
+};
+std::map<std::string, AveragedRotation> ReadAveragedRotations(const std::filesystem::path& path);
 
 // Creates a database with one PINHOLE camera and images of these names, in this order (ids 1, 2, ...).
 void MakeDatabaseWithImages(const std::string& path, const std::vector<std::string>& names);

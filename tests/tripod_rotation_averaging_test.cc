@@ -28,12 +28,9 @@ TEST(TripodRotationAveraging, RecoversEveryRotationWhereStockMappingMakesNoModel
   const std::string images = (scene / "images").string();
   const std::string ours = testing::ColmapExtended();
 
-  auto run = testing::ExtractAndMatchScene(scene, database);
-  ASSERT_EQ(run.exit_code, 0) << run.output;
-  fs::create_directories(workspace / "sparse");
-  run = RunCommand(ours + " mapper --database_path " + database + " --image_path " + images + " --output_path " +
-                   (workspace / "sparse").string());
-  EXPECT_TRUE(fs::is_empty(workspace / "sparse")) << "stock mapping reconstructed the tripod: " << run.output;
+  const testing::StockReconstruction stock = testing::RunStockReconstruction(scene, workspace);
+  ASSERT_EQ(stock.features.exit_code, 0) << stock.features.output;
+  EXPECT_TRUE(fs::is_empty(workspace / "sparse")) << "stock mapping reconstructed the tripod: " << stock.mapping.output;
 
   colmap::Reconstruction ground_truth;
   ground_truth.ReadText((scene / "ground_truth").string());
@@ -45,23 +42,15 @@ TEST(TripodRotationAveraging, RecoversEveryRotationWhereStockMappingMakesNoModel
   }
   testing::WriteGroundTruthPriors(database, ground_truth, bridges, testing::GroundTruthPriorOptions());
 
-  run = RunCommand(ours + " rotation_averager --database_path " + database + " --output_path " +
+  auto run = RunCommand(ours + " rotation_averager --database_path " + database + " --output_path " +
                    (workspace / "averaged").string());
   ASSERT_EQ(run.exit_code, 0) << run.output;
   std::cout << run.output;
 
   std::map<std::string, Eigen::Matrix3d> averaged;
-  std::ifstream in(workspace / "averaged" / "rotations.txt");
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream fields(line);
-    int id, component;
-    QuaternionWxyz q;
-    std::string name;
-    fields >> id >> q(0) >> q(1) >> q(2) >> q(3) >> component >> name;
-    EXPECT_EQ(component, 0) << name;
-    averaged[name] = RotationMatrixFromQuaternion(q);
+  for (const auto& [name, rotation] : testing::ReadAveragedRotations(workspace / "averaged" / "rotations.txt")) {
+    EXPECT_EQ(rotation.component, 0) << name;
+    averaged[name] = rotation.cam_from_world;
   }
   ASSERT_EQ(averaged.size(), 36u);
   double within = 0.0, across = 0.0;

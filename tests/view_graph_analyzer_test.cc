@@ -24,14 +24,6 @@ TEST(ConnectedComponents, GroupsAndOrdersComponents) {
   EXPECT_THROW(FindConnectedComponents({1}, {{1, 9}}), std::invalid_argument);
 }
 
-void WriteTextModel(const std::filesystem::path& folder, const std::vector<std::pair<int, std::string>>& images) {
-  std::filesystem::create_directories(folder);
-  std::ofstream(folder / "cameras.txt") << "1 PINHOLE 640 480 500 500 320 240\n";
-  std::ofstream out(folder / "images.txt");
-  for (const auto& [id, name] : images) out << id << " 1 0 0 0 0 0 " << id << " 1 " << name << "\n\n";
-  std::ofstream(folder / "points3D.txt") << "";
-}
-
 class ViewGraphAnalyzer : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -54,8 +46,8 @@ class ViewGraphAnalyzer : public ::testing::Test {
     add_pair(2, 4, 30, colmap::TwoViewGeometry::WATERMARK);
     add_pair(5, 6, 40, colmap::TwoViewGeometry::UNCALIBRATED);
     add_pair(1, 6, 0, colmap::TwoViewGeometry::DEGENERATE);
-    WriteTextModel(folder_ / "sparse" / "0", {{1, "img1.png"}, {2, "img2.png"}, {3, "img3.png"}});
-    WriteTextModel(folder_ / "sparse" / "1", {{4, "img4.png"}, {5, "img5.png"}});
+    testing::WriteTextModelWithoutPoints(folder_ / "sparse" / "0", {{1, "img1.png"}, {2, "img2.png"}, {3, "img3.png"}});
+    testing::WriteTextModelWithoutPoints(folder_ / "sparse" / "1", {{4, "img4.png"}, {5, "img5.png"}});
   }
 
   std::filesystem::path folder_;
@@ -110,7 +102,7 @@ TEST_F(ViewGraphAnalyzer, FailsClearlyOnBadInputAndWritesNothing) {
   EXPECT_FALSE(std::filesystem::exists(missing));
   EXPECT_FALSE(std::filesystem::exists(json_path));
 
-  WriteTextModel(folder_ / "foreign" / "0", {{2, "other_name.png"}});
+  testing::WriteTextModelWithoutPoints(folder_ / "foreign" / "0", {{2, "other_name.png"}});
   run = RunCommand(testing::ColmapExtended() + " view_graph_analyzer --database_path " + database_path_ +
                    " --input_path " + (folder_ / "foreign").string() + " --output_path " + json_path);
   EXPECT_NE(run.exit_code, 0);
