@@ -6,8 +6,7 @@
 
 #include "base/reconstruction.h"
 #include "priors/rotation_conventions.h"
-#include "tests/ground_truth_priors.h"
-#include "tests/test_support.h"
+#include "tests/room_turn_workspace_fixture.h"
 
 namespace colmapx {
 namespace {
@@ -44,45 +43,38 @@ double BridgeErrorDeg(const colmap::Reconstruction& model, const colmap::Reconst
   return GeodesicErrorDeg(relative(model), relative(truth));
 }
 
-TEST(BundleAdjusterRotationPriors, PlainAdjustmentLetsTheBridgeDriftPriorsHoldIt) {
-  const fs::path scene = testing::SceneFolder("room_turn");
-  colmap::Reconstruction ground_truth;
-  ground_truth.ReadText((scene / "ground_truth").string());
-  const fs::path folder = testing::ScratchFolder("BundleAdjusterRotationPriors");
-  const std::string database = (folder / "database.db").string();
-  fs::copy_file(testing::RoomTurnWorkspace() / "database.db", database);
-  std::vector<std::pair<std::string, std::string>> pairs;
-  for (const char* a : {"010_A.png", "011_A.png", "012_A.png"})
-    for (const char* b : {"013_B.png", "014_B.png", "015_B.png"}) pairs.emplace_back(a, b);
-  testing::WriteGroundTruthPriors(database, ground_truth, pairs, testing::GroundTruthPriorOptions());
+class BundleAdjusterRotationPriors : public testing::RoomTurnWorkspaceTest {};
 
-  auto run = RunCommand(testing::ColmapExtended() + " model_bridger --database_path " + database + " --image_path " +
-                        (scene / "images").string() + " --input_path " +
-                        (testing::RoomTurnWorkspace() / "sparse").string() + " --output_path " +
-                        (folder / "bridged").string());
+TEST_F(BundleAdjusterRotationPriors, PlainAdjustmentLetsTheBridgeDriftPriorsHoldIt) {
+  WriteBridgePriors();
+
+  auto run = RunCommand(testing::ColmapExtended() + " model_bridger --database_path " + database_ + " --image_path " +
+                        (scene_ / "images").string() + " --input_path " +
+                        SparseModels().string() + " --output_path " +
+                        (folder_ / "bridged").string());
   ASSERT_EQ(run.exit_code, 0) << run.output;
   colmap::Reconstruction drifted;
-  drifted.Read((folder / "bridged").string());
-  const double bridged_error = BridgeErrorDeg(drifted, ground_truth);
+  drifted.Read((folder_ / "bridged").string());
+  const double bridged_error = BridgeErrorDeg(drifted, ground_truth_);
   RotateGroupB(RotationMatrixFromAngleAxis(Eigen::Vector3d(0, 0, 12.0 * M_PI / 180.0)), "013_B.png", &drifted);
-  fs::create_directories(folder / "drifted");
-  drifted.Write((folder / "drifted").string());
-  const double drifted_error = BridgeErrorDeg(drifted, ground_truth);
+  fs::create_directories(folder_ / "drifted");
+  drifted.Write((folder_ / "drifted").string());
+  const double drifted_error = BridgeErrorDeg(drifted, ground_truth_);
   ASSERT_GT(drifted_error, 9.0);
 
   const auto adjust = [&](const std::string& name, const std::string& extra) {
-    fs::create_directories(folder / name);
+    fs::create_directories(folder_ / name);
     const auto result = RunCommand(testing::ColmapExtended() + " bundle_adjuster --input_path " +
-                                   (folder / "drifted").string() + " --output_path " + (folder / name).string() +
+                                   (folder_ / "drifted").string() + " --output_path " + (folder_ / name).string() +
                                    extra);
     EXPECT_EQ(result.exit_code, 0) << result.output;
     colmap::Reconstruction adjusted;
-    adjusted.Read((folder / name).string());
-    return BridgeErrorDeg(adjusted, ground_truth);
+    adjusted.Read((folder_ / name).string());
+    return BridgeErrorDeg(adjusted, ground_truth_);
   };
   const double plain = adjust("plain", "");
   const double with_priors =
-      adjust("priors", " --BundleAdjustment.use_rotation_priors 1 --database_path " + database);
+      adjust("priors", " --BundleAdjustment.use_rotation_priors 1 --database_path " + database_);
   std::cout << "bridge rotation error: bridged " << bridged_error << " deg, drifted by 12 deg " << drifted_error
             << " deg, plain BA " << plain << " deg, BA with priors " << with_priors << " deg\n";
   EXPECT_GT(plain, drifted_error - 1.0);  // nothing across the bridge constrains it
@@ -93,7 +85,7 @@ TEST(BundleAdjusterRotationPriors, PlainAdjustmentLetsTheBridgeDriftPriorsHoldIt
 
   // A prior-aware run without a database is refused.
   const auto refused = RunCommand(testing::ColmapExtended() + " bundle_adjuster --input_path " +
-                                  (folder / "drifted").string() + " --output_path " + (folder / "plain").string() +
+                                  (folder_ / "drifted").string() + " --output_path " + (folder_ / "plain").string() +
                                   " --BundleAdjustment.use_rotation_priors 1");
   EXPECT_NE(refused.exit_code, 0);
   EXPECT_NE(refused.output.find("needs an existing `database_path`"), std::string::npos) << refused.output;

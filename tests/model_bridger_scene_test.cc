@@ -10,8 +10,7 @@
 #include "base/reconstruction.h"
 #include "base/similarity_transform.h"
 #include "priors/rotation_conventions.h"
-#include "tests/ground_truth_priors.h"
-#include "tests/test_support.h"
+#include "tests/room_turn_workspace_fixture.h"
 
 namespace colmapx {
 namespace {
@@ -19,35 +18,18 @@ namespace {
 namespace fs = std::filesystem;
 using testing::RunCommand;
 
-class RoomTurnBridging : public ::testing::Test {
+class RoomTurnBridging : public testing::RoomTurnWorkspaceTest {
  protected:
-  void SetUp() override {
-    scene_ = testing::SceneFolder("room_turn");
-    ground_truth_.ReadText((scene_ / "ground_truth").string());
-    folder_ = testing::ScratchFolder(std::string("RoomTurnBridging_") +
-                                     ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    database_ = (folder_ / "database.db").string();
-    ASSERT_TRUE(fs::exists(testing::RoomTurnWorkspace() / "database.db")) << "run the room_turn fixture first";
-    fs::copy_file(testing::RoomTurnWorkspace() / "database.db", database_);
-  }
-
   testing::CommandResult Bridge(const fs::path& models) {
     return RunCommand(testing::ColmapExtended() + " model_bridger --database_path " + database_ + " --image_path " +
                       (scene_ / "images").string() + " --input_path " + models.string() + " --output_path " +
                       (folder_ / "bridged").string());
   }
-
-  fs::path scene_, folder_;
-  std::string database_;
-  colmap::Reconstruction ground_truth_;
 };
 
 TEST_F(RoomTurnBridging, TwoModelsBecomeOneWithEveryImage) {
-  std::vector<std::pair<std::string, std::string>> pairs;
-  for (const char* a : {"010_A.png", "011_A.png", "012_A.png"})
-    for (const char* b : {"013_B.png", "014_B.png", "015_B.png"}) pairs.emplace_back(a, b);
-  testing::WriteGroundTruthPriors(database_, ground_truth_, pairs, testing::GroundTruthPriorOptions());
-  const auto run = Bridge(testing::RoomTurnWorkspace() / "sparse");
+  WriteBridgePriors();
+  const auto run = Bridge(SparseModels());
   ASSERT_EQ(run.exit_code, 0) << run.output;
 
   colmap::Reconstruction bridged;
@@ -106,7 +88,7 @@ TEST_F(RoomTurnBridging, TwoModelsBecomeOneWithEveryImage) {
 }
 
 TEST_F(RoomTurnBridging, WithoutPriorsTheSecondModelStaysUnbridged) {
-  const auto run = Bridge(testing::RoomTurnWorkspace() / "sparse");
+  const auto run = Bridge(SparseModels());
   ASSERT_EQ(run.exit_code, 0) << run.output;
   const nlohmann::json bridges = nlohmann::json::parse(std::ifstream(folder_ / "bridged" / "bridges.json"));
   EXPECT_EQ(bridges["placements"].size(), 1u);
@@ -116,7 +98,7 @@ TEST_F(RoomTurnBridging, WithoutPriorsTheSecondModelStaysUnbridged) {
 TEST_F(RoomTurnBridging, PriorPairsStartAtTheTurn) {
   const fs::path pairs = folder_ / "pairs.txt";
   const auto run = RunCommand(testing::ColmapExtended() + " prior_pair_selector --database_path " + database_ +
-                              " --input_path " + (testing::RoomTurnWorkspace() / "sparse").string() +
+                              " --input_path " + SparseModels().string() +
                               " --output_path " + pairs.string());
   ASSERT_EQ(run.exit_code, 0) << run.output;
   const std::vector<std::string> lines = testing::ReadDataLines(pairs);

@@ -10,8 +10,7 @@
 #include "base/database.h"
 #include "base/reconstruction.h"
 #include "priors/rotation_conventions.h"
-#include "tests/ground_truth_priors.h"
-#include "tests/test_support.h"
+#include "tests/room_turn_workspace_fixture.h"
 
 namespace colmapx {
 namespace {
@@ -19,42 +18,20 @@ namespace {
 namespace fs = std::filesystem;
 using testing::RunCommand;
 
-class RoomTurnRotationAveraging : public ::testing::Test {
+class RoomTurnRotationAveraging : public testing::RoomTurnWorkspaceTest {
  protected:
-  void SetUp() override {
-    scene_ = testing::SceneFolder("room_turn");
-    ground_truth_.ReadText((scene_ / "ground_truth").string());
-    folder_ = testing::ScratchFolder(std::string("RoomTurnRotationAveraging_") +
-                                     ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    database_ = (folder_ / "database.db").string();
-    ASSERT_TRUE(fs::exists(testing::RoomTurnWorkspace() / "database.db")) << "run the room_turn fixture first";
-    fs::copy_file(testing::RoomTurnWorkspace() / "database.db", database_);
-  }
-
-  // Priors between the last frames of group A and the first frames of group B (120 deg apart: no overlap).
-  std::vector<std::pair<std::string, std::string>> BridgePairs() const {
-    std::vector<std::pair<std::string, std::string>> pairs;
-    for (const char* a : {"010_A.png", "011_A.png", "012_A.png"})
-      for (const char* b : {"013_B.png", "014_B.png", "015_B.png"}) pairs.emplace_back(a, b);
-    return pairs;
-  }
-
   std::map<std::string, testing::AveragedRotation> Average(const std::string& extra_options = "") {
     const auto run = RunCommand(testing::ColmapExtended() + " rotation_averager --database_path " + database_ +
-                                " --input_path " + (testing::RoomTurnWorkspace() / "sparse").string() +
+                                " --input_path " + SparseModels().string() +
                                 " --output_path " + (folder_ / "averaged").string() + extra_options);
     EXPECT_EQ(run.exit_code, 0) << run.output;
     std::cout << run.output;
     return testing::ReadAveragedRotations(folder_ / "averaged" / "rotations.txt");
   }
-
-  fs::path scene_, folder_;
-  std::string database_;
-  colmap::Reconstruction ground_truth_;
 };
 
 TEST_F(RoomTurnRotationAveraging, PriorsBetweenTheModelsGiveOneRotationFrame) {
-  testing::WriteGroundTruthPriors(database_, ground_truth_, BridgePairs(), testing::GroundTruthPriorOptions());
+  WriteBridgePriors();
   const auto rotations = Average();
   ASSERT_EQ(rotations.size(), ground_truth_.NumImages());
   double within = 0.0, across = 0.0;
@@ -94,8 +71,8 @@ TEST_F(RoomTurnRotationAveraging, WithoutPriorsTheModelsStayApart) {
 }
 
 TEST_F(RoomTurnRotationAveraging, OutlierPriorsAreRejected) {
+  WriteBridgePriors();
   testing::GroundTruthPriorOptions options;
-  testing::WriteGroundTruthPriors(database_, ground_truth_, BridgePairs(), options);
   // Two more priors that are plainly wrong (random rotations).
   options.outlier_ratio = 1.0;
   options.seed = 7;
