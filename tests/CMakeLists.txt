@@ -21,6 +21,7 @@ add_executable(fast_tests
   quaternion_loss_test.cc
   rotation_averaging_test.cc
   rotation_conventions_test.cc
+  rotation_network_test.cc
   rotation_prior_io_test.cc
   rotation_priors_database_test.cc
   view_graph_analyzer_test.cc)

@@ -1,0 +1,63 @@
+#include "model/rotation_network.h"
+
+namespace colmapx {
+namespace {
+
+torch::nn::TransformerDecoder Decoder(const RotationNetworkConfig& config, int num_layers) {
+  const auto layer = torch::nn::TransformerDecoderLayerOptions(config.model_dim, config.num_heads)
+                         .dim_feedforward(config.decoder_ffn_dim)
+                         .dropout(config.dropout);
+  return torch::nn::TransformerDecoder(
+      torch::nn::TransformerDecoderOptions(torch::nn::TransformerDecoderLayer(layer), num_layers));
+}
+
+}  // namespace
+
+RotationNetworkImpl::RotationNetworkImpl(const RotationNetworkConfig& network_config) : config(network_config) {
+  config.Check();
+  backbone = register_module("backbone", ResUNetBackbone(config));
+  projection = register_module("projection", torch::nn::Conv2d(torch::nn::Conv2dOptions(
+                                                 config.feature_channels, config.model_dim, 1)));
+  positional_encoding = register_module(
+      "positional_encoding",
+      LearnedPositionalEncoding2d(config.FeatureSize(), config.FeatureSize(), config.model_dim));
+  decoder0 = register_module("decoder0", Decoder(config, config.decoder0_layers));
+  encoder = register_module("encoder", CrossImageEncoder(config.encoder_layers, config.model_dim, config.num_heads,
+                                                         config.encoder_ffn_dim, config.dropout));
+  quaternion_query = register_parameter("quaternion_query", torch::randn({1, 1, 4}));
+  query_embedding = register_module("query_embedding", torch::nn::Linear(4, config.model_dim));
+  decoder1 = register_module("decoder1", Decoder(config, config.cascade_layers));
+  decoder2 = register_module("decoder2", Decoder(config, config.cascade_layers));
+  head1 = register_module("head1", torch::nn::Linear(config.model_dim, config.head_hidden_dim));
+  head2 = register_module("head2", torch::nn::Linear(config.head_hidden_dim, 4));
+}
+
+torch::Tensor RotationNetworkImpl::Embed(const torch::Tensor& images) {
+  return FeatureMapToTokens(projection(backbone(images))) + positional_encoding();
+}
+
+torch::Tensor RotationNetworkImpl::PairHead(const torch::Tensor& tokens1, const torch::Tensor& tokens2,
+                                            bool masked_encoder) {
+  // Decoder-0, one set of weights for both directions: each image's tokens query the other's.
+  const torch::Tensor decoded1 = decoder0(tokens1, tokens2);
+  const torch::Tensor decoded2 = decoder0(tokens2, tokens1);
+  torch::Tensor encoded;
+  if (masked_encoder) {
+    encoded = encoder->ForwardMasked(torch::cat({decoded1, decoded2}, 0), config.TokensPerImage());
+  } else {
+    const auto [encoded1, encoded2] = encoder(decoded1, decoded2);
+    encoded = torch::cat({encoded1, encoded2}, 0);
+  }
+  const int64_t batch = tokens1.size(1);
+  const torch::Tensor query = query_embedding(quaternion_query).expand({1, batch, config.model_dim});
+  const torch::Tensor refined_tokens = decoder1(encoded, query);
+  const torch::Tensor refined_query = decoder2(query, refined_tokens).squeeze(0);
+  const torch::Tensor raw = head2(torch::relu(head1(refined_query)));
+  return raw / raw.norm(2, 1, true).clamp_min(1e-12);
+}
+
+torch::Tensor RotationNetworkImpl::forward(const torch::Tensor& images1, const torch::Tensor& images2) {
+  return PairHead(Embed(images1), Embed(images2));
+}
+
+}  // namespace colmapx

@@ -1,0 +1,45 @@
+// The cascaded-attention relative-rotation network (Dekel, Keller, Cadik, "Estimating Extreme 3D Image
+// Rotations using Cascaded Attention", CVPR 2024):
+//   Siamese ResUNet -> 1x1 projection + learned 2-D positional encoding -> Decoder-0 (weight-shared; each
+//   image's tokens query the other's) -> concatenated tokens through the cross-image Transformer encoder
+//   (within-image attention masked) -> Decoder-1 (tokens refined by a learned quaternion query) and
+//   Decoder-2 (the query refined by the tokens) -> 2-layer MLP -> 4 -> normalize.
+// The output is cam2_from_cam1 = R2 R1^T in COLMAP camera axes as a unit quaternion (w, x, y, z); its
+// sign is arbitrary (the loss and every comparison are sign-invariant). Modules are sequence-first
+// (tokens, batch, dim), as LibTorch 1.13's Transformer layers.
+#pragma once
+
+#include <torch/torch.h>
+
+#include "model/cross_image_encoder.h"
+#include "model/positional_encoding.h"
+#include "model/resunet_backbone.h"
+#include "model/rotation_network_config.h"
+
+namespace colmapx {
+
+struct RotationNetworkImpl : torch::nn::Module {
+  explicit RotationNetworkImpl(const RotationNetworkConfig& config);
+
+  // Per image, computed once and reusable for every pair: backbone, projection, positional encoding.
+  // (B, 3, S, S) ImageNet-normalized -> (N, B, D) tokens.
+  torch::Tensor Embed(const torch::Tensor& images);
+  // The pair head on two images' embeddings -> (B, 4) unit quaternions. `masked_encoder` computes the
+  // encoder in its plain masked 2N x 2N form (same result, for tests and benchmarks).
+  torch::Tensor PairHead(const torch::Tensor& tokens1, const torch::Tensor& tokens2, bool masked_encoder = false);
+  torch::Tensor forward(const torch::Tensor& images1, const torch::Tensor& images2);
+
+  RotationNetworkConfig config;
+  ResUNetBackbone backbone{nullptr};
+  torch::nn::Conv2d projection{nullptr};
+  LearnedPositionalEncoding2d positional_encoding{nullptr};
+  torch::nn::TransformerDecoder decoder0{nullptr};
+  CrossImageEncoder encoder{nullptr};
+  torch::Tensor quaternion_query;  // learned, (1, 1, 4)
+  torch::nn::Linear query_embedding{nullptr};
+  torch::nn::TransformerDecoder decoder1{nullptr}, decoder2{nullptr};
+  torch::nn::Linear head1{nullptr}, head2{nullptr};
+};
+TORCH_MODULE(RotationNetwork);
+
+}  // namespace colmapx

@@ -1,0 +1,44 @@
+// Every size of the cascaded-attention rotation network (Dekel, Keller, Cadik, CVPR 2024) is a field
+// here; `Paper()` is the paper's configuration, `Compact()` a smaller one for CPU training.
+#pragma once
+
+#include <array>
+#include <string>
+
+namespace colmapx {
+
+struct RotationNetworkConfig {
+  std::string preset = "paper";
+  int image_size = 128;  // input crops are image_size x image_size, 90 deg FoV
+
+  // Cai et al.'s ResUNet: 7x7/2 conv + max pool, three stages of pre-activation bottlenecks, two
+  // bilinear-upsample stages back to stride 4, 1x1 output conv.
+  int stem_channels = 64;
+  std::array<int, 3> stage_planes = {64, 128, 256};  // bottleneck widths (outputs 4x)
+  std::array<int, 3> stage_blocks = {3, 3, 3};
+  int feature_channels = 128;  // C: backbone output channels
+
+  int model_dim = 128;  // after the 1x1 projection; the learned 2-D positional encoding has model_dim / 2 per axis
+  int num_heads = 4;
+  double dropout = 0.1;
+
+  int decoder0_layers = 4;  // weight-shared cross-decoding of each image's tokens against the other's
+  int decoder_ffn_dim = 512;
+  int encoder_layers = 2;  // cross-image Transformer encoder (within-image attention masked)
+  int encoder_ffn_dim = 768;
+  int cascade_layers = 4;  // Decoder-1 (tokens refined by the query) and Decoder-2 (query refined by tokens)
+  int head_hidden_dim = 128;  // 2-layer MLP -> 4 -> normalize
+
+  int FeatureSize() const { return image_size / 4; }  // tokens per side
+  int TokensPerImage() const { return FeatureSize() * FeatureSize(); }
+
+  static RotationNetworkConfig Paper();
+  // Provisional until measured against the budget (100k pair-steps in <= 2 h, <= 40 ms/pair on 2 cores).
+  static RotationNetworkConfig Compact();
+  // Throws std::invalid_argument naming the preset when it is not "paper" or "compact".
+  static RotationNetworkConfig FromPreset(const std::string& name);
+  // Throws std::invalid_argument for sizes that cannot work (e.g. model_dim not divisible by heads).
+  void Check() const;
+};
+
+}  // namespace colmapx
