@@ -72,3 +72,6 @@ set_tests_properties(patch_series PROPERTIES LABELS "fast;full")
 # Benchmarks print tables; they are run by scripts/bench_*.sh, not by CTest.
 add_executable(bench_rotation_averaging bench_rotation_averaging.cc)
 target_link_libraries(bench_rotation_averaging PRIVATE colmapx_test_support)
+
+add_executable(bench_rotation_network bench_rotation_network.cc)
+target_link_libraries(bench_rotation_network PRIVATE colmapx_model)

@@ -1,0 +1,65 @@
+// Benchmark of the rotation network on this machine's CPU: parameters, one Adam training step per pair
+// (batch 20), and inference per pair with each image embedded once (the SfM use) against the full
+// forward pass and against the masked-encoder form, in the same run. Prints a Markdown table.
+//   bench_rotation_network [THREADS [BATCH [PRESET ...]]]     (default: 2 20 compact)
+// The paper preset at batch 20 needs more memory than a 24 GB CPU machine has (Decoder-1 self-attends
+// over 2N = 2048 tokens): measure it with a small batch here, train it on a GPU.
+#include <chrono>
+#include <cstdio>
+#include <string>
+
+#include "model/quaternion_loss.h"
+#include "model/rotation_network.h"
+
+namespace {
+
+template <typename Work>
+double MillisecondsPer(int repeats, Work work) {
+  work();  // warm-up
+  const auto start = std::chrono::steady_clock::now();
+  for (int k = 0; k < repeats; ++k) work();
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() / repeats;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int threads = argc > 1 ? std::stoi(argv[1]) : 2;
+  const int batch = argc > 2 ? std::stoi(argv[2]) : 20;
+  std::vector<std::string> presets;
+  for (int k = 3; k < argc; ++k) presets.push_back(argv[k]);
+  if (presets.empty()) presets = {"compact"};
+  torch::set_num_threads(threads);
+  std::printf("threads: %d, training batch: %d\n\n", threads, batch);
+  std::printf("| preset  | params M | train ms/pair | full forward ms/pair | pair head ms/pair (embedded) | masked encoder ms/pair |\n");
+  std::printf("|---------|---------:|--------------:|---------------------:|-----------------------------:|-----------------------:|\n");
+  for (const std::string& preset : presets) {
+    torch::manual_seed(0);
+    const colmapx::RotationNetworkConfig config = colmapx::RotationNetworkConfig::FromPreset(preset);
+    colmapx::RotationNetwork network(config);
+    int64_t parameters = 0;
+    for (const auto& p : network->parameters()) parameters += p.numel();
+    const int s = config.image_size;
+    const torch::Tensor images1 = torch::randn({batch, 3, s, s}), images2 = torch::randn({batch, 3, s, s});
+    const torch::Tensor target = torch::nn::functional::normalize(
+        torch::randn({batch, 4}), torch::nn::functional::NormalizeFuncOptions().dim(1));
+    torch::optim::Adam optimizer(network->parameters(), torch::optim::AdamOptions(5e-4).eps(1e-10));
+    network->train();
+    const double train = MillisecondsPer(2, [&] {
+                           optimizer.zero_grad();
+                           colmapx::SignInvariantQuaternionLoss(network(images1, images2), target).backward();
+                           optimizer.step();
+                         }) / batch;
+    network->eval();
+    torch::NoGradGuard no_grad;
+    const torch::Tensor one1 = images1.slice(0, 0, 1), one2 = images2.slice(0, 0, 1);
+    const double forward = MillisecondsPer(3, [&] { network(one1, one2); });
+    const torch::Tensor tokens1 = network->Embed(one1), tokens2 = network->Embed(one2);
+    const double head = MillisecondsPer(3, [&] { network->PairHead(tokens1, tokens2); });
+    const double masked = MillisecondsPer(3, [&] { network->PairHead(tokens1, tokens2, /*masked_encoder=*/true); });
+    std::printf("| %-7s | %8.2f | %13.1f | %20.1f | %28.1f | %22.1f |\n", preset.c_str(), parameters / 1e6, train, forward,
+                head, masked);
+    std::fflush(stdout);
+  }
+  return 0;
+}
