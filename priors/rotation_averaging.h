@@ -44,8 +44,8 @@ struct RotationAveragingResult {
 };
 
 // Throws std::invalid_argument for a non-rotation measurement, a non-positive or non-finite sigma, or an
-// edge from an image to itself. `initial_cam_from_world` (optional) seeds images and fixes the gauge of
-// each component that contains one of them.
+// edge from an image to itself. `initial_cam_from_world` (optional) fixes the gauge: in each component
+// that contains one of its images, the first such image keeps the given rotation.
 RotationAveragingResult AverageRotations(
     const std::vector<RelativeRotationEdge>& edges, const RotationAveragingOptions& options,
     const std::unordered_map<ImageId, Eigen::Matrix3d>& initial_cam_from_world = {});

@@ -29,9 +29,12 @@ enable_deb_src() {
     awk 'BEGIN{RS=""; ORS="\n\n"} /debian-archive-keyring/ && /Types:[^\n]*deb/ {
            sub(/Types:[^\n]*/, "Types: deb-src"); print }' "$f" >>"$derived"
   done
+  # One-line format: the lines of this Debian release (its codename, e.g. bookworm-updates), retyped.
+  local codename
+  codename=$(. /etc/os-release && echo "${VERSION_CODENAME:-}")
   for f in /etc/apt/sources.list /etc/apt/sources.list.d/*.list; do
-    [[ -f $f && $f != "$legacy" ]] || continue
-    sed -nE 's/^\s*deb(\s+\[[^]]*\])?\s+/deb-src\1 /p' "$f" | grep -v -i -E 'cloud|nodesource' >>"$legacy" || true
+    [[ -f $f && $f != "$legacy" && -n $codename ]] || continue
+    sed -nE 's/^\s*deb(\s+\[[^]]*\])?\s+/deb-src\1 /p' "$f" | grep -E "\s${codename}(-[a-z]+)?\s" >>"$legacy" || true
   done
   log "derived deb-src entries from the machine's apt sources"
   return 0
