@@ -10,6 +10,7 @@
 #include "base/database.h"
 #include "plugin/atomic_file.h"
 #include "plugin/commands.h"
+#include "plugin/view_graph.h"
 #include "priors/prior_formats.h"
 #include "util/option_manager.h"
 
@@ -34,10 +35,7 @@ std::vector<NamedRotationPrior> ReadDatabasePriors(const colmap::Database& datab
     prior.image_name1 = database.ReadImage(id1).Name();
     prior.image_name2 = database.ReadImage(id2).Name();
     prior.cam2_from_cam1 = priors[k].qvec;
-    prior.sigma_rad = priors[k].sigma;
-    if (std::isnan(prior.sigma_rad) && priors[k].HasCovariance()) {
-      prior.sigma_rad = std::sqrt(priors[k].covariance.trace() / 3.0);
-    }
+    prior.sigma_rad = IsotropicSigmaRad(priors[k]);
     prior.source = priors[k].source;
     prior.score = priors[k].score;
     named.push_back(prior);

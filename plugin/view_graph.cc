@@ -115,8 +115,7 @@ void AddPriorEdges(const colmap::Database& database, const std::string& database
       throw std::runtime_error(where + " has a non-finite or zero quaternion");
     }
     edge.cam2_from_cam1 = RotationMatrixFromQuaternion(prior.qvec);
-    double sigma = prior.sigma;
-    if (std::isnan(sigma) && prior.HasCovariance()) sigma = std::sqrt(prior.covariance.trace() / 3.0);
+    double sigma = IsotropicSigmaRad(prior);
     if (std::isnan(sigma)) sigma = options.default_prior_sigma_deg * kDegToRad;
     if (!(std::isfinite(sigma) && sigma > 0.0)) throw std::runtime_error(where + " has a non-positive sigma");
     edge.sigma_rad = sigma;
@@ -126,6 +125,11 @@ void AddPriorEdges(const colmap::Database& database, const std::string& database
 }
 
 }  // namespace
+
+double IsotropicSigmaRad(const colmap::RotationPrior& prior) {
+  if (!std::isnan(prior.sigma) || !prior.HasCovariance()) return prior.sigma;
+  return std::sqrt(prior.covariance.trace() / 3.0);
+}
 
 double TwoViewSigmaRad(int num_inliers, const ViewGraphOptions& options) {
   const double sigma_deg = options.two_view_sigma_deg_at_100_inliers * std::sqrt(100.0 / std::max(num_inliers, 1));

@@ -9,6 +9,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "base/database.h"
 #include "plugin/sparse_models.h"
 #include "priors/relative_rotation_edge.h"
 
@@ -41,6 +42,9 @@ struct ViewGraph {
 // a non-finite rotation. `models` are the workspace's sparse models (ReadModelsOfDatabase).
 ViewGraph BuildViewGraph(const std::string& database_path, const std::vector<SparseModel>& models,
                          const ViewGraphOptions& options);
+
+// A stored prior's isotropic sigma in radians: its sigma, else sqrt(trace / 3) of its covariance, else NaN.
+double IsotropicSigmaRad(const colmap::RotationPrior& prior);
 
 // Sigma of a two-view geometry edge with this many inliers, radians.
 double TwoViewSigmaRad(int num_inliers, const ViewGraphOptions& options);
