@@ -137,8 +137,12 @@ TEST(PriorFormats, EveryFormatRoundTrips) {
       EXPECT_EQ(read[k].image_name1, priors[k].image_name1) << name;
       EXPECT_EQ(read[k].image_name2, priors[k].image_name2) << name;
       EXPECT_LT(SignInvariantQuaternionDistance(read[k].cam2_from_cam1, priors[k].cam2_from_cam1), 1e-9) << name;
-      if (format != PriorFormat::kOneDsfm) EXPECT_NEAR(read[k].sigma_rad, priors[k].sigma_rad, 1e-9) << name;
-      if (format == PriorFormat::kGlomap || format == PriorFormat::kJson) EXPECT_EQ(read[k].source, priors[k].source);
+      if (format != PriorFormat::kOneDsfm) {
+        EXPECT_NEAR(read[k].sigma_rad, priors[k].sigma_rad, 1e-9) << name;
+      }
+      if (format == PriorFormat::kGlomap || format == PriorFormat::kJson) {
+        EXPECT_EQ(read[k].source, priors[k].source);
+      }
     }
   }
 }

@@ -56,8 +56,12 @@ TEST_F(RotationPriorIo, EveryFormatRoundTripsIntoADatabaseWithOtherIds) {
       const colmap::RotationPrior imported =
           to.ReadRotationPrior(to.ReadImageWithName(name1).ImageId(), to.ReadImageWithName(name2).ImageId());
       EXPECT_LT(SignInvariantQuaternionDistance(original.qvec, imported.qvec), 1e-9) << format << " " << name1;
-      if (format != "1dsfm") EXPECT_NEAR(original.sigma, imported.sigma, 1e-9) << format;
-      if (format == "glomap" || format == "json") EXPECT_EQ(original.source, imported.source);
+      if (format != "1dsfm") {
+        EXPECT_NEAR(original.sigma, imported.sigma, 1e-9) << format;
+      }
+      if (format == "glomap" || format == "json") {
+        EXPECT_EQ(original.source, imported.source);
+      }
     }
   }
 }
