@@ -96,7 +96,7 @@ class Bridger {
   }
 
   bool InReferenceComponent(const SparseModel& model) const {
-    return ComponentOf(model.registered_image_ids.front()) == reference_component_;
+    return reference_component_ >= 0 && ComponentOf(model.registered_image_ids.front()) == reference_component_;
   }
 
   void PlaceModel(const SparseModel& model, const Eigen::Matrix3d& A, double scale, const Eigen::Vector3d& offset,
@@ -128,6 +128,7 @@ class Bridger {
 
   // All models of the reference component in the frame of the images' position priors.
   bool PlaceByPosePriors() {
+    if (reference_component_ < 0) return false;  // the reference model has no edge: nothing to align
     colmap::Database database(database_path_);
     std::vector<std::pair<const SparseModel*, std::vector<std::pair<ImageId, Eigen::Vector3d>>>> with_priors;
     for (const SparseModel& model : models_) {

@@ -59,6 +59,9 @@ SparseModel ReadModelOfDatabase(const fs::path& folder, const std::map<ImageId, 
     }
     model.registered_image_ids.push_back(image_id);
   }
+  if (model.registered_image_ids.empty()) {
+    throw std::runtime_error(folder.string() + ": the model has no registered images");
+  }
   std::sort(model.registered_image_ids.begin(), model.registered_image_ids.end());
   return model;
 }

@@ -25,7 +25,8 @@ std::map<ImageId, std::string> ReadDatabaseImageNames(const std::string& databas
 // itself when it holds a model. Throws std::runtime_error when it is not a folder.
 std::vector<std::filesystem::path> FindModelFolders(const std::filesystem::path& models_path);
 
-// Throws std::runtime_error when an image of the model is not the database's image of that id and name.
+// Throws std::runtime_error when an image of the model is not the database's image of that id and name,
+// or when the model has no registered image.
 SparseModel ReadModelOfDatabase(const std::filesystem::path& folder,
                                 const std::map<ImageId, std::string>& database_image_names,
                                 const std::string& database_path);

@@ -102,6 +102,13 @@ TEST_F(ViewGraphAnalyzer, FailsClearlyOnBadInputAndWritesNothing) {
   EXPECT_FALSE(std::filesystem::exists(missing));
   EXPECT_FALSE(std::filesystem::exists(json_path));
 
+  testing::WriteTextModelWithoutPoints(folder_ / "empty" / "0", {});
+  run = RunCommand(testing::ColmapExtended() + " view_graph_analyzer --database_path " + database_path_ +
+                   " --input_path " + (folder_ / "empty").string() + " --output_path " + json_path);
+  EXPECT_NE(run.exit_code, 0);
+  EXPECT_NE(run.output.find("the model has no registered images"), std::string::npos) << run.output;
+  EXPECT_FALSE(std::filesystem::exists(json_path));
+
   testing::WriteTextModelWithoutPoints(folder_ / "foreign" / "0", {{2, "other_name.png"}});
   run = RunCommand(testing::ColmapExtended() + " view_graph_analyzer --database_path " + database_path_ +
                    " --input_path " + (folder_ / "foreign").string() + " --output_path " + json_path);
