@@ -62,19 +62,26 @@ ResUNetBackboneImpl::ResUNetBackboneImpl(const RotationNetworkConfig& config) {
   stage1 = register_module("stage1", Stage(config.stem_channels, planes[0], config.stage_blocks[0], 1));
   stage2 = register_module("stage2", Stage(4 * planes[0], planes[1], config.stage_blocks[1], 2));
   stage3 = register_module("stage3", Stage(4 * planes[1], planes[2], config.stage_blocks[2], 2));
-  // Back to stride 4: 4*planes[2] -> 4*planes[1] -> 4*planes[0] channels (Cai: 1024 -> 512 -> 256).
-  upconv4 = register_module("upconv4", ConvBnElu(4 * planes[2], 4 * planes[1], 3));
-  iconv4 = register_module("iconv4", ConvBnElu(4 * planes[1], 4 * planes[1], 3));
-  upconv3 = register_module("upconv3", ConvBnElu(4 * planes[1], 4 * planes[0], 3));
-  iconv3 = register_module("iconv3", ConvBnElu(4 * planes[0], 4 * planes[0], 3));
-  outconv = register_module("outconv", ConvBnElu(4 * planes[0], config.feature_channels, 1));
+  // Back up to stride 4 (Cai: 1024 -> 512 -> 256 channels), or fewer stages for coarser tokens.
+  int channels = 4 * planes[2];
+  if (config.upsampling_stages >= 1) {
+    upconv4 = register_module("upconv4", ConvBnElu(channels, 4 * planes[1], 3));
+    iconv4 = register_module("iconv4", ConvBnElu(4 * planes[1], 4 * planes[1], 3));
+    channels = 4 * planes[1];
+  }
+  if (config.upsampling_stages >= 2) {
+    upconv3 = register_module("upconv3", ConvBnElu(channels, 4 * planes[0], 3));
+    iconv3 = register_module("iconv3", ConvBnElu(4 * planes[0], 4 * planes[0], 3));
+    channels = 4 * planes[0];
+  }
+  outconv = register_module("outconv", ConvBnElu(channels, config.feature_channels, 1));
 }
 
 torch::Tensor ResUNetBackboneImpl::forward(const torch::Tensor& images) {
   torch::Tensor x = torch::max_pool2d(torch::relu(stem_bn(stem(images))), 3, 2, 1);
   x = stage3->forward(stage2->forward(stage1->forward(x)));
-  x = iconv4(upconv4(UpsampleTwice(x)));
-  x = iconv3(upconv3(UpsampleTwice(x)));
+  if (upconv4) x = iconv4(upconv4(UpsampleTwice(x)));
+  if (upconv3) x = iconv3(upconv3(UpsampleTwice(x)));
   return outconv(x);
 }
 

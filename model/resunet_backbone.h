@@ -1,5 +1,6 @@
 // Cai et al.'s "ResUNet" feature extractor as the cascaded-attention paper uses it: no skip
-// concatenation, no pretraining; 3 x S x S ImageNet-normalized input -> C x S/4 x S/4 features.
+// concatenation, no pretraining; 3 x S x S ImageNet-normalized input -> C x S/4 x S/4 features (with
+// config.upsampling_stages = 2, as Cai et al.; S/8 or S/16 with fewer stages).
 #pragma once
 
 #include <torch/torch.h>
@@ -38,7 +39,9 @@ struct ResUNetBackboneImpl : torch::nn::Module {
   torch::nn::Conv2d stem{nullptr};
   torch::nn::BatchNorm2d stem_bn{nullptr};
   torch::nn::Sequential stage1{nullptr}, stage2{nullptr}, stage3{nullptr};
-  ConvBnElu upconv4{nullptr}, iconv4{nullptr}, upconv3{nullptr}, iconv3{nullptr}, outconv{nullptr};
+  ConvBnElu upconv4{nullptr}, iconv4{nullptr};  // empty with fewer than 1 upsampling stage
+  ConvBnElu upconv3{nullptr}, iconv3{nullptr};  // empty with fewer than 2
+  ConvBnElu outconv{nullptr};
 };
 TORCH_MODULE(ResUNetBackbone);
 

@@ -13,6 +13,7 @@ RotationNetworkConfig RotationNetworkConfig::Compact() {
   config.stage_planes = {16, 32, 64};
   config.stage_blocks = {1, 1, 1};
   config.feature_channels = 64;
+  config.upsampling_stages = 1;  // 16 x 16 tokens per image
   config.model_dim = 64;
   config.decoder0_layers = 1;
   config.decoder_ffn_dim = 128;
@@ -39,6 +40,7 @@ void RotationNetworkConfig::Check() const {
   require(dropout >= 0.0 && dropout < 1.0, "dropout must be in [0, 1)");
   require(decoder0_layers > 0 && encoder_layers > 0 && cascade_layers > 0, "layer counts must be positive");
   for (int k = 0; k < 3; ++k) require(stage_planes[k] > 0 && stage_blocks[k] > 0, "stage sizes must be positive");
+  require(upsampling_stages >= 0 && upsampling_stages <= 2, "upsampling_stages must be 0, 1 or 2");
 }
 
 }  // namespace colmapx

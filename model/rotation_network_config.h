@@ -17,6 +17,9 @@ struct RotationNetworkConfig {
   std::array<int, 3> stage_planes = {64, 128, 256};  // bottleneck widths (outputs 4x)
   std::array<int, 3> stage_blocks = {3, 3, 3};
   int feature_channels = 128;  // C: backbone output channels
+  // Bilinear-upsample stages after the stride-16 encoder: 2 gives Cai's stride 4 (32 x 32 tokens at 128 px),
+  // 1 gives stride 8 (16 x 16), 0 stride 16. The attention cost grows with the square of the tokens.
+  int upsampling_stages = 2;
 
   int model_dim = 128;  // after the 1x1 projection; the learned 2-D positional encoding has model_dim / 2 per axis
   int num_heads = 4;
@@ -29,7 +32,7 @@ struct RotationNetworkConfig {
   int cascade_layers = 4;  // Decoder-1 (tokens refined by the query) and Decoder-2 (query refined by tokens)
   int head_hidden_dim = 128;  // 2-layer MLP -> 4 -> normalize
 
-  int FeatureSize() const { return image_size / 4; }  // tokens per side
+  int FeatureSize() const { return image_size * (1 << upsampling_stages) / 16; }  // tokens per side
   int TokensPerImage() const { return FeatureSize() * FeatureSize(); }
 
   static RotationNetworkConfig Paper();

@@ -27,6 +27,17 @@ TEST(RotationNetwork, BackboneMatchesCaiEtAl) {
   EXPECT_GE(features.min().item<double>(), -1.0);  // ELU output
 }
 
+TEST(RotationNetwork, CompactPresetHasCoarserTokens) {
+  const RotationNetworkConfig compact = RotationNetworkConfig::Compact();
+  EXPECT_EQ(compact.TokensPerImage(), 256);
+  ResUNetBackbone backbone(compact);
+  backbone->eval();
+  EXPECT_EQ(backbone(torch::randn({1, 3, 128, 128})).sizes(), torch::IntArrayRef({1, 64, 16, 16}));
+  RotationNetworkConfig bad = compact;
+  bad.upsampling_stages = 3;
+  EXPECT_THROW(bad.Check(), std::invalid_argument);
+}
+
 TEST(RotationNetwork, TokensAreRowMajorPositions) {
   // Channel c of position (r, w) holds 1000 c + 10 r + w; token k must be (r, w) = (k / W, k % W).
   const int64_t C = 3, H = 4, W = 5;
