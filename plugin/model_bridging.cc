@@ -258,25 +258,24 @@ class Bridger {
     }
   }
 
+  // Intrinsics as refined by the models where they have them (largest model first), else the database's.
+  colmap::Camera BestCamera(colmap::camera_t camera_id, const colmap::Database& database) const {
+    for (const SparseModel& model : models_) {
+      if (model.reconstruction.ExistsCamera(camera_id)) return model.reconstruction.Camera(camera_id);
+    }
+    return database.ReadCamera(camera_id);
+  }
+
   void BuildReconstruction() {
     colmap::Database database(database_path_);
     colmap::Reconstruction& reconstruction = result_.reconstruction;
-    // Intrinsics as refined by the models where they have them (largest model first), else the database's.
-    for (const ImageId id : [&] {
-           std::vector<ImageId> ids;
-           for (const auto& [image_id, pose] : placed_) ids.push_back(image_id);
-           std::sort(ids.begin(), ids.end());
-           return ids;
-         }()) {
+    std::vector<ImageId> ids;
+    for (const auto& [id, pose] : placed_) ids.push_back(id);
+    std::sort(ids.begin(), ids.end());
+    for (const ImageId id : ids) {
       colmap::Image image = database.ReadImage(id);
       if (!reconstruction.ExistsCamera(image.CameraId())) {
-        const colmap::Camera* camera = nullptr;
-        for (const SparseModel& model : models_) {
-          if (!camera && model.reconstruction.ExistsCamera(image.CameraId())) {
-            camera = &model.reconstruction.Camera(image.CameraId());
-          }
-        }
-        reconstruction.AddCamera(camera ? *camera : database.ReadCamera(image.CameraId()));
+        reconstruction.AddCamera(BestCamera(image.CameraId(), database));
       }
       image.SetPoints2D(colmap::FeatureKeypointsToPointsVector(database.ReadKeypoints(id)));
       const PlacedPose& pose = placed_.at(id);
