@@ -37,11 +37,15 @@ std::vector<PriorPairCandidate> SelectPriorPairs(const std::string& database_pat
   std::unordered_map<ImageId, int> rank;
   for (size_t k = 0; k < by_name.size(); ++k) rank[by_name[k]] = static_cast<int>(k);
 
+  // Verified inlier matches, however few: raw matches are no signal, since the ratio test leaves a few
+  // random ones between most pairs of images that share nothing.
   std::map<std::pair<ImageId, ImageId>, int> matches;
-  for (const auto& [pair_id, pair_matches] : colmap::Database(database_path).ReadAllMatches()) {
-    ImageId a, b;
-    colmap::Database::PairIdToImagePair(pair_id, &a, &b);
-    matches[{a, b}] = static_cast<int>(pair_matches.size());
+  std::vector<std::pair<colmap::image_t, colmap::image_t>> verified_pairs;
+  std::vector<int> num_inliers;
+  colmap::Database(database_path).ReadTwoViewGeometryNumInliers(&verified_pairs, &num_inliers);
+  for (size_t k = 0; k < verified_pairs.size(); ++k) {
+    const auto [a, b] = verified_pairs[k];
+    matches[{std::min(a, b), std::max(a, b)}] = num_inliers[k];
   }
 
   std::map<std::pair<ImageId, ImageId>, PriorPairCandidate> candidates;
@@ -55,8 +59,8 @@ std::vector<PriorPairCandidate> SelectPriorPairs(const std::string& database_pat
     candidate.image_id2 = b;
     candidate.name_distance = std::abs(rank.at(a) - rank.at(b));
     const auto it = matches.find({a, b});
-    candidate.num_matches = it == matches.end() ? 0 : it->second;
-    candidate.score = std::log1p(candidate.num_matches) + 2.0 / (1.0 + candidate.name_distance);
+    candidate.num_inliers = it == matches.end() ? 0 : it->second;
+    candidate.score = std::log1p(candidate.num_inliers) + 2.0 / (1.0 + candidate.name_distance);
     candidates[{a, b}] = candidate;
   };
   for (size_t k = 0; k < by_name.size(); ++k) {

@@ -1,7 +1,7 @@
 // Which image pairs need a rotation prior: pairs between the components that stock mapping left apart
 // (models sharing no images) and pairs linking images that no model registered. Candidates are pairs close
-// in name order (sequential captures) and pairs with raw feature matches too weak to verify; each is scored
-// by both, and the best are kept per pair of components and per unregistered image, under a global cap.
+// in name order (sequential captures) and pairs with verified inlier matches too few for the mapper; each
+// is scored by both, and the best are kept per pair of components and per unregistered image, under a global cap.
 #pragma once
 
 #include <string>
@@ -22,8 +22,8 @@ struct PriorPairCandidate {
   ImageId image_id1 = 0;
   ImageId image_id2 = 0;
   int name_distance = 0;  // positions apart in name order
-  int num_matches = 0;    // raw feature matches in the database
-  double score = 0.0;     // log(1 + matches) + 2 / (1 + name distance)
+  int num_inliers = 0;    // verified inlier matches in the database (two_view_geometries)
+  double score = 0.0;     // log(1 + inliers) + 2 / (1 + name distance)
 };
 
 // Best first. Throws std::runtime_error naming the file for a missing database.

@@ -28,7 +28,7 @@ int RunPriorPairSelector(int argc, char** argv) {
     const std::vector<SparseModel> models = ReadModelsOfDatabase(input_path, names, database_path);
     const std::vector<PriorPairCandidate> pairs = SelectPriorPairs(database_path, models, selection);
     std::ostringstream out;
-    out << "# Image pairs that need a rotation prior, best first (score = log(1 + matches) + 2 / (1 + name "
+    out << "# Image pairs that need a rotation prior, best first (score = log(1 + inliers) + 2 / (1 + name "
            "distance))\n# NAME1 NAME2\n";
     for (const PriorPairCandidate& pair : pairs) {
       out << names.at(pair.image_id1) << " " << names.at(pair.image_id2) << "\n";
