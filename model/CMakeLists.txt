@@ -1,11 +1,18 @@
 # model/ knows no COLMAP.
 add_library(colmapx_model
   cross_image_encoder.cc
+  image_io.cc
+  network_input.cc
+  pair_manifest.cc
+  panorama_crops.cc
+  panorama_pairs.cc
   positional_encoding.cc
   quaternion_loss.cc
   resunet_backbone.cc
   rotation_network.cc
-  rotation_network_config.cc)
+  rotation_network_config.cc
+  rotation_training.cc
+  rotation_weights.cc)
 target_include_directories(colmapx_model PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(colmapx_model PUBLIC colmapx_priors ${TORCH_LIBRARIES})
+target_link_libraries(colmapx_model PUBLIC colmapx_priors ${TORCH_LIBRARIES} ${OpenCV_LIBS})
 target_compile_options(colmapx_model PUBLIC ${TORCH_CXX_FLAGS})

@@ -1,6 +1,7 @@
 #include "model/rotation_network_config.h"
 
 #include <stdexcept>
+#include <vector>
 
 namespace colmapx {
 
@@ -9,18 +10,20 @@ RotationNetworkConfig RotationNetworkConfig::Paper() { return RotationNetworkCon
 RotationNetworkConfig RotationNetworkConfig::Compact() {
   RotationNetworkConfig config;
   config.preset = "compact";
+  // Measured (model/README.md): 8 x 8 tokens per image make the attention cheap enough for 100k pair-steps
+  // in under 2 h on 2 cores; the widths go to the tokens and the backbone instead.
   config.stem_channels = 32;
-  config.stage_planes = {16, 32, 64};
-  config.stage_blocks = {1, 1, 1};
-  config.feature_channels = 64;
-  config.upsampling_stages = 1;  // 16 x 16 tokens per image
-  config.model_dim = 64;
+  config.stage_planes = {24, 48, 96};
+  config.stage_blocks = {1, 2, 2};
+  config.feature_channels = 96;
+  config.upsampling_stages = 0;
+  config.model_dim = 96;
   config.decoder0_layers = 1;
-  config.decoder_ffn_dim = 128;
+  config.decoder_ffn_dim = 192;
   config.encoder_layers = 2;
-  config.encoder_ffn_dim = 192;
+  config.encoder_ffn_dim = 288;
   config.cascade_layers = 1;
-  config.head_hidden_dim = 64;
+  config.head_hidden_dim = 96;
   return config;
 }
 
@@ -41,6 +44,95 @@ void RotationNetworkConfig::Check() const {
   require(decoder0_layers > 0 && encoder_layers > 0 && cascade_layers > 0, "layer counts must be positive");
   for (int k = 0; k < 3; ++k) require(stage_planes[k] > 0 && stage_blocks[k] > 0, "stage sizes must be positive");
   require(upsampling_stages >= 0 && upsampling_stages <= 2, "upsampling_stages must be 0, 1 or 2");
+}
+
+}  // namespace colmapx
+
+namespace colmapx {
+namespace {
+
+// One list of the fields, used by both directions of the JSON conversion.
+template <typename Config, typename Visit>
+void VisitFields(Config& config, Visit visit) {
+  visit("preset", config.preset);
+  visit("image_size", config.image_size);
+  visit("stem_channels", config.stem_channels);
+  visit("stage_planes", config.stage_planes);
+  visit("stage_blocks", config.stage_blocks);
+  visit("feature_channels", config.feature_channels);
+  visit("upsampling_stages", config.upsampling_stages);
+  visit("model_dim", config.model_dim);
+  visit("num_heads", config.num_heads);
+  visit("dropout", config.dropout);
+  visit("decoder0_layers", config.decoder0_layers);
+  visit("decoder_ffn_dim", config.decoder_ffn_dim);
+  visit("encoder_layers", config.encoder_layers);
+  visit("encoder_ffn_dim", config.encoder_ffn_dim);
+  visit("cascade_layers", config.cascade_layers);
+  visit("head_hidden_dim", config.head_hidden_dim);
+}
+
+}  // namespace
+
+nlohmann::json RotationNetworkConfig::ToJson() const {
+  nlohmann::json json;
+  VisitFields(*this, [&](const char* name, const auto& value) { json[name] = value; });
+  return json;
+}
+
+RotationNetworkConfig RotationNetworkConfig::FromJson(const nlohmann::json& json, const RotationNetworkConfig& base) {
+  if (!json.is_object()) throw std::invalid_argument("rotation network config: expected a JSON object");
+  RotationNetworkConfig config = base;
+  size_t known = 0;
+  VisitFields(config, [&](const char* name, auto& value) {
+    if (!json.contains(name)) return;
+    ++known;
+    try {
+      json.at(name).get_to(value);
+    } catch (const nlohmann::json::exception&) {
+      throw std::invalid_argument(std::string("rotation network config: field '") + name + "' has the wrong type: " +
+                                  json.at(name).dump());
+    }
+  });
+  if (known != json.size()) {
+    for (const auto& item : json.items()) {
+      if (!RotationNetworkConfig().ToJson().contains(item.key())) {
+        throw std::invalid_argument("rotation network config: unknown field '" + item.key() + "'");
+      }
+    }
+  }
+  return config;
+}
+
+RotationNetworkConfig RotationNetworkConfig::FromSpec(const std::string& spec) {
+  const size_t colon = spec.find(':');
+  RotationNetworkConfig config = FromPreset(spec.substr(0, colon));
+  if (colon == std::string::npos) return config;
+  nlohmann::json overrides = nlohmann::json::object();
+  // Split at commas outside brackets, so that arrays such as stage_planes=[24,48,96] stay whole.
+  std::vector<std::string> fields(1);
+  int depth = 0;
+  for (const char c : spec.substr(colon + 1)) {
+    depth += (c == '[') - (c == ']');
+    if (c == ',' && depth == 0) {
+      fields.emplace_back();
+    } else {
+      fields.back() += c;
+    }
+  }
+  for (const std::string& field : fields) {
+    const size_t equals = field.find('=');
+    if (equals == std::string::npos) throw std::invalid_argument("rotation network spec: expected field=value, got '" + field + "'");
+    const std::string value = field.substr(equals + 1);
+    try {
+      overrides[field.substr(0, equals)] = nlohmann::json::parse(value);
+    } catch (const nlohmann::json::exception&) {
+      overrides[field.substr(0, equals)] = value;  // a bare string
+    }
+  }
+  config = FromJson(overrides, config);
+  config.Check();
+  return config;
 }
 
 }  // namespace colmapx

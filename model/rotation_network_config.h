@@ -5,6 +5,8 @@
 #include <array>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 namespace colmapx {
 
 struct RotationNetworkConfig {
@@ -42,6 +44,15 @@ struct RotationNetworkConfig {
   static RotationNetworkConfig FromPreset(const std::string& name);
   // Throws std::invalid_argument for sizes that cannot work (e.g. model_dim not divisible by heads).
   void Check() const;
+
+  // Every field by name (the weights sidecar stores this).
+  nlohmann::json ToJson() const;
+  // Starts from `base` and sets the fields `json` names; throws std::invalid_argument naming an unknown
+  // field or a value of the wrong type.
+  static RotationNetworkConfig FromJson(const nlohmann::json& json, const RotationNetworkConfig& base = Paper());
+  // "PRESET" or "PRESET:field=value,field=value" (e.g. "compact:upsampling_stages=0,model_dim=96"), for
+  // benchmarks and experiments.
+  static RotationNetworkConfig FromSpec(const std::string& spec);
 };
 
 }  // namespace colmapx

@@ -4,9 +4,11 @@ add_library(colmapx_plugin
   commands.cc
   model_bridger_command.cc
   model_bridging.cc
+  panorama_pair_generator_command.cc
   prior_pair_selection.cc
   prior_pair_selector_command.cc
   rotation_averager_command.cc
+  rotation_model_trainer_command.cc
   rotation_prior_io_commands.cc
   sparse_models.cc
   view_graph.cc

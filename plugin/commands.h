@@ -7,8 +7,10 @@ namespace colmapx {
 void RegisterPluginCommands();
 
 int RunModelBridger(int argc, char** argv);
+int RunPanoramaPairGenerator(int argc, char** argv);
 int RunPriorPairSelector(int argc, char** argv);
 int RunRotationAverager(int argc, char** argv);
+int RunRotationModelTrainer(int argc, char** argv);
 int RunRotationPriorExporter(int argc, char** argv);
 int RunRotationPriorImporter(int argc, char** argv);
 int RunViewGraphAnalyzer(int argc, char** argv);

@@ -1,7 +1,8 @@
 // Benchmark of the rotation network on this machine's CPU: parameters, one Adam training step per pair
 // (batch 20), and inference per pair with each image embedded once (the SfM use) against the full
 // forward pass and against the masked-encoder form, in the same run. Prints a Markdown table.
-//   bench_rotation_network [THREADS [BATCH [PRESET ...]]]     (default: 2 20 compact)
+//   bench_rotation_network [THREADS [BATCH [SPEC ...]]]     (default: 2 20 compact)
+// SPEC is a preset, optionally with field overrides: compact:upsampling_stages=0,model_dim=96
 // The paper preset at batch 20 needs more memory than a 24 GB CPU machine has (Decoder-1 self-attends
 // over 2N = 2048 tokens): measure it with a small batch here, train it on a GPU.
 #include <chrono>
@@ -31,11 +32,11 @@ int main(int argc, char** argv) {
   if (presets.empty()) presets = {"compact"};
   torch::set_num_threads(threads);
   std::printf("threads: %d, training batch: %d\n\n", threads, batch);
-  std::printf("| preset  | params M | train ms/pair | full forward ms/pair | pair head ms/pair (embedded) | masked encoder ms/pair |\n");
-  std::printf("|---------|---------:|--------------:|---------------------:|-----------------------------:|-----------------------:|\n");
+  std::printf("| preset  | params M | train ms/pair | of which embedding | full forward ms/pair | pair head ms/pair (embedded) | masked encoder ms/pair |\n");
+  std::printf("|---------|---------:|--------------:|-------------------:|---------------------:|-----------------------------:|-----------------------:|\n");
   for (const std::string& preset : presets) {
     torch::manual_seed(0);
-    const colmapx::RotationNetworkConfig config = colmapx::RotationNetworkConfig::FromPreset(preset);
+    const colmapx::RotationNetworkConfig config = colmapx::RotationNetworkConfig::FromSpec(preset);
     colmapx::RotationNetwork network(config);
     int64_t parameters = 0;
     for (const auto& p : network->parameters()) parameters += p.numel();
@@ -50,14 +51,19 @@ int main(int argc, char** argv) {
                            colmapx::SignInvariantQuaternionLoss(network(images1, images2), target).backward();
                            optimizer.step();
                          }) / batch;
+    // The backbone's share of a training step: forward and backward of both images' embeddings only.
+    const double train_embedding = MillisecondsPer(2, [&] {
+                                     optimizer.zero_grad();
+                                     (network->Embed(images1).mean() + network->Embed(images2).mean()).backward();
+                                   }) / batch;
     network->eval();
     torch::NoGradGuard no_grad;
     const torch::Tensor one1 = images1.slice(0, 0, 1), one2 = images2.slice(0, 0, 1);
-    const double forward = MillisecondsPer(3, [&] { network(one1, one2); });
+    const double forward = MillisecondsPer(10, [&] { network(one1, one2); });
     const torch::Tensor tokens1 = network->Embed(one1), tokens2 = network->Embed(one2);
-    const double head = MillisecondsPer(3, [&] { network->PairHead(tokens1, tokens2); });
-    const double masked = MillisecondsPer(3, [&] { network->PairHead(tokens1, tokens2, /*masked_encoder=*/true); });
-    std::printf("| %-7s | %8.2f | %13.1f | %20.1f | %28.1f | %22.1f |\n", preset.c_str(), parameters / 1e6, train, forward,
+    const double head = MillisecondsPer(10, [&] { network->PairHead(tokens1, tokens2); });
+    const double masked = MillisecondsPer(10, [&] { network->PairHead(tokens1, tokens2, /*masked_encoder=*/true); });
+    std::printf("| %-7s | %8.2f | %13.1f | %18.1f | %20.1f | %28.1f | %22.1f |\n", preset.c_str(), parameters / 1e6, train, train_embedding, forward,
                 head, masked);
     std::fflush(stdout);
   }

@@ -1,0 +1,204 @@
+#include "model/rotation_training.h"
+
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+#include "model/image_io.h"
+#include "model/network_input.h"
+#include "model/quaternion_loss.h"
+#include "model/rotation_weights.h"
+#include "priors/rotation_conventions.h"
+
+namespace colmapx {
+namespace {
+
+namespace fs = std::filesystem;
+
+torch::Tensor InvertQuaternions(const torch::Tensor& q) {
+  return q * torch::tensor({1.0f, -1.0f, -1.0f, -1.0f}).view({1, 4});
+}
+
+int64_t ReadCheckpointStep(const fs::path& folder) {
+  const fs::path sidecar = SidecarPath((folder / "last.pt").string());
+  if (!fs::exists(sidecar) || !fs::exists(folder / "last.optimizer.pt")) return 0;
+  std::ifstream stream(sidecar);
+  return nlohmann::json::parse(stream).value("step", int64_t{0});
+}
+
+void SaveCheckpoint(RotationNetwork& network, torch::optim::Adam& optimizer, const fs::path& folder, int64_t step,
+                    nlohmann::json sidecar) {
+  const std::string optimizer_partial = (folder / "last.optimizer.pt.partial").string();
+  torch::save(optimizer, optimizer_partial);
+  fs::rename(optimizer_partial, folder / "last.optimizer.pt");
+  sidecar["step"] = step;
+  SaveRotationWeights(network, (folder / "last.pt").string(), sidecar);  // the sidecar (with step) goes last
+}
+
+std::string ValidationSummary(RotationNetwork& network, const PairDataset& val, std::ofstream& log_csv,
+                              int64_t step, double train_loss) {
+  const torch::Tensor predicted = PredictPairs(network, val);
+  const double val_loss = SignInvariantQuaternionLoss(predicted, val.cam2_from_cam1).item<double>();
+  const std::vector<double> errors = GeodesicErrorsDeg(predicted, val.cam2_from_cam1);
+  std::ostringstream text;
+  text << std::fixed << std::setprecision(4) << "step " << step << " val loss " << val_loss << std::setprecision(2);
+  log_csv << step << "," << train_loss << "," << val_loss;
+  for (const OverlapClass c : {OverlapClass::kLarge, OverlapClass::kSmall, OverlapClass::kNone}) {
+    std::vector<double> of_class;
+    for (size_t k = 0; k < errors.size(); ++k) {
+      if (val.overlap[k] == c) of_class.push_back(errors[k]);
+    }
+    double median = std::nan("");
+    if (!of_class.empty()) {
+      std::nth_element(of_class.begin(), of_class.begin() + of_class.size() / 2, of_class.end());
+      median = of_class[of_class.size() / 2];
+    }
+    text << " | " << OverlapClassName(c) << " median " << median << " deg";
+    log_csv << "," << median;
+  }
+  log_csv << std::endl;
+  return text.str();
+}
+
+}  // namespace
+
+PairDataset PairDataset::FromPairs(const std::vector<PairRecord>& pairs, int image_size) {
+  PairDataset data;
+  const int64_t n = static_cast<int64_t>(pairs.size());
+  data.images1 = torch::empty({n, 3, image_size, image_size}, torch::kUInt8);
+  data.images2 = torch::empty({n, 3, image_size, image_size}, torch::kUInt8);
+  data.cam2_from_cam1 = torch::empty({n, 4}, torch::kFloat32);
+  for (int64_t k = 0; k < n; ++k) {
+    const PairRecord& pair = pairs[k];
+    for (const auto& [path, target] : {std::pair{pair.image1_path, data.images1}, std::pair{pair.image2_path, data.images2}}) {
+      const cv::Mat image = ReadColorImage(path);
+      if (image.cols != image_size || image.rows != image_size) {
+        throw std::runtime_error(path + ": crop is " + std::to_string(image.cols) + "x" + std::to_string(image.rows) +
+                                 ", the network takes " + std::to_string(image_size) + "x" + std::to_string(image_size));
+      }
+      target[k].copy_(RgbTensorFromImage(image));
+    }
+    for (int c = 0; c < 4; ++c) data.cam2_from_cam1[k][c] = static_cast<float>(pair.cam2_from_cam1(c));
+    data.overlap.push_back(pair.overlap);
+  }
+  return data;
+}
+
+PairDataset PairDataset::Subset(int64_t max_pairs) const {
+  if (size() <= max_pairs) return *this;
+  PairDataset subset;
+  // Evenly spaced, so every overlap class of a class-sorted manifest stays represented.
+  const torch::Tensor index = torch::linspace(0, size() - 1, max_pairs).round().to(torch::kLong);
+  subset.images1 = images1.index_select(0, index);
+  subset.images2 = images2.index_select(0, index);
+  subset.cam2_from_cam1 = cam2_from_cam1.index_select(0, index);
+  for (int64_t k = 0; k < max_pairs; ++k) subset.overlap.push_back(overlap[index[k].item<int64_t>()]);
+  return subset;
+}
+
+torch::Tensor PredictPairs(RotationNetwork& network, const PairDataset& data, int batch_size) {
+  torch::NoGradGuard no_grad;
+  const bool was_training = network->is_training();
+  network->eval();
+  std::vector<torch::Tensor> outputs;
+  for (int64_t start = 0; start < data.size(); start += batch_size) {
+    const int64_t end = std::min(data.size(), start + batch_size);
+    outputs.push_back(network(NormalizeForNetwork(data.images1.slice(0, start, end)),
+                              NormalizeForNetwork(data.images2.slice(0, start, end))));
+  }
+  network->train(was_training);
+  return outputs.empty() ? torch::empty({0, 4}) : torch::cat(outputs, 0);
+}
+
+std::vector<double> GeodesicErrorsDeg(const torch::Tensor& predicted, const torch::Tensor& ground_truth) {
+  const torch::Tensor p = predicted.to(torch::kDouble).contiguous(), g = ground_truth.to(torch::kDouble).contiguous();
+  std::vector<double> errors;
+  for (int64_t k = 0; k < p.size(0); ++k) {
+    const QuaternionWxyz qp(p[k][0].item<double>(), p[k][1].item<double>(), p[k][2].item<double>(), p[k][3].item<double>());
+    const QuaternionWxyz qg(g[k][0].item<double>(), g[k][1].item<double>(), g[k][2].item<double>(), g[k][3].item<double>());
+    errors.push_back(GeodesicErrorDeg(qp, qg));
+  }
+  return errors;
+}
+
+TrainingResult TrainRotationNetwork(RotationNetwork& network, const PairDataset& train, const PairDataset& val,
+                                    const TrainingOptions& options) {
+  if (train.size() == 0) throw std::invalid_argument("no training pairs");
+  torch::optim::Adam optimizer(network->parameters(), torch::optim::AdamOptions(options.learning_rate)
+                                                          .betas({0.9, 0.999})
+                                                          .eps(1e-10));
+  TrainingResult result;
+  std::ofstream log_csv;
+  if (!options.checkpoint_dir.empty()) {
+    const fs::path folder(options.checkpoint_dir);
+    fs::create_directories(folder);
+    result.first_step = ReadCheckpointStep(folder);
+    if (result.first_step > 0) {
+      torch::load(network, (folder / "last.pt").string());
+      torch::load(optimizer, (folder / "last.optimizer.pt").string());
+      options.log("resumed from " + (folder / "last.pt").string() + " at step " + std::to_string(result.first_step));
+    }
+    const bool new_log = !fs::exists(folder / "log.csv");
+    log_csv.open(folder / "log.csv", std::ios::app);
+    if (new_log) log_csv << "step,train_loss,val_loss,val_median_large_deg,val_median_small_deg,val_median_none_deg\n";
+  }
+  network->train();
+  const int64_t n = train.size(), batch = std::min<int64_t>(options.batch_size, n);
+  const int64_t batches_per_epoch = n / batch;
+  torch::Tensor order;
+  int64_t order_epoch = -1;
+  double running_loss = 0.0;
+  int64_t running_count = 0;
+  const auto start_time = std::chrono::steady_clock::now();
+  for (int64_t step = result.first_step; step < options.steps; ++step) {
+    const int64_t epoch = step / batches_per_epoch;
+    if (epoch != order_epoch) {
+      torch::Generator generator = at::detail::createCPUGenerator(options.seed * 1000003 + epoch);
+      order = torch::randperm(n, generator, torch::kLong);
+      order_epoch = epoch;
+    }
+    const torch::Tensor index = order.slice(0, (step % batches_per_epoch) * batch, (step % batches_per_epoch + 1) * batch);
+    torch::Tensor images1 = train.images1.index_select(0, index), images2 = train.images2.index_select(0, index);
+    torch::Tensor target = train.cam2_from_cam1.index_select(0, index);
+    if (options.swap_augmentation) {
+      torch::Generator generator = at::detail::createCPUGenerator(options.seed * 7919 + step);
+      const torch::Tensor swap = torch::rand({batch}, generator) < 0.5;
+      const torch::Tensor swap_images = swap.view({batch, 1, 1, 1});
+      std::tie(images1, images2) = std::make_tuple(torch::where(swap_images, images2, images1),
+                                                   torch::where(swap_images, images1, images2));
+      target = torch::where(swap.view({batch, 1}), InvertQuaternions(target), target);
+    }
+    optimizer.zero_grad();
+    const torch::Tensor loss = SignInvariantQuaternionLoss(
+        network(NormalizeForNetwork(images1), NormalizeForNetwork(images2)), target);
+    loss.backward();
+    optimizer.step();
+    running_loss += loss.item<double>();
+    ++running_count;
+    result.steps_done = step + 1;
+    if ((step + 1) % options.log_every == 0 || step + 1 == options.steps) {
+      result.last_train_loss = running_loss / running_count;
+      const double seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
+      std::ostringstream line;
+      line << std::fixed << std::setprecision(4) << "step " << step + 1 << "/" << options.steps << " train loss "
+           << result.last_train_loss << std::setprecision(1) << " (" << 1000.0 * seconds / (step + 1 - result.first_step) / batch
+           << " ms/pair)";
+      options.log(line.str());
+      running_loss = 0.0;
+      running_count = 0;
+    }
+    const bool last = step + 1 == options.steps;
+    if (val.size() > 0 && ((step + 1) % options.validate_every == 0 || last)) {
+      std::ofstream no_log;
+      options.log(ValidationSummary(network, val, log_csv.is_open() ? log_csv : no_log, step + 1, result.last_train_loss));
+    }
+    if (!options.checkpoint_dir.empty() && ((step + 1) % options.checkpoint_every == 0 || last)) {
+      SaveCheckpoint(network, optimizer, options.checkpoint_dir, step + 1, options.sidecar);
+    }
+  }
+  return result;
+}
+
+}  // namespace colmapx

@@ -1,0 +1,64 @@
+// Training the rotation network on a pair manifest: Adam (lr 5e-4, betas 0.9 / 0.999, eps 1e-10), batch 20,
+// the sign-invariant quaternion L2 loss; checkpoints every N steps and resumes from the last one.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <torch/torch.h>
+
+#include <nlohmann/json.hpp>
+
+#include "model/pair_manifest.h"
+#include "model/rotation_network.h"
+
+namespace colmapx {
+
+// Every pair's two crops in memory (uint8 RGB, compact) with the ground truth.
+struct PairDataset {
+  torch::Tensor images1, images2;  // (N, 3, S, S) uint8
+  torch::Tensor cam2_from_cam1;    // (N, 4) float, w x y z
+  std::vector<OverlapClass> overlap;
+
+  int64_t size() const { return images1.defined() ? images1.size(0) : 0; }
+  // Reads every crop (model/image_io.h errors name the file); crops must be image_size x image_size.
+  static PairDataset FromPairs(const std::vector<PairRecord>& pairs, int image_size);
+  PairDataset Subset(int64_t max_pairs) const;
+};
+
+struct TrainingOptions {
+  int64_t steps = 1000;
+  int batch_size = 20;
+  double learning_rate = 5e-4;
+  int64_t checkpoint_every = 500;
+  int64_t validate_every = 500;
+  int64_t log_every = 50;
+  uint64_t seed = 1;
+  // Each sample is presented in swapped order (images exchanged, ground truth inverted) with probability 1/2.
+  bool swap_augmentation = true;
+  // Folder of last.pt (+ .json), last.optimizer.pt and log.csv; empty: no checkpoints. When it holds a
+  // checkpoint, training resumes from its step.
+  std::string checkpoint_dir;
+  nlohmann::json sidecar;  // recorded in every checkpoint's sidecar (command, manifest digest)
+  std::function<void(const std::string&)> log = [](const std::string&) {};
+};
+
+struct TrainingResult {
+  int64_t first_step = 0;  // > 0 when resumed
+  int64_t steps_done = 0;
+  double last_train_loss = 0.0;
+};
+
+// Trains `network` in place. The batch order is a function of (seed, epoch), so a resumed run sees the
+// same batches as an uninterrupted one.
+TrainingResult TrainRotationNetwork(RotationNetwork& network, const PairDataset& train, const PairDataset& val,
+                                    const TrainingOptions& options);
+
+// Eval-mode predictions (B, 4) of every pair, in batches.
+torch::Tensor PredictPairs(RotationNetwork& network, const PairDataset& data, int batch_size = 32);
+
+// Geodesic errors in degrees of predicted quaternions (N, 4) against the dataset's ground truth.
+std::vector<double> GeodesicErrorsDeg(const torch::Tensor& predicted, const torch::Tensor& ground_truth);
+
+}  // namespace colmapx

@@ -1,0 +1,102 @@
+#include "model/rotation_weights.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+#include <stdexcept>
+
+namespace colmapx {
+namespace {
+
+constexpr const char* kFormat = "colmap-extended rotation network v1";
+
+void RenameOrThrow(const std::string& from, const std::string& to) {
+  std::error_code error;
+  std::filesystem::rename(from, to, error);
+  if (error) throw std::runtime_error(to + ": cannot write: " + error.message());
+}
+
+}  // namespace
+
+std::string SidecarPath(const std::string& weights_path) { return weights_path + ".json"; }
+
+void WriteRotationSidecar(const std::string& weights_path, const nlohmann::json& sidecar) {
+  const std::string path = SidecarPath(weights_path), partial = path + ".partial";
+  {
+    std::ofstream out(partial);
+    out << sidecar.dump(2) << "\n";
+    if (!out) throw std::runtime_error(path + ": cannot write the sidecar");
+  }
+  RenameOrThrow(partial, path);
+}
+
+void SaveRotationWeights(RotationNetwork& network, const std::string& weights_path, nlohmann::json sidecar) {
+  sidecar["format"] = kFormat;
+  sidecar["preset"] = network->config.preset;
+  sidecar["config"] = network->config.ToJson();
+  sidecar["input"] = {{"color", "RGB"}, {"range", "[0, 1]"}, {"mean", {0.485, 0.456, 0.406}},
+                      {"std", {0.229, 0.224, 0.225}}, {"fov_deg", 90.0}, {"size", network->config.image_size}};
+  const std::string partial = weights_path + ".partial";
+  try {
+    torch::save(network, partial);
+  } catch (const c10::Error& error) {
+    throw std::runtime_error(weights_path + ": cannot write the weights: " + error.what_without_backtrace());
+  }
+  RenameOrThrow(partial, weights_path);
+  WriteRotationSidecar(weights_path, sidecar);
+}
+
+LoadedRotationNetwork LoadRotationWeights(const std::string& weights_path, const std::string& expected_preset) {
+  const std::string sidecar_path = SidecarPath(weights_path);
+  if (!std::filesystem::is_regular_file(weights_path)) throw std::runtime_error(weights_path + ": no such weights file");
+  std::ifstream stream(sidecar_path);
+  if (!stream) throw std::runtime_error(sidecar_path + ": missing sidecar of the weights (preset and sizes)");
+  LoadedRotationNetwork loaded;
+  try {
+    loaded.sidecar = nlohmann::json::parse(stream);
+  } catch (const nlohmann::json::exception& error) {
+    throw std::runtime_error(sidecar_path + ": not valid JSON: " + error.what());
+  }
+  if (loaded.sidecar.value("format", "") != kFormat) {
+    throw std::runtime_error(sidecar_path + ": not a colmap-extended rotation network sidecar");
+  }
+  const std::string preset = loaded.sidecar.value("preset", "");
+  if (!expected_preset.empty() && preset != expected_preset) {
+    throw std::runtime_error(weights_path + ": weights of preset '" + preset + "', expected '" + expected_preset + "'");
+  }
+  RotationNetworkConfig config;
+  try {
+    config = RotationNetworkConfig::FromJson(loaded.sidecar.at("config"));
+    loaded.network = RotationNetwork(config);
+  } catch (const std::exception& error) {
+    throw std::runtime_error(sidecar_path + ": " + error.what());
+  }
+  try {
+    torch::load(loaded.network, weights_path);
+  } catch (const c10::Error& error) {
+    throw std::runtime_error(weights_path + ": cannot load into a '" + preset +
+                             "' network (truncated file, or weights of another configuration): " +
+                             error.what_without_backtrace());
+  }
+  loaded.network->eval();
+  return loaded;
+}
+
+std::string FileDigest(const std::string& path) {
+  std::ifstream stream(path, std::ios::binary);
+  if (!stream) throw std::runtime_error(path + ": cannot read");
+  uint64_t hash = 1469598103934665603ull;
+  char buffer[1 << 16];
+  while (stream.read(buffer, sizeof(buffer)) || stream.gcount() > 0) {
+    for (std::streamsize k = 0; k < stream.gcount(); ++k) {
+      hash = (hash ^ static_cast<unsigned char>(buffer[k])) * 1099511628211ull;
+    }
+  }
+  std::ostringstream out;
+  out << std::hex << std::setw(16) << std::setfill('0') << hash;
+  return out.str();
+}
+
+}  // namespace colmapx

@@ -1,0 +1,36 @@
+// Weights files of the rotation network: WEIGHTS (torch::save of the module) + WEIGHTS.json (sidecar:
+// format, preset, every config field, input normalization, the uncertainty calibration, the training data's
+// manifest hash, the training command and step).
+#pragma once
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "model/rotation_network.h"
+
+namespace colmapx {
+
+struct LoadedRotationNetwork {
+  RotationNetwork network{nullptr};
+  nlohmann::json sidecar;
+};
+
+std::string SidecarPath(const std::string& weights_path);
+
+// Writes both files atomically (temporary names, then renames; the sidecar last). `sidecar` gets the config,
+// format and normalization added. Throws std::runtime_error naming the path.
+void SaveRotationWeights(RotationNetwork& network, const std::string& weights_path, nlohmann::json sidecar);
+
+// Throws std::runtime_error naming the file: missing weights or sidecar, a sidecar of another format, a
+// preset other than `expected_preset` (when not empty), or weights that do not load into the sidecar's
+// network (truncated, or another configuration). The network is returned in eval mode.
+LoadedRotationNetwork LoadRotationWeights(const std::string& weights_path, const std::string& expected_preset = "");
+
+// Rewrites only the sidecar (e.g. after calibrating the uncertainty), atomically.
+void WriteRotationSidecar(const std::string& weights_path, const nlohmann::json& sidecar);
+
+// A stable digest (64-bit FNV-1a, hex) of a file's bytes, to record which manifest trained the weights.
+std::string FileDigest(const std::string& path);
+
+}  // namespace colmapx

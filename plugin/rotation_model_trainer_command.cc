@@ -1,0 +1,99 @@
+// rotation_model_trainer: trains the rotation network on pair manifests (panorama_pair_generator), with
+// checkpoints every N steps; re-running the same command resumes from the last checkpoint.
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+#include "model/pair_manifest.h"
+#include "model/rotation_training.h"
+#include "model/rotation_weights.h"
+#include "plugin/commands.h"
+#include "util/option_manager.h"
+
+namespace colmapx {
+namespace {
+
+std::vector<PairRecord> KeepClasses(std::vector<PairRecord> pairs, const std::string& classes) {
+  if (classes.empty() || classes == "all") return pairs;
+  std::vector<OverlapClass> keep;
+  std::stringstream stream(classes);
+  for (std::string name; std::getline(stream, name, ',');) keep.push_back(OverlapClassFromName(name));
+  pairs.erase(std::remove_if(pairs.begin(), pairs.end(),
+                             [&](const PairRecord& p) {
+                               return std::find(keep.begin(), keep.end(), p.overlap) == keep.end();
+                             }),
+              pairs.end());
+  return pairs;
+}
+
+}  // namespace
+
+int RunRotationModelTrainer(int argc, char** argv) {
+  std::string preset = "compact", train_manifest, val_manifest, output_path, checkpoint_path, overlap_classes = "all",
+              init_weights;
+  TrainingOptions training;
+  int num_threads = 2, max_val_pairs = 300, seed = 1, steps = 1000;
+  colmap::OptionManager options;
+  options.AddDefaultOption("preset", &preset, "paper or compact, optionally with overrides: compact:model_dim=64");
+  options.AddRequiredOption("train_manifest", &train_manifest);
+  options.AddDefaultOption("val_manifest", &val_manifest);
+  options.AddRequiredOption("output_path", &output_path, "weights file (a .json sidecar is written beside it)");
+  options.AddDefaultOption("checkpoint_path", &checkpoint_path, "default: OUTPUT_PATH.checkpoints");
+  options.AddDefaultOption("init_weights", &init_weights, "start from these weights (e.g. a Large/Small stage)");
+  options.AddDefaultOption("overlap_classes", &overlap_classes, "all, or e.g. Large,Small");
+  options.AddDefaultOption("steps", &steps);
+  options.AddDefaultOption("batch_size", &training.batch_size);
+  options.AddDefaultOption("learning_rate", &training.learning_rate);
+  options.AddDefaultOption("checkpoint_every", &training.checkpoint_every);
+  options.AddDefaultOption("validate_every", &training.validate_every);
+  options.AddDefaultOption("log_every", &training.log_every);
+  options.AddDefaultOption("max_val_pairs", &max_val_pairs);
+  options.AddDefaultOption("swap_augmentation", &training.swap_augmentation);
+  options.AddDefaultOption("seed", &seed);
+  options.AddDefaultOption("num_threads", &num_threads);
+  options.Parse(argc, argv);
+
+  try {
+    torch::set_num_threads(num_threads);
+    torch::manual_seed(seed);
+    training.steps = steps;
+    training.seed = static_cast<uint64_t>(seed);
+    training.checkpoint_dir = checkpoint_path.empty() ? output_path + ".checkpoints" : checkpoint_path;
+    training.log = [](const std::string& line) { std::cout << "[rotation_model_trainer] " << line << std::endl; };
+    std::ostringstream command;
+    for (int k = 0; k < argc; ++k) command << (k ? " " : "") << argv[k];
+    training.sidecar = {{"training_command", command.str()},
+                        {"train_manifest_digest", FileDigest(train_manifest)},
+                        {"overlap_classes", overlap_classes}};
+    RotationNetwork network(RotationNetworkConfig::FromSpec(preset));
+    if (!init_weights.empty()) {
+      LoadedRotationNetwork initial = LoadRotationWeights(init_weights, network->config.preset);
+      torch::NoGradGuard no_grad;
+      const auto source = initial.network->named_parameters();
+      for (auto& parameter : network->named_parameters()) parameter.value().copy_(source[parameter.key()]);
+      const auto source_buffers = initial.network->named_buffers();
+      for (auto& buffer : network->named_buffers()) buffer.value().copy_(source_buffers[buffer.key()]);
+    }
+    const int size = network->config.image_size;
+    const PairDataset train =
+        PairDataset::FromPairs(KeepClasses(ReadPairManifest(train_manifest), overlap_classes), size);
+    const PairDataset val = val_manifest.empty()
+                                ? PairDataset()
+                                : PairDataset::FromPairs(ReadPairManifest(val_manifest), size).Subset(max_val_pairs);
+    training.log("preset " + preset + ", " + std::to_string(train.size()) + " training pairs, " +
+                 std::to_string(val.size()) + " validation pairs, " + std::to_string(steps) + " steps of " +
+                 std::to_string(training.batch_size));
+    const TrainingResult result = TrainRotationNetwork(network, train, val, training);
+    nlohmann::json sidecar = training.sidecar;
+    sidecar["step"] = result.steps_done;
+    sidecar["final_train_loss"] = result.last_train_loss;
+    SaveRotationWeights(network, output_path, sidecar);
+    training.log("weights: " + output_path + " (+ .json)");
+  } catch (const std::exception& error) {
+    std::cerr << "ERROR: rotation_model_trainer: " << error.what() << std::endl;
+    return EXIT_FAILURE;
+  }
+  return EXIT_SUCCESS;
+}
+
+}  // namespace colmapx
