@@ -8,11 +8,15 @@ add_library(colmapx_model
   panorama_pairs.cc
   positional_encoding.cc
   quaternion_loss.cc
+  rotation_calibration.cc
+  rotation_estimator.cc
+  rotation_evaluation.cc
   resunet_backbone.cc
   rotation_network.cc
   rotation_network_config.cc
   rotation_training.cc
-  rotation_weights.cc)
+  rotation_weights.cc
+  sift_rotation_baseline.cc)
 target_include_directories(colmapx_model PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(colmapx_model PUBLIC colmapx_priors ${TORCH_LIBRARIES} ${OpenCV_LIBS})
 target_compile_options(colmapx_model PUBLIC ${TORCH_CXX_FLAGS})

@@ -22,6 +22,7 @@ RotationNetworkImpl::RotationNetworkImpl(const RotationNetworkConfig& network_co
       "positional_encoding",
       LearnedPositionalEncoding2d(config.FeatureSize(), config.FeatureSize(), config.model_dim));
   decoder0 = register_module("decoder0", Decoder(config, config.decoder0_layers));
+  image_identity = register_parameter("image_identity", torch::randn({2, 1, 1, config.model_dim}));
   encoder = register_module("encoder", CrossImageEncoder(config.encoder_layers, config.model_dim, config.num_heads,
                                                          config.encoder_ffn_dim, config.dropout));
   quaternion_query = register_parameter("quaternion_query", torch::randn({1, 1, 4}));
@@ -39,8 +40,10 @@ torch::Tensor RotationNetworkImpl::Embed(const torch::Tensor& images) {
 torch::Tensor RotationNetworkImpl::PairHead(const torch::Tensor& tokens1, const torch::Tensor& tokens2,
                                             bool masked_encoder) {
   // Decoder-0, one set of weights for both directions: each image's tokens query the other's.
-  const torch::Tensor decoded1 = decoder0(tokens1, tokens2);
-  const torch::Tensor decoded2 = decoder0(tokens2, tokens1);
+  // Then which image each token came from: every later stage treats the tokens as a set, so without this
+  // the output would be the same for (I1, I2) and (I2, I1) and could not tell R from R^-1.
+  const torch::Tensor decoded1 = decoder0(tokens1, tokens2) + image_identity[0];
+  const torch::Tensor decoded2 = decoder0(tokens2, tokens1) + image_identity[1];
   torch::Tensor encoded;
   if (masked_encoder) {
     encoded = encoder->ForwardMasked(torch::cat({decoded1, decoded2}, 0), config.TokensPerImage());

@@ -1,7 +1,7 @@
 // The cascaded-attention relative-rotation network (Dekel, Keller, Cadik, "Estimating Extreme 3D Image
 // Rotations using Cascaded Attention", CVPR 2024):
 //   Siamese ResUNet -> 1x1 projection + learned 2-D positional encoding -> Decoder-0 (weight-shared; each
-//   image's tokens query the other's) -> concatenated tokens through the cross-image Transformer encoder
+//   image's tokens query the other's) -> + a learned image-identity embedding -> concatenated tokens through the cross-image Transformer encoder
 //   (within-image attention masked) -> Decoder-1 (tokens refined by a learned quaternion query) and
 //   Decoder-2 (the query refined by the tokens) -> 2-layer MLP -> 4 -> normalize.
 // The output is cam2_from_cam1 = R2 R1^T in COLMAP camera axes as a unit quaternion (w, x, y, z); its
@@ -34,6 +34,7 @@ struct RotationNetworkImpl : torch::nn::Module {
   torch::nn::Conv2d projection{nullptr};
   LearnedPositionalEncoding2d positional_encoding{nullptr};
   torch::nn::TransformerDecoder decoder0{nullptr};
+  torch::Tensor image_identity;  // learned, (2, 1, 1, D): added to image 1's and image 2's decoded tokens
   CrossImageEncoder encoder{nullptr};
   torch::Tensor quaternion_query;  // learned, (1, 1, 4)
   torch::nn::Linear query_embedding{nullptr};

@@ -2,12 +2,14 @@
 add_library(colmapx_plugin
   atomic_file.cc
   commands.cc
+  default_weights.cc
   model_bridger_command.cc
   model_bridging.cc
   panorama_pair_generator_command.cc
   prior_pair_selection.cc
   prior_pair_selector_command.cc
   rotation_averager_command.cc
+  rotation_model_evaluator_command.cc
   rotation_model_trainer_command.cc
   rotation_prior_io_commands.cc
   sparse_models.cc
@@ -15,6 +17,8 @@ add_library(colmapx_plugin
   view_graph_analysis.cc
   view_graph_analyzer_command.cc)
 target_include_directories(colmapx_plugin PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(colmapx_plugin PRIVATE
+  COLMAPX_DEFAULT_WEIGHTS="${PROJECT_SOURCE_DIR}/model/weights/compact.pt")
 target_link_libraries(colmapx_plugin PUBLIC colmapx_model colmapx_priors colmap_patched
                       nlohmann_json::nlohmann_json ${OpenCV_LIBS})
 

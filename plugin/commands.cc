@@ -9,6 +9,7 @@ void RegisterPluginCommands() {
   colmap::RegisterCommand("panorama_pair_generator", &RunPanoramaPairGenerator);
   colmap::RegisterCommand("prior_pair_selector", &RunPriorPairSelector);
   colmap::RegisterCommand("rotation_averager", &RunRotationAverager);
+  colmap::RegisterCommand("rotation_model_evaluator", &RunRotationModelEvaluator);
   colmap::RegisterCommand("rotation_model_trainer", &RunRotationModelTrainer);
   colmap::RegisterCommand("rotation_prior_exporter", &RunRotationPriorExporter);
   colmap::RegisterCommand("rotation_prior_importer", &RunRotationPriorImporter);

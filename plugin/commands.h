@@ -10,6 +10,7 @@ int RunModelBridger(int argc, char** argv);
 int RunPanoramaPairGenerator(int argc, char** argv);
 int RunPriorPairSelector(int argc, char** argv);
 int RunRotationAverager(int argc, char** argv);
+int RunRotationModelEvaluator(int argc, char** argv);
 int RunRotationModelTrainer(int argc, char** argv);
 int RunRotationPriorExporter(int argc, char** argv);
 int RunRotationPriorImporter(int argc, char** argv);

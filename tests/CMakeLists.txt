@@ -16,14 +16,17 @@ target_compile_definitions(colmapx_test_support PUBLIC
 # Unit and component tests: seconds each, no rendered scenes.
 add_executable(fast_tests
   linked_libraries_test.cc
+  panorama_crops_test.cc
   prior_formats_test.cc
   prior_pair_selector_test.cc
   quaternion_loss_test.cc
   rotation_averaging_test.cc
   rotation_conventions_test.cc
+  rotation_model_io_test.cc
   rotation_network_test.cc
   rotation_prior_io_test.cc
   rotation_priors_database_test.cc
+  rotation_training_test.cc
   view_graph_analyzer_test.cc)
 target_link_libraries(fast_tests PRIVATE colmapx_test_support GTest::gtest_main)
 add_dependencies(fast_tests colmap-extended)

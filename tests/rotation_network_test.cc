@@ -29,10 +29,10 @@ TEST(RotationNetwork, BackboneMatchesCaiEtAl) {
 
 TEST(RotationNetwork, CompactPresetHasCoarserTokens) {
   const RotationNetworkConfig compact = RotationNetworkConfig::Compact();
-  EXPECT_EQ(compact.TokensPerImage(), 256);
+  EXPECT_EQ(compact.TokensPerImage(), 64);
   ResUNetBackbone backbone(compact);
   backbone->eval();
-  EXPECT_EQ(backbone(torch::randn({1, 3, 128, 128})).sizes(), torch::IntArrayRef({1, 64, 16, 16}));
+  EXPECT_EQ(backbone(torch::randn({1, 3, 128, 128})).sizes(), torch::IntArrayRef({1, 96, 8, 8}));
   RotationNetworkConfig bad = compact;
   bad.upsampling_stages = 3;
   EXPECT_THROW(bad.Check(), std::invalid_argument);
@@ -65,6 +65,45 @@ TEST(RotationNetwork, CrossAttentionEncoderEqualsTheMaskedForm) {
       torch::cat({tokens1, tokens2}, 0), torch::zeros({2 * n, 2 * n}));
   const auto [first1, first2] = encoder->layers[0]->as<CrossImageEncoderLayer>()->forward(tokens1, tokens2);
   EXPECT_GT((torch::cat({first1, first2}, 0) - unmasked).abs().max().item<double>(), 1e-3);
+}
+
+TEST(RotationNetwork, EncoderMaskZeroesWithinImageAttention) {
+  torch::manual_seed(2);
+  CrossImageEncoderLayer layer(32, 4, 64, 0.0);
+  layer->eval();
+  const int n = 6;
+  const torch::Tensor tokens = torch::randn({2 * n, 1, 32});
+  const auto [attended, weights] =
+      layer->attention->forward(tokens, tokens, tokens, torch::Tensor(), /*need_weights=*/true, CrossImageAttentionMask(n));
+  ASSERT_EQ(weights.sizes(), torch::IntArrayRef({1, 2 * n, 2 * n}));
+  for (int i = 0; i < 2 * n; ++i) {
+    for (int j = 0; j < 2 * n; ++j) {
+      const bool same_image = (i < n) == (j < n);
+      if (same_image) {
+        EXPECT_EQ(weights[0][i][j].item<float>(), 0.0f) << i << "," << j;
+      } else {
+        EXPECT_GT(weights[0][i][j].item<float>(), 0.0f) << i << "," << j;
+      }
+    }
+  }
+}
+
+TEST(RotationNetwork, ImageIdentityEmbeddingMakesTheOrderOfThePairMatter) {
+  torch::manual_seed(3);
+  RotationNetwork network(RotationNetworkConfig::Compact());
+  network->eval();
+  torch::NoGradGuard no_grad;
+  const torch::Tensor a = torch::randn({2, 3, 128, 128}), b = torch::randn({2, 3, 128, 128});
+  const torch::Tensor c = torch::randn({2, 3, 128, 128});
+  // Relative to how much the output changes with the input at all (little, untrained):
+  const auto swap_effect = [&] {
+    return (network(a, b) - network(b, a)).abs().max().item<double>() /
+           (network(a, b) - network(a, c)).abs().max().item<double>();
+  };
+  EXPECT_GT(swap_effect(), 0.1);
+  // Without it the network is exactly symmetric (as the released code is): it could not tell R from R^-1.
+  network->image_identity.zero_();
+  EXPECT_LT(swap_effect(), 1e-3);
 }
 
 TEST(RotationNetwork, PaperPresetPredictsUnitQuaternions) {

@@ -1,0 +1,69 @@
+#include "model/rotation_estimator.h"
+
+#include <stdexcept>
+
+#include "model/network_input.h"
+#include "model/rotation_weights.h"
+
+namespace colmapx {
+namespace {
+
+QuaternionWxyz RowQuaternion(const torch::Tensor& q, int64_t row) {
+  const auto a = q.accessor<float, 2>();
+  return QuaternionWxyz(a[row][0], a[row][1], a[row][2], a[row][3]);
+}
+
+}  // namespace
+
+RotationEstimator::RotationEstimator(const std::string& weights_path, const std::string& expected_preset) {
+  LoadedRotationNetwork loaded = LoadRotationWeights(weights_path, expected_preset);
+  network_ = loaded.network;
+  sidecar_ = loaded.sidecar;
+  calibration_ = SigmaCalibration::FromJson(sidecar_.value("sigma_calibration", nlohmann::json()));
+  weights_id_ = network_->config.preset + ":" + FileDigest(weights_path);
+}
+
+void RotationEstimator::AddImage(const std::string& key, const cv::Mat& crop_bgr) {
+  if (HasImage(key)) return;
+  const int size = network_->config.image_size;
+  if (crop_bgr.cols != size || crop_bgr.rows != size || crop_bgr.type() != CV_8UC3) {
+    throw std::invalid_argument(key + ": the network takes " + std::to_string(size) + "x" + std::to_string(size) +
+                                " 8-bit colour crops");
+  }
+  torch::NoGradGuard no_grad;
+  embeddings_[key] = network_->Embed(NormalizeForNetwork(RgbTensorFromImage(crop_bgr).unsqueeze(0)));
+  ++num_embeddings_computed_;
+}
+
+std::vector<RotationEstimate> RotationEstimator::EstimatePairs(
+    const std::vector<std::pair<std::string, std::string>>& pairs, int batch_size) {
+  torch::NoGradGuard no_grad;
+  std::vector<RotationEstimate> estimates;
+  for (size_t start = 0; start < pairs.size(); start += batch_size) {
+    const size_t end = std::min(pairs.size(), start + static_cast<size_t>(batch_size));
+    std::vector<torch::Tensor> tokens1, tokens2;
+    for (size_t k = start; k < end; ++k) {
+      for (const std::string& key : {pairs[k].first, pairs[k].second}) {
+        if (!HasImage(key)) throw std::invalid_argument(key + ": image not embedded (AddImage first)");
+      }
+      tokens1.push_back(embeddings_.at(pairs[k].first));
+      tokens2.push_back(embeddings_.at(pairs[k].second));
+    }
+    const torch::Tensor t1 = torch::cat(tokens1, 1), t2 = torch::cat(tokens2, 1);
+    const torch::Tensor forward = network_->PairHead(t1, t2).contiguous();
+    const torch::Tensor backward = network_->PairHead(t2, t1).contiguous();
+    for (size_t k = start; k < end; ++k) {
+      const QuaternionWxyz q12 = CanonicalQuaternion(RowQuaternion(forward, k - start));
+      QuaternionWxyz q21_inverse = InverseQuaternion(CanonicalQuaternion(RowQuaternion(backward, k - start)));
+      if (q12.dot(q21_inverse) < 0.0) q21_inverse = -q21_inverse;
+      RotationEstimate estimate;
+      estimate.cam2_from_cam1 = CanonicalQuaternion(q12 + q21_inverse);
+      estimate.swap_disagreement_deg = GeodesicErrorDeg(q12, q21_inverse);
+      estimate.sigma_deg = calibration_.SigmaDeg(estimate.swap_disagreement_deg);
+      estimates.push_back(estimate);
+    }
+  }
+  return estimates;
+}
+
+}  // namespace colmapx

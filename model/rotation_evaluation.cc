@@ -1,0 +1,71 @@
+#include "model/rotation_evaluation.h"
+
+#include <algorithm>
+#include <iomanip>
+#include <sstream>
+
+namespace colmapx {
+namespace {
+
+ErrorTableRow Summarize(const std::string& method, const std::string& overlap, const std::vector<EvaluatedPair>& pairs) {
+  ErrorTableRow row;
+  row.method = method;
+  row.overlap = overlap;
+  row.num_pairs = static_cast<int>(pairs.size());
+  std::vector<double> errors;
+  for (const EvaluatedPair& p : pairs) {
+    if (p.has_estimate) errors.push_back(p.error_deg);
+  }
+  row.num_estimated = static_cast<int>(errors.size());
+  if (errors.empty()) return row;
+  std::sort(errors.begin(), errors.end());
+  const size_t n = errors.size();
+  row.median_deg = n % 2 ? errors[n / 2] : 0.5 * (errors[n / 2 - 1] + errors[n / 2]);
+  double sum = 0.0;
+  int within = 0;
+  for (const double e : errors) {
+    sum += e;
+    within += e <= 10.0;
+  }
+  row.mean_deg = sum / n;
+  row.percent_within_10_deg = 100.0 * within / n;
+  return row;
+}
+
+}  // namespace
+
+std::vector<ErrorTableRow> SummarizeErrors(const std::string& method, const std::vector<EvaluatedPair>& pairs) {
+  std::vector<ErrorTableRow> rows;
+  for (const OverlapClass c : {OverlapClass::kLarge, OverlapClass::kSmall, OverlapClass::kNone}) {
+    std::vector<EvaluatedPair> of_class;
+    std::copy_if(pairs.begin(), pairs.end(), std::back_inserter(of_class),
+                 [c](const EvaluatedPair& p) { return p.overlap == c; });
+    if (!of_class.empty()) rows.push_back(Summarize(method, OverlapClassName(c), of_class));
+  }
+  rows.push_back(Summarize(method, "all", pairs));
+  return rows;
+}
+
+std::string ErrorTableMarkdown(const std::vector<ErrorTableRow>& rows) {
+  std::ostringstream out;
+  out << "| method | overlap | pairs | estimated | Avg° | Med° | % ≤ 10° |\n|---|---|---:|---:|---:|---:|---:|\n"
+      << std::fixed << std::setprecision(2);
+  for (const ErrorTableRow& r : rows) {
+    out << "| " << r.method << " | " << r.overlap << " | " << r.num_pairs << " | " << std::setprecision(1)
+        << 100.0 * r.num_estimated / std::max(1, r.num_pairs) << "% | " << std::setprecision(2) << r.mean_deg << " | "
+        << r.median_deg << " | " << std::setprecision(1) << r.percent_within_10_deg << " |\n";
+  }
+  return out.str();
+}
+
+std::string ErrorTableCsv(const std::vector<ErrorTableRow>& rows) {
+  std::ostringstream out;
+  out << "method,overlap,pairs,estimated,mean_deg,median_deg,percent_within_10_deg\n" << std::setprecision(8);
+  for (const ErrorTableRow& r : rows) {
+    out << r.method << "," << r.overlap << "," << r.num_pairs << "," << r.num_estimated << "," << r.mean_deg << ","
+        << r.median_deg << "," << r.percent_within_10_deg << "\n";
+  }
+  return out.str();
+}
+
+}  // namespace colmapx
