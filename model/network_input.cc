@@ -1,8 +1,6 @@
 #include "model/network_input.h"
 
 #include <cmath>
-#include <stdexcept>
-#include <string>
 
 #include <opencv2/imgproc.hpp>
 
@@ -21,19 +19,20 @@ torch::Tensor NormalizeForNetwork(const torch::Tensor& rgb_uint8) {
 }
 
 cv::Mat NetworkCropOfImage(const cv::Mat& bgr, int size, double fov_deg, double focal_px) {
-  int side = std::min(bgr.cols, bgr.rows);
-  if (focal_px > 0.0) {
-    const double wanted = 2.0 * focal_px * std::tan(0.5 * fov_deg * M_PI / 180.0);
-    if (wanted > side + 1.0) {
-      throw std::invalid_argument("the image covers less than the network's " + std::to_string(fov_deg) +
-                                  " deg field of view (focal length " + std::to_string(focal_px) + " px, " +
-                                  std::to_string(bgr.cols) + "x" + std::to_string(bgr.rows) + " pixels)");
-    }
-    side = std::min(side, static_cast<int>(std::lround(wanted)));
+  const int shorter = std::min(bgr.cols, bgr.rows);
+  int side = shorter;
+  if (focal_px > 0.0) side = static_cast<int>(std::lround(2.0 * focal_px * std::tan(0.5 * fov_deg * M_PI / 180.0)));
+  cv::Mat square;
+  if (side <= shorter) {
+    square = bgr(cv::Rect((bgr.cols - side) / 2, (bgr.rows - side) / 2, side, side));
+  } else {
+    square = cv::Mat(side, side, CV_8UC3, cv::Scalar(0, 0, 0));
+    const int width = std::min(side, bgr.cols), height = std::min(side, bgr.rows);
+    bgr(cv::Rect((bgr.cols - width) / 2, (bgr.rows - height) / 2, width, height))
+        .copyTo(square(cv::Rect((side - width) / 2, (side - height) / 2, width, height)));
   }
-  const cv::Rect centre((bgr.cols - side) / 2, (bgr.rows - side) / 2, side, side);
   cv::Mat crop;
-  cv::resize(bgr(centre), crop, cv::Size(size, size), 0, 0, side > size ? cv::INTER_AREA : cv::INTER_LINEAR);
+  cv::resize(square, crop, cv::Size(size, size), 0, 0, side > size ? cv::INTER_AREA : cv::INTER_LINEAR);
   return crop;
 }
 

@@ -12,10 +12,10 @@ torch::Tensor RgbTensorFromImage(const cv::Mat& bgr);
 // (B, 3, S, S) uint8 RGB -> (B, 3, S, S) float, ImageNet-normalized.
 torch::Tensor NormalizeForNetwork(const torch::Tensor& rgb_uint8);
 
-// Any-size 8-bit BGR image -> the network's square crop: the centre crop whose horizontal field of view is
+// Any-size 8-bit BGR image -> the network's square crop: the centred square whose field of view is
 // `fov_deg` when the image's focal length `focal_px` is known (> 0), else the largest centred square,
-// resized to `size` with area averaging. Throws std::invalid_argument when the image's field of view is
-// narrower than fov_deg.
+// resized to `size`. An image narrower than fov_deg is centred on a black square of that field of view,
+// so that the crop's geometry (focal length size / 2 / tan(fov / 2)) still holds.
 cv::Mat NetworkCropOfImage(const cv::Mat& bgr, int size, double fov_deg, double focal_px);
 
 }  // namespace colmapx

@@ -169,6 +169,11 @@ TrainingResult TrainRotationNetwork(RotationNetwork& network, const PairDataset&
                                                    torch::where(swap_images, images1, images2));
       target = torch::where(swap.view({batch, 1}), InvertQuaternions(target), target);
     }
+    const double progress = options.steps > 1 ? static_cast<double>(step) / (options.steps - 1) : 0.0;
+    for (auto& group : optimizer.param_groups()) {
+      static_cast<torch::optim::AdamOptions&>(group.options())
+          .lr(options.learning_rate * (1.0 - progress * (1.0 - options.final_lr_fraction)));
+    }
     optimizer.zero_grad();
     const torch::Tensor loss = SignInvariantQuaternionLoss(
         network(NormalizeForNetwork(images1), NormalizeForNetwork(images2)), target);

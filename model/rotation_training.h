@@ -31,6 +31,10 @@ struct TrainingOptions {
   int64_t steps = 1000;
   int batch_size = 20;
   double learning_rate = 5e-4;
+  // Linear decay of the learning rate from learning_rate at step 0 to learning_rate * final_lr_fraction at
+  // the last step; 1 keeps it constant (the paper's setting). A function of the step only, so resuming
+  // continues the same schedule.
+  double final_lr_fraction = 1.0;
   int64_t checkpoint_every = 500;
   int64_t validate_every = 500;
   int64_t log_every = 50;

@@ -1,6 +1,7 @@
 # plugin/ ties model/ and priors/ to COLMAP.
 add_library(colmapx_plugin
   atomic_file.cc
+  bridged_reconstructor_command.cc
   commands.cc
   default_weights.cc
   model_bridger_command.cc
@@ -9,13 +10,16 @@ add_library(colmapx_plugin
   prior_pair_selection.cc
   prior_pair_selector_command.cc
   rotation_averager_command.cc
+  rotation_estimator_command.cc
   rotation_model_evaluator_command.cc
   rotation_model_trainer_command.cc
+  rotation_prior_estimator_command.cc
   rotation_prior_io_commands.cc
   sparse_models.cc
   view_graph.cc
   view_graph_analysis.cc
-  view_graph_analyzer_command.cc)
+  view_graph_analyzer_command.cc
+  view_graph_drawing.cc)
 target_include_directories(colmapx_plugin PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(colmapx_plugin PRIVATE
   COLMAPX_DEFAULT_WEIGHTS="${PROJECT_SOURCE_DIR}/model/weights/compact.pt")

@@ -44,6 +44,7 @@ int RunRotationModelTrainer(int argc, char** argv) {
   options.AddDefaultOption("steps", &steps);
   options.AddDefaultOption("batch_size", &training.batch_size);
   options.AddDefaultOption("learning_rate", &training.learning_rate);
+  options.AddDefaultOption("final_lr_fraction", &training.final_lr_fraction, "linear decay to lr * this; 1: constant");
   options.AddDefaultOption("checkpoint_every", &training.checkpoint_every);
   options.AddDefaultOption("validate_every", &training.validate_every);
   options.AddDefaultOption("log_every", &training.log_every);

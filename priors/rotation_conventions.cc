@@ -151,4 +151,23 @@ Eigen::Matrix3d PanoramaCropCamFromWorld(double yaw_rad, double pitch_rad) {
   return ColmapRotationFromCai(CaiViewMatrix(yaw_rad, pitch_rad));
 }
 
+// cam1_from_cam2 = Ry(yaw) * Rx(pitch) * Rz(roll) in COLMAP axes: Ry(yaw) turns z towards +x (right),
+// Rx(pitch) turns z towards -y (up, y points down).
+Eigen::Matrix3d RelativeRotationFromYawPitchRoll(double yaw_deg, double pitch_deg, double roll_deg) {
+  const double to_rad = M_PI / 180.0;
+  const Eigen::Matrix3d cam1_from_cam2 =
+      (Eigen::AngleAxisd(yaw_deg * to_rad, Eigen::Vector3d::UnitY()) *
+       Eigen::AngleAxisd(pitch_deg * to_rad, Eigen::Vector3d::UnitX()) *
+       Eigen::AngleAxisd(roll_deg * to_rad, Eigen::Vector3d::UnitZ())).toRotationMatrix();
+  return cam1_from_cam2.transpose();
+}
+
+Eigen::Vector3d YawPitchRollDegFromRelativeRotation(const Eigen::Matrix3d& cam2_from_cam1) {
+  const Eigen::Matrix3d M = cam2_from_cam1.transpose();  // Ry(a) Rx(b) Rz(c)
+  const double b = std::asin(std::clamp(-M(1, 2), -1.0, 1.0));
+  const double a = std::atan2(M(0, 2), M(2, 2));
+  const double c = std::atan2(M(1, 0), M(1, 1));
+  return Eigen::Vector3d(a, b, c) * 180.0 / M_PI;
+}
+
 }  // namespace colmapx

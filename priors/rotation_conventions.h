@@ -70,6 +70,12 @@ Eigen::Matrix3d CaiRelativeRotation(double yaw1_rad, double pitch1_rad, double y
 Eigen::Matrix3d ColmapToCaiAxes();
 Eigen::Matrix3d ColmapRotationFromCai(const Eigen::Matrix3d& R_cai);
 Eigen::Matrix3d CaiRotationFromColmap(const Eigen::Matrix3d& R_colmap);
+// A relative rotation cam2_from_cam1 as the turn of camera 2 against camera 1, in degrees: yaw (> 0 turns
+// right), then pitch (> 0 looks up), then roll about the new optical axis; for two panorama crops of
+// roll 0 and pitch 0 for the first, these are the second crop's yaw and pitch. Inverse of
+// RelativeRotationFromYawPitchRoll.
+Eigen::Vector3d YawPitchRollDegFromRelativeRotation(const Eigen::Matrix3d& cam2_from_cam1);
+Eigen::Matrix3d RelativeRotationFromYawPitchRoll(double yaw_deg, double pitch_deg, double roll_deg);
 // World->camera rotation of a panorama crop in COLMAP axes, with the world frame = the camera frame of
 // the crop at yaw = pitch = 0 (x right, y down, z forward).
 Eigen::Matrix3d PanoramaCropCamFromWorld(double yaw_rad, double pitch_rad);

@@ -5,7 +5,8 @@ find_program(DEBIAN_COLMAP colmap PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 set(COLMAPX_SCENES ${CMAKE_BINARY_DIR}/scenes)
 
-add_library(colmapx_test_support STATIC ground_truth_priors.cc synthetic_view_graph.cc test_support.cc)
+add_library(colmapx_test_support STATIC ground_truth_priors.cc synthetic_crops.cc synthetic_view_graph.cc
+            test_support.cc)
 target_link_libraries(colmapx_test_support PUBLIC colmapx_plugin GTest::gtest)
 target_compile_definitions(colmapx_test_support PUBLIC
   COLMAPX_BINARY="$<TARGET_FILE:colmap-extended>"
@@ -32,7 +33,9 @@ target_link_libraries(fast_tests PRIVATE colmapx_test_support GTest::gtest_main)
 add_dependencies(fast_tests colmap-extended)
 # Added at configure time (not discovered) so that the list-valued LABELS survive.
 gtest_add_tests(TARGET fast_tests TEST_LIST fast_test_names)
-set_tests_properties(${fast_test_names} PROPERTIES LABELS "fast;full")
+# One thread per test process: CTest runs tests in parallel, and LibTorch's OpenMP threads oversubscribed
+# across processes run 10x slower, not 2x.
+set_tests_properties(${fast_test_names} PROPERTIES LABELS "fast;full" ENVIRONMENT OMP_NUM_THREADS=1)
 
 # Rendered scenes (POV-Ray, cached per machine by content hash) as CTest fixtures.
 foreach(scene room_turn tripod)
@@ -62,11 +65,26 @@ gtest_discover_tests(tripod_tests PROPERTIES LABELS full FIXTURES_REQUIRED rende
 add_executable(room_turn_workspace_tests
   bundle_adjuster_priors_test.cc
   model_bridger_scene_test.cc
-  rotation_averager_scene_test.cc)
+  rotation_averager_scene_test.cc
+  rotation_prior_estimator_scene_test.cc)
 target_link_libraries(room_turn_workspace_tests PRIVATE colmapx_test_support GTest::gtest_main)
 add_dependencies(room_turn_workspace_tests colmap-extended)
 gtest_discover_tests(room_turn_workspace_tests PROPERTIES LABELS full FIXTURES_REQUIRED room_turn_workspace
-                     TIMEOUT 600 DISCOVERY_TIMEOUT 60)
+                     TIMEOUT 600 DISCOVERY_TIMEOUT 60 ENVIRONMENT OMP_NUM_THREADS=1)
+
+# The end-to-end command with the shipped weights on both scenes.
+add_executable(bridged_reconstructor_tests bridged_reconstructor_test.cc)
+target_link_libraries(bridged_reconstructor_tests PRIVATE colmapx_test_support GTest::gtest_main)
+target_compile_definitions(bridged_reconstructor_tests PRIVATE
+  ROOM_TURN_MAX_ROTATION_ERROR_DEG=30.0 TRIPOD_MAX_ROTATION_ERROR_DEG=30.0)
+add_dependencies(bridged_reconstructor_tests colmap-extended)
+gtest_discover_tests(bridged_reconstructor_tests PROPERTIES LABELS full FIXTURES_REQUIRED rendered_scenes
+                     TIMEOUT 1800 DISCOVERY_TIMEOUT 60 ENVIRONMENT OMP_NUM_THREADS=1)
+
+add_executable(model_training_tests rotation_overfit_test.cc)
+target_link_libraries(model_training_tests PRIVATE colmapx_test_support GTest::gtest_main)
+gtest_discover_tests(model_training_tests PROPERTIES LABELS full TIMEOUT 900 DISCOVERY_TIMEOUT 60
+                     ENVIRONMENT OMP_NUM_THREADS=1)
 
 add_test(NAME patch_series COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/patch_series_test.sh
                                    ${CMAKE_BINARY_DIR}/test_scratch/patch_series)

@@ -22,6 +22,40 @@ double MillisecondsPer(int repeats, Work work) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() / repeats;
 }
 
+constexpr int kImages = 30;
+
+struct AllPairsRow {
+  std::string preset;
+  double cached = 0.0, uncached = 0.0;
+};
+
+// Every pair of kImages images, as rotation_prior_estimator runs them: each image embedded once (cache on)
+// or once per pair it is in (off); the pair head in batches of 32 either way.
+double AllPairsSeconds(colmapx::RotationNetwork& network, int size, bool cache) {
+  torch::NoGradGuard no_grad;
+  const torch::Tensor images = torch::randn({kImages, 3, size, size});
+  std::vector<std::pair<int, int>> pairs;
+  for (int i = 0; i < kImages; ++i)
+    for (int j = i + 1; j < kImages; ++j) pairs.emplace_back(i, j);
+  const auto start = std::chrono::steady_clock::now();
+  const torch::Tensor embedded = cache ? network->Embed(images) : torch::Tensor();  // (N, kImages, D)
+  for (size_t begin = 0; begin < pairs.size(); begin += 32) {
+    const size_t end = std::min(pairs.size(), begin + 32);
+    std::vector<int64_t> first, second;
+    for (size_t k = begin; k < end; ++k) {
+      first.push_back(pairs[k].first);
+      second.push_back(pairs[k].second);
+    }
+    const torch::Tensor i1 = torch::tensor(first), i2 = torch::tensor(second);
+    if (cache) {
+      network->PairHead(embedded.index_select(1, i1), embedded.index_select(1, i2));
+    } else {
+      network->PairHead(network->Embed(images.index_select(0, i1)), network->Embed(images.index_select(0, i2)));
+    }
+  }
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -34,6 +68,7 @@ int main(int argc, char** argv) {
   std::printf("threads: %d, training batch: %d\n\n", threads, batch);
   std::printf("| preset  | params M | train ms/pair | of which embedding | full forward ms/pair | pair head ms/pair (embedded) | masked encoder ms/pair |\n");
   std::printf("|---------|---------:|--------------:|-------------------:|---------------------:|-----------------------------:|-----------------------:|\n");
+  std::vector<AllPairsRow> rows;
   for (const std::string& preset : presets) {
     torch::manual_seed(0);
     const colmapx::RotationNetworkConfig config = colmapx::RotationNetworkConfig::FromSpec(preset);
@@ -63,9 +98,15 @@ int main(int argc, char** argv) {
     const torch::Tensor tokens1 = network->Embed(one1), tokens2 = network->Embed(one2);
     const double head = MillisecondsPer(10, [&] { network->PairHead(tokens1, tokens2); });
     const double masked = MillisecondsPer(10, [&] { network->PairHead(tokens1, tokens2, /*masked_encoder=*/true); });
-    std::printf("| %-7s | %8.2f | %13.1f | %18.1f | %20.1f | %28.1f | %22.1f |\n", preset.c_str(), parameters / 1e6, train, train_embedding, forward,
-                head, masked);
+    std::printf("| %-7s | %8.2f | %13.1f | %18.1f | %20.1f | %28.1f | %22.1f |\n", preset.c_str(), parameters / 1e6,
+                train, train_embedding, forward, head, masked);
+    rows.push_back({preset, AllPairsSeconds(network, s, /*cache=*/true), AllPairsSeconds(network, s, false)});
     std::fflush(stdout);
+  }
+  std::printf("\nAll %d pairs of %d images (batches of 32 pairs):\n\n", kImages * (kImages - 1) / 2, kImages);
+  std::printf("| preset | embedding cache on, s | off, s | speed-up |\n|---|---:|---:|---:|\n");
+  for (const AllPairsRow& row : rows) {
+    std::printf("| %s | %.2f | %.2f | %.1fx |\n", row.preset.c_str(), row.cached, row.uncached, row.uncached / row.cached);
   }
   return 0;
 }

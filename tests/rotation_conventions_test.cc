@@ -130,5 +130,19 @@ TEST(RotationConventions, CaiGroundTruthInColmapAxes) {
   }
 }
 
+TEST(RotationConventions, YawPitchRollOfACropPairAreTheSecondCropsAngles) {
+  for (const auto& [yaw, pitch] : {std::pair{30.0, 0.0}, std::pair{-120.0, 20.0}, std::pair{75.0, -35.0}}) {
+    const Eigen::Matrix3d relative =
+        RelativeRotation(PanoramaCropCamFromWorld(0.0, 0.0), PanoramaCropCamFromWorld(yaw * M_PI / 180, pitch * M_PI / 180));
+    const Eigen::Vector3d ypr = YawPitchRollDegFromRelativeRotation(relative);
+    EXPECT_NEAR(ypr(0), yaw, 1e-9);
+    EXPECT_NEAR(ypr(1), pitch, 1e-9);
+    EXPECT_NEAR(ypr(2), 0.0, 1e-9);
+  }
+  const Eigen::Matrix3d R = RelativeRotationFromYawPitchRoll(40.0, -10.0, 25.0);
+  const Eigen::Vector3d ypr = YawPitchRollDegFromRelativeRotation(R);
+  EXPECT_LT((ypr - Eigen::Vector3d(40.0, -10.0, 25.0)).norm(), 1e-9);
+}
+
 }  // namespace
 }  // namespace colmapx

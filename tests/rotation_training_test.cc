@@ -1,6 +1,6 @@
-// Training, evaluation and inference on real crops: resuming from a checkpoint continues exactly, a compact
-// model overfits 16 pairs, swapped inputs give the inverse, the evaluator's table matches a hand-computed
-// example, and SIFT + RANSAC recovers the rotation of an overlapping pair.
+// Training, evaluation and inference on real crops: resuming from a checkpoint continues exactly, the
+// evaluator's table matches a hand-computed example, the sigma calibration recovers a known error model,
+// SIFT + RANSAC recovers the rotation of an overlapping pair, and the estimator embeds each image once.
 #include <gtest/gtest.h>
 
 #include <opencv2/imgproc.hpp>
@@ -14,6 +14,7 @@
 #include "model/rotation_training.h"
 #include "model/rotation_weights.h"
 #include "model/sift_rotation_baseline.h"
+#include "tests/synthetic_crops.h"
 #include "tests/test_support.h"
 
 namespace colmapx {
@@ -21,63 +22,24 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// A textured synthetic panorama: blobs of random colour and size, so that crops have structure to match.
-cv::Mat SyntheticPanorama(int seed, int width = 512) {
-  cv::Mat panorama(width / 2, width, CV_8UC3);
-  cv::RNG rng(seed);
-  rng.fill(panorama, cv::RNG::UNIFORM, 0, 60);
-  for (int k = 0; k < 400; ++k) {
-    const cv::Point centre(rng.uniform(0, width), rng.uniform(0, width / 2));
-    cv::circle(panorama, centre, rng.uniform(2, 14), cv::Scalar(rng.uniform(0, 255), rng.uniform(0, 255), rng.uniform(0, 255)),
-               cv::FILLED);
-  }
-  return panorama;
-}
-
-PairDataset CropPairs(int count, int size, int seed) {
-  const cv::Mat panorama = SyntheticPanorama(seed);
-  std::mt19937_64 rng(seed);
-  PairDataset data;
-  data.images1 = torch::empty({count, 3, size, size}, torch::kUInt8);
-  data.images2 = torch::empty({count, 3, size, size}, torch::kUInt8);
-  data.cam2_from_cam1 = torch::empty({count, 4});
-  for (int k = 0; k < count; ++k) {
-    const OverlapClass c = static_cast<OverlapClass>(k % 3);
-    const auto [v1, v2] = SampleViewPair(c, 30.0, rng);
-    data.images1[k].copy_(RgbTensorFromImage(RenderPerspectiveCrop(panorama, v1, size, 90.0)));
-    data.images2[k].copy_(RgbTensorFromImage(RenderPerspectiveCrop(panorama, v2, size, 90.0)));
-    const QuaternionWxyz q = CropPairRotation(v1, v2);
-    for (int i = 0; i < 4; ++i) data.cam2_from_cam1[k][i] = static_cast<float>(q(i));
-    data.overlap.push_back(c);
-  }
-  return data;
-}
-
-RotationNetworkConfig SmallCompact() {
-  RotationNetworkConfig config = RotationNetworkConfig::Compact();
-  config.image_size = 64;  // 4 x 4 tokens: fast enough for a unit test
-  config.dropout = 0.0;    // deterministic, so that a resumed run can be compared bit for bit
-  return config;
-}
-
 TEST(RotationTraining, ResumingFromACheckpointContinuesExactly) {
   const fs::path folder = testing::ScratchFolder("training_resume");
-  const PairDataset data = CropPairs(12, 64, 1);
+  const PairDataset data = testing::SyntheticCropPairs(12, 64, 1);
   TrainingOptions options;
   options.batch_size = 4;
   options.steps = 6;
   options.checkpoint_every = 3;
   torch::manual_seed(0);
-  RotationNetwork straight(SmallCompact());
+  RotationNetwork straight(testing::SmallCompactConfig());
   TrainRotationNetwork(straight, data, PairDataset(), options);
 
   torch::manual_seed(0);
-  RotationNetwork interrupted(SmallCompact());
+  RotationNetwork interrupted(testing::SmallCompactConfig());
   options.checkpoint_dir = (folder / "checkpoints").string();
   options.steps = 3;
   TrainRotationNetwork(interrupted, data, PairDataset(), options);
   torch::manual_seed(99);  // a fresh process: different initialization, replaced by the checkpoint
-  RotationNetwork resumed(SmallCompact());
+  RotationNetwork resumed(testing::SmallCompactConfig());
   options.steps = 6;
   const TrainingResult result = TrainRotationNetwork(resumed, data, PairDataset(), options);
   EXPECT_EQ(result.first_step, 3);
@@ -86,34 +48,6 @@ TEST(RotationTraining, ResumingFromACheckpointContinuesExactly) {
     EXPECT_TRUE(torch::allclose(parameter.value(), expected[parameter.key()], 1e-6, 1e-7)) << parameter.key();
   }
   EXPECT_TRUE(fs::exists(folder / "checkpoints/log.csv"));
-}
-
-TEST(RotationTraining, CompactModelOverfitsSixteenPairsAndSwapGivesTheInverse) {
-  torch::manual_seed(0);
-  const PairDataset data = CropPairs(16, 64, 2);
-  RotationNetwork network(SmallCompact());
-  TrainingOptions options;
-  options.batch_size = 16;
-  options.steps = 400;
-  options.swap_augmentation = true;
-  TrainRotationNetwork(network, data, PairDataset(), options);
-  std::vector<double> errors = GeodesicErrorsDeg(PredictPairs(network, data), data.cam2_from_cam1);
-  std::sort(errors.begin(), errors.end());
-  EXPECT_LT(errors[errors.size() / 2], 2.0);
-
-  PairDataset swapped = data;
-  std::swap(swapped.images1, swapped.images2);
-  const torch::Tensor forward = PredictPairs(network, data), backward = PredictPairs(network, swapped);
-  std::vector<double> disagreement;
-  for (int64_t k = 0; k < data.size(); ++k) {
-    const QuaternionWxyz q12(forward[k][0].item<double>(), forward[k][1].item<double>(), forward[k][2].item<double>(),
-                             forward[k][3].item<double>());
-    const QuaternionWxyz q21(backward[k][0].item<double>(), backward[k][1].item<double>(),
-                             backward[k][2].item<double>(), backward[k][3].item<double>());
-    disagreement.push_back(GeodesicErrorDeg(q12, InverseQuaternion(q21)));
-  }
-  std::sort(disagreement.begin(), disagreement.end());
-  EXPECT_LT(disagreement[disagreement.size() / 2], 4.0);
 }
 
 TEST(RotationEvaluation, TableMatchesAHandComputedExample) {
@@ -155,7 +89,7 @@ TEST(RotationCalibration, FittedSigmaMatchesObservedErrorsOfAKnownModel) {
 }
 
 TEST(SiftBaseline, RecoversTheRotationOfAnOverlappingPairAndFailsOnBlankImages) {
-  const cv::Mat panorama = SyntheticPanorama(3, 1024);
+  const cv::Mat panorama = testing::SyntheticPanorama(3, 1024);
   const CropView v1{10.0, 5.0}, v2{35.0, -5.0};
   const int size = 256;
   const SiftRotationEstimate estimate = EstimateRotationWithSift(RenderPerspectiveCrop(panorama, v1, size, 90.0),
@@ -173,7 +107,7 @@ TEST(RotationEstimator, EmbedsEachImageOnceAndReportsSymmetricEstimates) {
   RotationNetwork network(RotationNetworkConfig::Compact());
   SaveRotationWeights(network, (folder / "w.pt").string(), {});
   RotationEstimator estimator((folder / "w.pt").string(), "compact");
-  const cv::Mat panorama = SyntheticPanorama(4);
+  const cv::Mat panorama = testing::SyntheticPanorama(4);
   for (const int yaw : {0, 50, 100}) {
     estimator.AddImage("yaw" + std::to_string(yaw), RenderPerspectiveCrop(panorama, {double(yaw), 0.0}, 128, 90.0));
   }

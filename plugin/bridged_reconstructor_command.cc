@@ -1,0 +1,219 @@
+// bridged_reconstructor: image folder -> one model. Stock COLMAP stages (feature_extractor,
+// exhaustive_matcher, mapper) into WORKSPACE/database.db and WORKSPACE/sparse/stock, then ours:
+// rotation priors from the network for the pairs between the stock models and for unregistered images
+// (rotation_prior_estimator), rotation averaging + bridging + triangulation + prior-aware bundle
+// adjustment (model_bridger) into WORKSPACE/sparse/bridged. Writes WORKSPACE/summary.json and summary.md
+// (models before / after, images registered, each bridge and how it was placed, time per stage, and the
+// rotation error against --ground_truth_path when given) and view_graph_before.png / view_graph_after.png.
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include <Eigen/Dense>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "base/reconstruction.h"
+#include "exe/colmap.h"
+#include "exe/feature.h"
+#include "exe/sfm.h"
+#include "plugin/atomic_file.h"
+#include "plugin/commands.h"
+#include "plugin/sparse_models.h"
+#include "plugin/view_graph.h"
+#include "plugin/view_graph_drawing.h"
+#include "priors/rotation_conventions.h"
+#include "util/option_manager.h"
+
+namespace colmapx {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Stage {
+  std::string name;
+  double seconds = 0.0;
+  int exit_code = 0;
+  bool stock = true;  // a stock COLMAP stage (the baseline pipeline ends after mapper)
+};
+
+// Runs a command function in this process (not through RunCommandLine, which initializes logging again),
+// with arguments[0] the command's name as COLMAP's command table passes it.
+int RunStage(const colmap::command_func_t& command, std::vector<std::string> arguments, bool stock,
+             std::vector<Stage>* stages) {
+  std::vector<char*> argv;
+  for (std::string& argument : arguments) argv.push_back(argument.data());
+  std::cout << "[bridged_reconstructor] stage " << arguments[0] << std::endl;
+  const auto start = std::chrono::steady_clock::now();
+  const int code = command(static_cast<int>(argv.size()), argv.data());
+  stages->push_back({arguments[0], std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
+                     code, stock});
+  return code;
+}
+
+std::map<ImageId, int> ModelOfImage(const std::vector<SparseModel>& models) {
+  std::map<ImageId, int> model_of_image;
+  for (size_t m = 0; m < models.size(); ++m) {
+    for (const ImageId id : models[m].registered_image_ids) model_of_image.emplace(id, static_cast<int>(m));
+  }
+  return model_of_image;
+}
+
+// Rotation error per image against a ground-truth model after the best global rotation (the gauge),
+// by image name.
+nlohmann::json RotationErrorsAgainst(const colmap::Reconstruction& model, const std::string& ground_truth_path) {
+  colmap::Reconstruction truth;
+  truth.Read(ground_truth_path);
+  std::vector<std::pair<Eigen::Matrix3d, Eigen::Matrix3d>> pairs;  // (estimated, true) cam_from_world
+  for (const colmap::image_t id : model.RegImageIds()) {
+    const colmap::Image& image = model.Image(id);
+    const colmap::Image* true_image = truth.FindImageWithName(image.Name());
+    if (true_image == nullptr) continue;
+    pairs.emplace_back(RotationMatrixFromQuaternion(image.Qvec()), RotationMatrixFromQuaternion(true_image->Qvec()));
+  }
+  if (pairs.empty()) return {{"error", "no image in common with " + ground_truth_path}};
+  // R_true ~ R_est * G: G is the chordal mean of R_est^T R_true.
+  Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
+  for (const auto& [estimated, true_rotation] : pairs) sum += estimated.transpose() * true_rotation;
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(sum, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d G = svd.matrixU() * svd.matrixV().transpose();
+  if (G.determinant() < 0) G = svd.matrixU() * Eigen::Vector3d(1, 1, -1).asDiagonal() * svd.matrixV().transpose();
+  std::vector<double> errors;
+  for (const auto& [estimated, true_rotation] : pairs) errors.push_back(GeodesicErrorDeg(estimated * G, true_rotation));
+  std::sort(errors.begin(), errors.end());
+  return {{"images_compared", errors.size()},
+          {"median_deg", errors[errors.size() / 2]},
+          {"max_deg", errors.back()},
+          {"ground_truth", ground_truth_path}};
+}
+
+std::string SummaryMarkdown(const nlohmann::json& summary) {
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(2);
+  out << "# bridged_reconstructor summary\n\n"
+      << "| | models | images registered (of " << summary["num_images"] << ") |\n|---|---:|---:|\n"
+      << "| stock COLMAP mapper | " << summary["stock"]["models"].size() << " (" << summary["stock"]["model_sizes"]
+      << ") | " << summary["stock"]["registered"] << " |\n"
+      << "| bridged | " << (summary["bridged"]["registered"].get<int>() > 0 ? 1 : 0) << " | "
+      << summary["bridged"]["registered"] << " |\n\n";
+  if (summary.contains("rotation_error")) out << "Rotation error vs ground truth: " << summary["rotation_error"].dump() << "\n\n";
+  out << "Rotation priors written: " << summary["num_rotation_priors"] << "\n\n| bridge placement | images | confidence | what |\n|---|---:|---:|---|\n";
+  for (const auto& placement : summary["bridges"]) {
+    out << "| " << placement.value("method", "") << " | " << placement.value("num_images", 0) << " | "
+        << placement.value("confidence", 0.0) << " | " << placement.value("what", "") << " |\n";
+  }
+  out << "\n| stage | kind | seconds | exit |\n|---|---|---:|---:|\n";
+  for (const auto& stage : summary["stages"]) {
+    out << "| " << stage["name"].get<std::string>() << " | " << (stage["stock"].get<bool>() ? "stock" : "ours") << " | "
+        << stage["seconds"].get<double>() << " | " << stage["exit_code"] << " |\n";
+  }
+  return out.str();
+}
+
+}  // namespace
+
+int RunBridgedReconstructor(int argc, char** argv) {
+  std::string image_path, workspace_path, camera_model = "SIMPLE_RADIAL", camera_params, weights, ground_truth_path;
+  bool single_camera = true;
+  int num_threads = -1;
+  colmap::OptionManager options;
+  options.AddRequiredOption("image_path", &image_path);
+  options.AddRequiredOption("workspace_path", &workspace_path, "new folder: database.db, sparse/, summary, pictures");
+  options.AddDefaultOption("camera_model", &camera_model);
+  options.AddDefaultOption("camera_params", &camera_params, "known intrinsics, e.g. fx,fy,cx,cy for PINHOLE");
+  options.AddDefaultOption("single_camera", &single_camera);
+  options.AddDefaultOption("weights", &weights, "rotation network weights; default: the shipped weights");
+  options.AddDefaultOption("ground_truth_path", &ground_truth_path, "a sparse model to report rotation errors against");
+  options.AddDefaultOption("num_threads", &num_threads);
+  options.Parse(argc, argv);
+
+  try {
+    const fs::path workspace(workspace_path);
+    if (!fs::is_directory(image_path)) throw std::runtime_error(image_path + ": no such image folder");
+    if (fs::exists(workspace / "database.db")) {
+      throw std::runtime_error((workspace / "database.db").string() + ": exists; give a new workspace folder");
+    }
+    fs::create_directories(workspace / "sparse" / "stock");
+    const std::string database = (workspace / "database.db").string();
+    const std::string stock = (workspace / "sparse" / "stock").string();
+    const std::string bridged = (workspace / "sparse" / "bridged").string();
+    const std::string threads = std::to_string(num_threads);
+    std::vector<Stage> stages;
+    std::vector<std::string> extract = {"feature_extractor", "--database_path", database, "--image_path", image_path,
+                                        "--ImageReader.single_camera", single_camera ? "1" : "0",
+                                        "--ImageReader.camera_model", camera_model, "--SiftExtraction.use_gpu", "0",
+                                        "--SiftExtraction.num_threads", threads};
+    if (!camera_params.empty()) extract.insert(extract.end(), {"--ImageReader.camera_params", camera_params});
+    if (RunStage(colmap::RunFeatureExtractor, extract, true, &stages) != EXIT_SUCCESS) throw std::runtime_error("feature_extractor failed");
+    if (RunStage(colmap::RunExhaustiveMatcher, {"exhaustive_matcher", "--database_path", database, "--SiftMatching.use_gpu", "0",
+                  "--SiftMatching.num_threads", threads}, true, &stages) != EXIT_SUCCESS) {
+      throw std::runtime_error("exhaustive_matcher failed");
+    }
+    // A failing mapper (no model at all, e.g. a pure rotation) is what we are here for: go on.
+    RunStage(colmap::RunMapper, {"mapper", "--database_path", database, "--image_path", image_path, "--output_path", stock,
+              "--Mapper.num_threads", threads}, true, &stages);
+
+    const std::map<ImageId, std::string> names = ReadDatabaseImageNames(database);
+    const std::vector<SparseModel> stock_models =
+        FindModelFolders(stock).empty() ? std::vector<SparseModel>() : ReadModelsOfDatabase(stock, names, database);
+    std::vector<std::string> estimate = {"rotation_prior_estimator", "--database_path", database, "--image_path",
+                                         image_path, "--input_path", stock};
+    if (!weights.empty()) estimate.insert(estimate.end(), {"--weights", weights});
+    if (RunStage(RunRotationPriorEstimator, estimate, false, &stages) != EXIT_SUCCESS) throw std::runtime_error("rotation_prior_estimator failed");
+    if (RunStage(RunModelBridger, {"model_bridger", "--database_path", database, "--image_path", image_path, "--input_path", stock,
+                  "--output_path", bridged}, false, &stages) != EXIT_SUCCESS) {
+      throw std::runtime_error("model_bridger failed");
+    }
+
+    // Summary and pictures.
+    colmap::Reconstruction result;
+    result.Read(bridged);
+    const ViewGraph graph = BuildViewGraph(database, stock_models, ViewGraphOptions());
+    nlohmann::json summary;
+    summary["image_path"] = image_path;
+    summary["num_images"] = names.size();
+    summary["stock"]["models"] = nlohmann::json::array();
+    summary["stock"]["model_sizes"] = nlohmann::json::array();
+    std::map<ImageId, int> stock_model_of_image = ModelOfImage(stock_models);
+    for (const SparseModel& model : stock_models) {
+      summary["stock"]["models"].push_back(model.path);
+      summary["stock"]["model_sizes"].push_back(model.registered_image_ids.size());
+    }
+    summary["stock"]["registered"] = stock_model_of_image.size();
+    summary["bridged"]["path"] = bridged;
+    summary["bridged"]["registered"] = result.NumRegImages();
+    summary["bridged"]["points"] = result.NumPoints3D();
+    int num_priors = 0;
+    for (const RelativeRotationEdge& edge : graph.edges) num_priors += edge.source == EdgeSource::kRotationPrior;
+    summary["num_rotation_priors"] = num_priors;
+    std::ifstream bridges_stream(fs::path(bridged) / "bridges.json");
+    const nlohmann::json bridges = nlohmann::json::parse(bridges_stream);
+    summary["bridges"] = bridges.value("placements", nlohmann::json::array());
+    if (!ground_truth_path.empty()) summary["rotation_error"] = RotationErrorsAgainst(result, ground_truth_path);
+    for (const Stage& stage : stages) {
+      summary["stages"].push_back({{"name", stage.name}, {"seconds", stage.seconds}, {"exit_code", stage.exit_code},
+                                   {"stock", stage.stock}});
+    }
+    std::map<ImageId, int> bridged_model_of_image;
+    for (const colmap::image_t id : result.RegImageIds()) bridged_model_of_image[id] = 0;
+    const std::string before = (workspace / "view_graph_before.png").string();
+    const std::string after = (workspace / "view_graph_after.png").string();
+    cv::imwrite(before, DrawViewGraph(graph, stock_model_of_image, "before: stock COLMAP mapper", false));
+    cv::imwrite(after, DrawViewGraph(graph, bridged_model_of_image, "after: bridged with rotation priors", true));
+    summary["pictures"] = {before, after};
+    WriteFileAtomically((workspace / "summary.json").string(), summary.dump(2) + "\n");
+    const std::string markdown = SummaryMarkdown(summary);
+    WriteFileAtomically((workspace / "summary.md").string(), markdown);
+    std::cout << markdown << "\nOutputs: " << bridged << ", " << (workspace / "summary.md").string() << ", " << before
+              << ", " << after << std::endl;
+  } catch (const std::exception& error) {
+    std::cerr << "ERROR: bridged_reconstructor: " << error.what() << std::endl;
+    return EXIT_FAILURE;
+  }
+  return EXIT_SUCCESS;
+}
+
+}  // namespace colmapx

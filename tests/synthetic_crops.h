@@ -1,0 +1,20 @@
+// Crops of synthetic textured panoramas for model tests (no files, deterministic).
+#pragma once
+
+#include <opencv2/core.hpp>
+
+#include "model/rotation_network_config.h"
+#include "model/rotation_training.h"
+
+namespace colmapx::testing {
+
+// Blobs of random colour and size on a dark noise background, so that crops have structure to match.
+cv::Mat SyntheticPanorama(int seed, int width = 512);
+
+// `count` pairs of `size`-pixel crops of one synthetic panorama, overlap classes in turn.
+PairDataset SyntheticCropPairs(int count, int size, int seed);
+
+// The compact preset at 64 px (4 x 4 tokens) without dropout: fast and deterministic for unit tests.
+RotationNetworkConfig SmallCompactConfig();
+
+}  // namespace colmapx::testing
