@@ -7,15 +7,10 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "model/statistics.h"
+
 namespace colmapx {
 namespace {
-
-double Median(std::vector<double> values) {
-  if (values.empty()) return std::nan("");
-  std::sort(values.begin(), values.end());
-  const size_t n = values.size();
-  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
-}
 
 // Median of error / (d + offset) over all pairs.
 double MedianRatio(const std::vector<double>& d, const std::vector<double>& e, double offset) {

@@ -4,6 +4,8 @@
 #include <iomanip>
 #include <sstream>
 
+#include "model/statistics.h"
+
 namespace colmapx {
 namespace {
 
@@ -18,9 +20,8 @@ ErrorTableRow Summarize(const std::string& method, const std::string& overlap, c
   }
   row.num_estimated = static_cast<int>(errors.size());
   if (errors.empty()) return row;
-  std::sort(errors.begin(), errors.end());
   const size_t n = errors.size();
-  row.median_deg = n % 2 ? errors[n / 2] : 0.5 * (errors[n / 2 - 1] + errors[n / 2]);
+  row.median_deg = Median(errors);
   double sum = 0.0;
   int within = 0;
   for (const double e : errors) {

@@ -9,6 +9,7 @@
 #include "model/network_input.h"
 #include "model/quaternion_loss.h"
 #include "model/rotation_weights.h"
+#include "model/statistics.h"
 #include "priors/rotation_conventions.h"
 
 namespace colmapx {
@@ -49,11 +50,7 @@ std::string ValidationSummary(RotationNetwork& network, const PairDataset& val, 
     for (size_t k = 0; k < errors.size(); ++k) {
       if (val.overlap[k] == c) of_class.push_back(errors[k]);
     }
-    double median = std::nan("");
-    if (!of_class.empty()) {
-      std::nth_element(of_class.begin(), of_class.begin() + of_class.size() / 2, of_class.end());
-      median = of_class[of_class.size() / 2];
-    }
+    const double median = Median(of_class);
     text << " | " << OverlapClassName(c) << " median " << median << " deg";
     log_csv << "," << median;
   }

@@ -12,7 +12,6 @@
 #include <iostream>
 #include <sstream>
 
-#include <Eigen/Dense>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
@@ -62,31 +61,42 @@ std::map<ImageId, int> ModelOfImage(const std::vector<SparseModel>& models) {
   return model_of_image;
 }
 
-// Rotation error per image against a ground-truth model after the best global rotation (the gauge),
-// by image name.
-nlohmann::json RotationErrorsAgainst(const colmap::Reconstruction& model, const std::string& ground_truth_path) {
+// Relative-rotation errors (gauge-free) of every image pair against a ground-truth model, split into pairs
+// that one stock model already held and pairs that the bridging joined (across models, or unregistered).
+nlohmann::json RotationErrorsAgainst(const colmap::Reconstruction& model, const std::string& ground_truth_path,
+                                     const std::map<ImageId, int>& stock_model_of_image) {
   colmap::Reconstruction truth;
   truth.Read(ground_truth_path);
-  std::vector<std::pair<Eigen::Matrix3d, Eigen::Matrix3d>> pairs;  // (estimated, true) cam_from_world
+  struct Pose {
+    ImageId id;
+    Eigen::Matrix3d estimated, true_rotation;
+  };
+  std::vector<Pose> poses;
   for (const colmap::image_t id : model.RegImageIds()) {
     const colmap::Image& image = model.Image(id);
     const colmap::Image* true_image = truth.FindImageWithName(image.Name());
     if (true_image == nullptr) continue;
-    pairs.emplace_back(RotationMatrixFromQuaternion(image.Qvec()), RotationMatrixFromQuaternion(true_image->Qvec()));
+    poses.push_back({id, RotationMatrixFromQuaternion(image.Qvec()), RotationMatrixFromQuaternion(true_image->Qvec())});
   }
-  if (pairs.empty()) return {{"error", "no image in common with " + ground_truth_path}};
-  // R_true ~ R_est * G: G is the chordal mean of R_est^T R_true.
-  Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
-  for (const auto& [estimated, true_rotation] : pairs) sum += estimated.transpose() * true_rotation;
-  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(sum, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix3d G = svd.matrixU() * svd.matrixV().transpose();
-  if (G.determinant() < 0) G = svd.matrixU() * Eigen::Vector3d(1, 1, -1).asDiagonal() * svd.matrixV().transpose();
-  std::vector<double> errors;
-  for (const auto& [estimated, true_rotation] : pairs) errors.push_back(GeodesicErrorDeg(estimated * G, true_rotation));
-  std::sort(errors.begin(), errors.end());
-  return {{"images_compared", errors.size()},
-          {"median_deg", errors[errors.size() / 2]},
-          {"max_deg", errors.back()},
+  if (poses.size() < 2) return {{"error", "fewer than two images in common with " + ground_truth_path}};
+  std::vector<double> within, across;
+  for (size_t a = 0; a < poses.size(); ++a) {
+    for (size_t b = a + 1; b < poses.size(); ++b) {
+      const double error = GeodesicErrorDeg(RelativeRotation(poses[a].estimated, poses[b].estimated),
+                                            RelativeRotation(poses[a].true_rotation, poses[b].true_rotation));
+      const auto ma = stock_model_of_image.find(poses[a].id), mb = stock_model_of_image.find(poses[b].id);
+      const bool same_model = ma != stock_model_of_image.end() && mb != stock_model_of_image.end() && ma->second == mb->second;
+      (same_model ? within : across).push_back(error);
+    }
+  }
+  const auto describe = [](std::vector<double> errors) -> nlohmann::json {
+    if (errors.empty()) return nullptr;
+    std::sort(errors.begin(), errors.end());
+    return {{"pairs", errors.size()}, {"median_deg", errors[errors.size() / 2]}, {"max_deg", errors.back()}};
+  };
+  return {{"images_compared", poses.size()},
+          {"within_stock_models", describe(within)},
+          {"across_bridges", describe(across)},
           {"ground_truth", ground_truth_path}};
 }
 
@@ -99,7 +109,16 @@ std::string SummaryMarkdown(const nlohmann::json& summary) {
       << ") | " << summary["stock"]["registered"] << " |\n"
       << "| bridged | " << (summary["bridged"]["registered"].get<int>() > 0 ? 1 : 0) << " | "
       << summary["bridged"]["registered"] << " |\n\n";
-  if (summary.contains("rotation_error")) out << "Rotation error vs ground truth: " << summary["rotation_error"].dump() << "\n\n";
+  if (summary.contains("rotation_error")) {
+    const nlohmann::json& error = summary["rotation_error"];
+    out << "Relative-rotation error vs ground truth (image pairs):\n\n| pairs | count | median° | max° |\n|---|---:|---:|---:|\n";
+    for (const char* kind : {"within_stock_models", "across_bridges"}) {
+      if (!error.contains(kind) || error[kind].is_null()) continue;
+      out << "| " << kind << " | " << error[kind]["pairs"] << " | " << error[kind]["median_deg"].get<double>() << " | "
+          << error[kind]["max_deg"].get<double>() << " |\n";
+    }
+    out << "\n";
+  }
   out << "Rotation priors written: " << summary["num_rotation_priors"] << "\n\n| bridge placement | images | confidence | what |\n|---|---:|---:|---|\n";
   for (const auto& placement : summary["bridges"]) {
     out << "| " << placement.value("method", "") << " | " << placement.value("num_images", 0) << " | "
@@ -192,7 +211,9 @@ int RunBridgedReconstructor(int argc, char** argv) {
     std::ifstream bridges_stream(fs::path(bridged) / "bridges.json");
     const nlohmann::json bridges = nlohmann::json::parse(bridges_stream);
     summary["bridges"] = bridges.value("placements", nlohmann::json::array());
-    if (!ground_truth_path.empty()) summary["rotation_error"] = RotationErrorsAgainst(result, ground_truth_path);
+    if (!ground_truth_path.empty()) {
+      summary["rotation_error"] = RotationErrorsAgainst(result, ground_truth_path, stock_model_of_image);
+    }
     for (const Stage& stage : stages) {
       summary["stages"].push_back({{"name", stage.name}, {"seconds", stage.seconds}, {"exit_code", stage.exit_code},
                                    {"stock", stage.stock}});

@@ -14,23 +14,6 @@ std::vector<PriorPairCandidate> SelectPriorPairs(const std::string& database_pat
                                                  const PriorPairSelectionOptions& options) {
   const std::map<ImageId, std::string> names = ReadDatabaseImageNames(database_path);
 
-  // Components: models joined when they share images; every unregistered image on its own (-1).
-  std::vector<ImageId> registered;
-  std::vector<std::pair<ImageId, ImageId>> links;
-  for (const SparseModel& model : models) {
-    for (const ImageId id : model.registered_image_ids) {
-      registered.push_back(id);
-      links.emplace_back(model.registered_image_ids.front(), id);
-    }
-  }
-  std::sort(registered.begin(), registered.end());
-  registered.erase(std::unique(registered.begin(), registered.end()), registered.end());
-  const ConnectedComponents components = FindConnectedComponents(registered, links);
-  const auto component = [&](ImageId id) {
-    const auto it = components.component_of.find(id);
-    return it == components.component_of.end() ? -1 : it->second;
-  };
-
   std::vector<ImageId> by_name;
   for (const auto& [id, name] : names) by_name.push_back(id);
   std::sort(by_name.begin(), by_name.end(), [&](ImageId a, ImageId b) { return names.at(a) < names.at(b); });
@@ -48,11 +31,29 @@ std::vector<PriorPairCandidate> SelectPriorPairs(const std::string& database_pat
     matches[{std::min(a, b), std::max(a, b)}] = num_inliers[k];
   }
 
+  // Components: models joined when they share images, and images joined by verified pairs the mapper would
+  // use (a pure-rotation capture has no model but its groups are connected that way). An image linked to
+  // nothing is on its own (-1): "unregistered".
+  std::vector<ImageId> all_images;
+  std::vector<std::pair<ImageId, ImageId>> links;
+  for (const auto& [id, name] : names) all_images.push_back(id);
+  for (const SparseModel& model : models) {
+    for (const ImageId id : model.registered_image_ids) links.emplace_back(model.registered_image_ids.front(), id);
+  }
+  for (const auto& [pair, count] : matches) {
+    if (count >= options.min_num_inliers) links.push_back(pair);
+  }
+  const ConnectedComponents components = FindConnectedComponents(all_images, links);
+  const auto component = [&](ImageId id) {
+    const int c = components.component_of.at(id);
+    return components.components[c].size() > 1 ? c : -1;
+  };
+
   std::map<std::pair<ImageId, ImageId>, PriorPairCandidate> candidates;
   const auto consider = [&](ImageId a, ImageId b) {
     if (a == b) return;
     const int ca = component(a), cb = component(b);
-    if (ca >= 0 && ca == cb) return;  // already in one model
+    if (ca >= 0 && ca == cb) return;  // already linked (one model, or verified pairs)
     if (a > b) std::swap(a, b);
     PriorPairCandidate candidate;
     candidate.image_id1 = a;
@@ -99,6 +100,14 @@ std::vector<PriorPairCandidate> SelectPriorPairs(const std::string& database_pat
     if (keep) selected.push_back(candidate);
   }
   return selected;
+}
+
+void AddPriorPairSelectionOptions(colmap::OptionManager* options, PriorPairSelectionOptions* selection) {
+  options->AddDefaultOption("PriorPairs.min_num_inliers", &selection->min_num_inliers);
+  options->AddDefaultOption("PriorPairs.name_order_window", &selection->name_order_window);
+  options->AddDefaultOption("PriorPairs.max_pairs_per_component_pair", &selection->max_pairs_per_component_pair);
+  options->AddDefaultOption("PriorPairs.max_pairs_per_unregistered_image", &selection->max_pairs_per_unregistered_image);
+  options->AddDefaultOption("PriorPairs.max_pairs", &selection->max_pairs);
 }
 
 }  // namespace colmapx

@@ -17,11 +17,7 @@ int RunPriorPairSelector(int argc, char** argv) {
   options.AddRequiredOption("database_path", &database_path);
   options.AddDefaultOption("input_path", &input_path, "folder of sparse models (or one model); optional");
   options.AddRequiredOption("output_path", &output_path, "pair list: NAME1 NAME2 per line (matches_importer format)");
-  options.AddDefaultOption("PriorPairs.name_order_window", &selection.name_order_window);
-  options.AddDefaultOption("PriorPairs.max_pairs_per_component_pair", &selection.max_pairs_per_component_pair);
-  options.AddDefaultOption("PriorPairs.max_pairs_per_unregistered_image",
-                           &selection.max_pairs_per_unregistered_image);
-  options.AddDefaultOption("PriorPairs.max_pairs", &selection.max_pairs);
+  AddPriorPairSelectionOptions(&options, &selection);
   options.Parse(argc, argv);
   try {
     const std::map<ImageId, std::string> names = ReadDatabaseImageNames(database_path);

@@ -65,6 +65,18 @@ MethodResult EvaluateSift(const std::vector<PairRecord>& pairs, double fov_deg) 
   return result;
 }
 
+// The rotation a method that learned nothing would predict: the identity. Its error is the pair's angle.
+MethodResult EvaluateIdentity(const std::vector<PairRecord>& pairs) {
+  MethodResult result{"identity", {}, {}, {}, {}};
+  for (const PairRecord& pair : pairs) {
+    result.predictions.push_back(QuaternionWxyz(1, 0, 0, 0));
+    result.sigma_deg.push_back(std::nan(""));
+    result.disagreement_deg.push_back(std::nan(""));
+    result.evaluated.push_back({pair.overlap, true, GeodesicErrorDeg(QuaternionWxyz(1, 0, 0, 0), pair.cam2_from_cam1)});
+  }
+  return result;
+}
+
 std::string PredictionsCsv(const std::vector<PairRecord>& pairs, const std::vector<MethodResult>& methods) {
   std::ostringstream out;
   out << "method,pair_id,overlap,has_estimate,qw,qx,qy,qz,error_deg,sigma_deg,swap_disagreement_deg\n"
@@ -91,7 +103,7 @@ int RunRotationModelEvaluator(int argc, char** argv) {
   options.AddRequiredOption("manifest", &manifest, "pairs.csv of panorama_pair_generator");
   options.AddDefaultOption("weights", &weights, "default: the shipped weights");
   options.AddDefaultOption("network", &network, "0: baselines only");
-  options.AddDefaultOption("baselines", &baselines, "comma-separated: sift");
+  options.AddDefaultOption("baselines", &baselines, "comma-separated: sift, identity");
   options.AddRequiredOption("output_path", &output_path, "folder for table.md, table.csv, predictions.csv");
   options.AddDefaultOption("max_pairs", &max_pairs, "0: all");
   options.AddDefaultOption("fov_deg", &fov_deg);
@@ -119,8 +131,10 @@ int RunRotationModelEvaluator(int argc, char** argv) {
     for (std::string name; std::getline(names, name, ',');) {
       if (name == "sift") {
         methods.push_back(EvaluateSift(pairs, fov_deg));
+      } else if (name == "identity") {
+        methods.push_back(EvaluateIdentity(pairs));
       } else {
-        throw std::invalid_argument("unknown baseline '" + name + "' (available: sift)");
+        throw std::invalid_argument("unknown baseline '" + name + "' (available: sift, identity)");
       }
     }
     if (methods.empty()) throw std::invalid_argument("nothing to evaluate (--network 0 and no --baselines)");

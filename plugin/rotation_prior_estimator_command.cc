@@ -54,10 +54,7 @@ int RunRotationPriorEstimator(int argc, char** argv) {
   options.AddDefaultOption("fov_deg", &fov_deg, "the network's field of view");
   options.AddDefaultOption("batch_size", &batch_size);
   options.AddDefaultOption("num_threads", &num_threads);
-  options.AddDefaultOption("PriorPairs.name_order_window", &selection.name_order_window);
-  options.AddDefaultOption("PriorPairs.max_pairs_per_component_pair", &selection.max_pairs_per_component_pair);
-  options.AddDefaultOption("PriorPairs.max_pairs_per_unregistered_image", &selection.max_pairs_per_unregistered_image);
-  options.AddDefaultOption("PriorPairs.max_pairs", &selection.max_pairs);
+  AddPriorPairSelectionOptions(&options, &selection);
   options.Parse(argc, argv);
   try {
     torch::set_num_threads(num_threads);

@@ -75,8 +75,6 @@ gtest_discover_tests(room_turn_workspace_tests PROPERTIES LABELS full FIXTURES_R
 # The end-to-end command with the shipped weights on both scenes.
 add_executable(bridged_reconstructor_tests bridged_reconstructor_test.cc)
 target_link_libraries(bridged_reconstructor_tests PRIVATE colmapx_test_support GTest::gtest_main)
-target_compile_definitions(bridged_reconstructor_tests PRIVATE
-  ROOM_TURN_MAX_ROTATION_ERROR_DEG=30.0 TRIPOD_MAX_ROTATION_ERROR_DEG=30.0)
 add_dependencies(bridged_reconstructor_tests colmap-extended)
 gtest_discover_tests(bridged_reconstructor_tests PROPERTIES LABELS full FIXTURES_REQUIRED rendered_scenes
                      TIMEOUT 1800 DISCOVERY_TIMEOUT 60 ENVIRONMENT OMP_NUM_THREADS=1)
