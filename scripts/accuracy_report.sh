@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Regenerates docs/accuracy.md and docs/accuracy.csv: the seed paper's Table 1 layout for the shipped
-# weights and the SIFT + RANSAC baseline on the rendered test split, and the sigma reliability curve.
+# weights, SIFT + RANSAC and the identity on the rendered test split and its -T variant, and the sigma
+# reliability curve.
 # Expects the data of scripts/data/README.md under $COLMAP_EXTENDED_CACHE/data (default
 # /var/cache/colmap-extended/data) and a built colmap-extended.
 #   scripts/accuracy_report.sh [WEIGHTS]     (default: model/weights/compact.pt)
@@ -11,8 +12,16 @@ data=${COLMAP_EXTENDED_CACHE:-/var/cache/colmap-extended}/data/pairs
 bin=build/plugin/colmap-extended
 out=build/accuracy
 rm -rf "$out"
-"$bin" rotation_model_evaluator --manifest "$data/rendered_test/pairs.csv" --weights "$weights" \
-  --baselines sift,identity --output_path "$out/rendered_test" >/dev/null
+# split folder -> heading; a split whose pairs are missing is skipped (and said so in the report)
+splits=(rendered_test rendered_test_T)
+declare -A heading=(
+  [rendered_test]="Rendered test split (scenes never seen in training; both crops from one panorama)"
+  [rendered_test_T]="Rendered -T test split (crop 2 from a second viewpoint up to 3 m away)")
+for split in "${splits[@]}"; do
+  [ -f "$data/$split/pairs.csv" ] || continue
+  "$bin" rotation_model_evaluator --manifest "$data/$split/pairs.csv" --weights "$weights" \
+    --baselines sift,identity --output_path "$out/$split" >/dev/null
+done
 mkdir -p docs
 {
   echo "# Accuracy of the shipped rotation weights"
@@ -22,10 +31,18 @@ mkdir -p docs
   echo "SIFT + RANSAC is summarized over the pairs it estimated (\"estimated\" column), as the seed paper reports it."
   echo "\"identity\" predicts no rotation: what a network that learned nothing would score (its error is the pair's angle)."
   echo
-  echo "## Rendered test split (scenes never seen in training)"
-  echo
-  cat "$out/rendered_test/table.md"
+  for split in "${splits[@]}"; do
+    echo "## ${heading[$split]}"
+    echo
+    if [ -f "$out/$split/table.md" ]; then cat "$out/$split/table.md"; else echo "(no pairs at $data/$split)"; fi
+    echo
+  done
 } >docs/accuracy.md.partial
 mv docs/accuracy.md.partial docs/accuracy.md
-cp "$out/rendered_test/table.csv" docs/accuracy.csv
+{
+  echo "split,method,overlap,pairs,estimated,mean_deg,median_deg,percent_within_10_deg"
+  for split in "${splits[@]}"; do
+    [ -f "$out/$split/table.csv" ] && tail -n +2 "$out/$split/table.csv" | sed "s/^/$split,/"
+  done
+} >docs/accuracy.csv
 echo "wrote docs/accuracy.md and docs/accuracy.csv"
