@@ -85,7 +85,8 @@ nlohmann::json RotationErrorsAgainst(const colmap::Reconstruction& model, const 
       const double error = GeodesicErrorDeg(RelativeRotation(poses[a].estimated, poses[b].estimated),
                                             RelativeRotation(poses[a].true_rotation, poses[b].true_rotation));
       const auto ma = stock_model_of_image.find(poses[a].id), mb = stock_model_of_image.find(poses[b].id);
-      const bool same_model = ma != stock_model_of_image.end() && mb != stock_model_of_image.end() && ma->second == mb->second;
+      const bool same_model =
+          ma != stock_model_of_image.end() && mb != stock_model_of_image.end() && ma->second == mb->second;
       (same_model ? within : across).push_back(error);
     }
   }
@@ -100,6 +101,35 @@ nlohmann::json RotationErrorsAgainst(const colmap::Reconstruction& model, const 
           {"ground_truth", ground_truth_path}};
 }
 
+// Models before and after, priors, placements (bridges.json of model_bridger) and stage times.
+nlohmann::json BuildSummary(const std::string& image_path, size_t num_images, const std::vector<SparseModel>& stock_models,
+                            const colmap::Reconstruction& result, const std::string& bridged, const ViewGraph& graph,
+                            const std::vector<Stage>& stages) {
+  nlohmann::json summary;
+  summary["image_path"] = image_path;
+  summary["num_images"] = num_images;
+  summary["stock"]["models"] = nlohmann::json::array();
+  summary["stock"]["model_sizes"] = nlohmann::json::array();
+  for (const SparseModel& model : stock_models) {
+    summary["stock"]["models"].push_back(model.path);
+    summary["stock"]["model_sizes"].push_back(model.registered_image_ids.size());
+  }
+  summary["stock"]["registered"] = ModelOfImage(stock_models).size();
+  summary["bridged"]["path"] = bridged;
+  summary["bridged"]["registered"] = result.NumRegImages();
+  summary["bridged"]["points"] = result.NumPoints3D();
+  int num_priors = 0;
+  for (const RelativeRotationEdge& edge : graph.edges) num_priors += edge.source == EdgeSource::kRotationPrior;
+  summary["num_rotation_priors"] = num_priors;
+  std::ifstream bridges_stream(fs::path(bridged) / "bridges.json");
+  summary["bridges"] = nlohmann::json::parse(bridges_stream).value("placements", nlohmann::json::array());
+  for (const Stage& stage : stages) {
+    summary["stages"].push_back(
+        {{"name", stage.name}, {"seconds", stage.seconds}, {"exit_code", stage.exit_code}, {"stock", stage.stock}});
+  }
+  return summary;
+}
+
 std::string SummaryMarkdown(const nlohmann::json& summary) {
   std::ostringstream out;
   out << std::fixed << std::setprecision(2);
@@ -111,7 +141,8 @@ std::string SummaryMarkdown(const nlohmann::json& summary) {
       << summary["bridged"]["registered"] << " |\n\n";
   if (summary.contains("rotation_error")) {
     const nlohmann::json& error = summary["rotation_error"];
-    out << "Relative-rotation error vs ground truth (image pairs):\n\n| pairs | count | median° | max° |\n|---|---:|---:|---:|\n";
+    out << "Relative-rotation error vs ground truth (image pairs):\n\n"
+        << "| pairs | count | median° | max° |\n|---|---:|---:|---:|\n";
     for (const char* kind : {"within_stock_models", "across_bridges"}) {
       if (!error.contains(kind) || error[kind].is_null()) continue;
       out << "| " << kind << " | " << error[kind]["pairs"] << " | " << error[kind]["median_deg"].get<double>() << " | "
@@ -119,7 +150,8 @@ std::string SummaryMarkdown(const nlohmann::json& summary) {
     }
     out << "\n";
   }
-  out << "Rotation priors written: " << summary["num_rotation_priors"] << "\n\n| bridge placement | images | confidence | what |\n|---|---:|---:|---|\n";
+  out << "Rotation priors written: " << summary["num_rotation_priors"]
+      << "\n\n| bridge placement | images | confidence | what |\n|---|---:|---:|---|\n";
   for (const auto& placement : summary["bridges"]) {
     out << "| " << placement.value("method", "") << " | " << placement.value("num_images", 0) << " | "
         << placement.value("confidence", 0.0) << " | " << placement.value("what", "") << " |\n";
@@ -166,14 +198,20 @@ int RunBridgedReconstructor(int argc, char** argv) {
                                         "--ImageReader.camera_model", camera_model, "--SiftExtraction.use_gpu", "0",
                                         "--SiftExtraction.num_threads", threads};
     if (!camera_params.empty()) extract.insert(extract.end(), {"--ImageReader.camera_params", camera_params});
-    if (RunStage(colmap::RunFeatureExtractor, extract, true, &stages) != EXIT_SUCCESS) throw std::runtime_error("feature_extractor failed");
-    if (RunStage(colmap::RunExhaustiveMatcher, {"exhaustive_matcher", "--database_path", database, "--SiftMatching.use_gpu", "0",
-                  "--SiftMatching.num_threads", threads}, true, &stages) != EXIT_SUCCESS) {
+    if (RunStage(colmap::RunFeatureExtractor, extract, true, &stages) != EXIT_SUCCESS) {
+      throw std::runtime_error("feature_extractor failed");
+    }
+    if (RunStage(colmap::RunExhaustiveMatcher,
+                 {"exhaustive_matcher", "--database_path", database, "--SiftMatching.use_gpu", "0",
+                  "--SiftMatching.num_threads", threads},
+                 true, &stages) != EXIT_SUCCESS) {
       throw std::runtime_error("exhaustive_matcher failed");
     }
     // A failing mapper (no model at all, e.g. a pure rotation) is what we are here for: go on.
-    RunStage(colmap::RunMapper, {"mapper", "--database_path", database, "--image_path", image_path, "--output_path", stock,
-              "--Mapper.num_threads", threads}, true, &stages);
+    RunStage(colmap::RunMapper,
+             {"mapper", "--database_path", database, "--image_path", image_path, "--output_path", stock,
+              "--Mapper.num_threads", threads},
+             true, &stages);
 
     const std::map<ImageId, std::string> names = ReadDatabaseImageNames(database);
     const std::vector<SparseModel> stock_models =
@@ -181,9 +219,13 @@ int RunBridgedReconstructor(int argc, char** argv) {
     std::vector<std::string> estimate = {"rotation_prior_estimator", "--database_path", database, "--image_path",
                                          image_path, "--input_path", stock};
     if (!weights.empty()) estimate.insert(estimate.end(), {"--weights", weights});
-    if (RunStage(RunRotationPriorEstimator, estimate, false, &stages) != EXIT_SUCCESS) throw std::runtime_error("rotation_prior_estimator failed");
-    if (RunStage(RunModelBridger, {"model_bridger", "--database_path", database, "--image_path", image_path, "--input_path", stock,
-                  "--output_path", bridged}, false, &stages) != EXIT_SUCCESS) {
+    if (RunStage(RunRotationPriorEstimator, estimate, false, &stages) != EXIT_SUCCESS) {
+      throw std::runtime_error("rotation_prior_estimator failed");
+    }
+    if (RunStage(RunModelBridger,
+                 {"model_bridger", "--database_path", database, "--image_path", image_path, "--input_path", stock,
+                  "--output_path", bridged},
+                 false, &stages) != EXIT_SUCCESS) {
       throw std::runtime_error("model_bridger failed");
     }
 
@@ -191,32 +233,10 @@ int RunBridgedReconstructor(int argc, char** argv) {
     colmap::Reconstruction result;
     result.Read(bridged);
     const ViewGraph graph = BuildViewGraph(database, stock_models, ViewGraphOptions());
-    nlohmann::json summary;
-    summary["image_path"] = image_path;
-    summary["num_images"] = names.size();
-    summary["stock"]["models"] = nlohmann::json::array();
-    summary["stock"]["model_sizes"] = nlohmann::json::array();
-    std::map<ImageId, int> stock_model_of_image = ModelOfImage(stock_models);
-    for (const SparseModel& model : stock_models) {
-      summary["stock"]["models"].push_back(model.path);
-      summary["stock"]["model_sizes"].push_back(model.registered_image_ids.size());
-    }
-    summary["stock"]["registered"] = stock_model_of_image.size();
-    summary["bridged"]["path"] = bridged;
-    summary["bridged"]["registered"] = result.NumRegImages();
-    summary["bridged"]["points"] = result.NumPoints3D();
-    int num_priors = 0;
-    for (const RelativeRotationEdge& edge : graph.edges) num_priors += edge.source == EdgeSource::kRotationPrior;
-    summary["num_rotation_priors"] = num_priors;
-    std::ifstream bridges_stream(fs::path(bridged) / "bridges.json");
-    const nlohmann::json bridges = nlohmann::json::parse(bridges_stream);
-    summary["bridges"] = bridges.value("placements", nlohmann::json::array());
+    const std::map<ImageId, int> stock_model_of_image = ModelOfImage(stock_models);
+    nlohmann::json summary = BuildSummary(image_path, names.size(), stock_models, result, bridged, graph, stages);
     if (!ground_truth_path.empty()) {
       summary["rotation_error"] = RotationErrorsAgainst(result, ground_truth_path, stock_model_of_image);
-    }
-    for (const Stage& stage : stages) {
-      summary["stages"].push_back({{"name", stage.name}, {"seconds", stage.seconds}, {"exit_code", stage.exit_code},
-                                   {"stock", stage.stock}});
     }
     std::map<ImageId, int> bridged_model_of_image;
     for (const colmap::image_t id : result.RegImageIds()) bridged_model_of_image[id] = 0;
