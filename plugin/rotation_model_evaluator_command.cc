@@ -28,6 +28,7 @@ struct MethodResult {
   std::vector<EvaluatedPair> evaluated;
   std::vector<QuaternionWxyz> predictions;
   std::vector<double> sigma_deg, disagreement_deg;
+  nlohmann::json sidecar;  // the network's weights sidecar (null for baselines)
 };
 
 MethodResult EvaluateNetwork(const std::string& weights, const std::vector<PairRecord>& pairs) {
@@ -38,7 +39,7 @@ MethodResult EvaluateNetwork(const std::string& weights, const std::vector<PairR
     estimator.AddImage(pair.image2_path, ReadColorImage(pair.image2_path));
     keys.emplace_back(pair.image1_path, pair.image2_path);
   }
-  MethodResult result{"network " + estimator.weights_id(), {}, {}, {}, {}};
+  MethodResult result{"network " + estimator.weights_id(), {}, {}, {}, {}, estimator.sidecar()};
   const std::vector<RotationEstimate> estimates = estimator.EstimatePairs(keys);
   for (size_t k = 0; k < pairs.size(); ++k) {
     result.predictions.push_back(estimates[k].cam2_from_cam1);
@@ -50,7 +51,7 @@ MethodResult EvaluateNetwork(const std::string& weights, const std::vector<PairR
 }
 
 MethodResult EvaluateSift(const std::vector<PairRecord>& pairs, double fov_deg) {
-  MethodResult result{"SIFT+RANSAC", {}, {}, {}, {}};
+  MethodResult result{"SIFT+RANSAC", {}, {}, {}, {}, nullptr};
   for (const PairRecord& pair : pairs) {
     const cv::Mat image1 = ReadColorImage(pair.image1_path), image2 = ReadColorImage(pair.image2_path);
     const SiftRotationEstimate estimate =
@@ -67,7 +68,7 @@ MethodResult EvaluateSift(const std::vector<PairRecord>& pairs, double fov_deg) 
 
 // The rotation a method that learned nothing would predict: the identity. Its error is the pair's angle.
 MethodResult EvaluateIdentity(const std::vector<PairRecord>& pairs) {
-  MethodResult result{"identity", {}, {}, {}, {}};
+  MethodResult result{"identity", {}, {}, {}, {}, nullptr};
   for (const PairRecord& pair : pairs) {
     result.predictions.push_back(QuaternionWxyz(1, 0, 0, 0));
     result.sigma_deg.push_back(std::nan(""));
@@ -144,26 +145,25 @@ int RunRotationModelEvaluator(int argc, char** argv) {
       rows.insert(rows.end(), method_rows.begin(), method_rows.end());
     }
     std::string markdown = "Pairs: " + manifest + " (" + std::to_string(pairs.size()) + ")\n\n" + ErrorTableMarkdown(rows);
-    if (calibrate) {
-      if (!network) throw std::invalid_argument("--calibrate needs the network");
+    if (calibrate && !network) throw std::invalid_argument("--calibrate needs the network");
+    if (network) {
+      MethodResult& net = methods[0];
       std::vector<double> errors;
-      for (const EvaluatedPair& p : methods[0].evaluated) errors.push_back(p.error_deg);
-      const SigmaCalibration calibration = FitSigmaCalibration(methods[0].disagreement_deg, errors);
-      LoadedRotationNetwork loaded = LoadRotationWeights(weights_path);
-      loaded.sidecar["sigma_calibration"] = calibration.ToJson();
-      loaded.sidecar["sigma_calibration"]["manifest_digest"] = FileDigest(manifest);
-      WriteRotationSidecar(weights_path, loaded.sidecar);
-      markdown += "\nσ calibration (fitted on these pairs, written to " + SidecarPath(weights_path) + "): scale " +
-                  std::to_string(calibration.scale) + ", offset " + std::to_string(calibration.offset_deg) +
-                  "°\n\n" + ReliabilityMarkdown(ReliabilityCurve(calibration, methods[0].disagreement_deg, errors));
-    } else if (network) {
-      std::vector<double> errors;
-      for (const EvaluatedPair& p : methods[0].evaluated) errors.push_back(p.error_deg);
-      RotationEstimator estimator(weights_path);
+      for (const EvaluatedPair& p : net.evaluated) errors.push_back(p.error_deg);
       const SigmaCalibration calibration =
-          SigmaCalibration::FromJson(estimator.sidecar().value("sigma_calibration", nlohmann::json()));
-      markdown += std::string("\nReliability of σ (") + (calibration.calibrated ? "calibrated" : "uncalibrated") +
-                  "):\n\n" + ReliabilityMarkdown(ReliabilityCurve(calibration, methods[0].disagreement_deg, errors));
+          calibrate ? FitSigmaCalibration(net.disagreement_deg, errors)
+                    : SigmaCalibration::FromJson(net.sidecar.value("sigma_calibration", nlohmann::json()));
+      if (calibrate) {
+        net.sidecar["sigma_calibration"] = calibration.ToJson();
+        net.sidecar["sigma_calibration"]["manifest_digest"] = FileDigest(manifest);
+        WriteRotationSidecar(weights_path, net.sidecar);
+        markdown += "\nσ calibration (fitted on these pairs, written to " + SidecarPath(weights_path) + "): scale " +
+                    std::to_string(calibration.scale) + ", offset " + std::to_string(calibration.offset_deg) + "°\n\n";
+      } else {
+        markdown += std::string("\nReliability of σ (") + (calibration.calibrated ? "calibrated" : "uncalibrated") +
+                    "):\n\n";
+      }
+      markdown += ReliabilityMarkdown(ReliabilityCurve(calibration, net.disagreement_deg, errors));
     }
     fs::create_directories(output_path);
     WriteFileAtomically((fs::path(output_path) / "table.md").string(), markdown);
