@@ -1,6 +1,7 @@
 # model/ knows no COLMAP.
 add_library(colmapx_model
   cross_image_encoder.cc
+  cube_map.cc
   image_io.cc
   network_input.cc
   pair_manifest.cc

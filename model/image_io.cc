@@ -10,6 +10,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "model/cube_map.h"
+
 namespace colmapx {
 namespace {
 
@@ -49,6 +51,10 @@ cv::Mat ReadColorImage(const std::string& path, int min_size) {
 }
 
 cv::Mat ReadPanorama(const std::string& path) {
+  if (std::filesystem::path(path).extension() == ".ktx") {
+    const CubeMapFaces faces = ReadKtxCubeMap(path);
+    return ToneMapHdr(EquirectangularFromCubeMap(faces, 2 * faces[0].rows));
+  }
   cv::Mat image = ReadUnchanged(path);
   if (image.channels() == 1) cv::cvtColor(image, image, cv::COLOR_GRAY2BGR);
   if (image.channels() == 4) cv::cvtColor(image, image, cv::COLOR_BGRA2BGR);

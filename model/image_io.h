@@ -12,7 +12,9 @@ namespace colmapx {
 cv::Mat ReadColorImage(const std::string& path, int min_size = 16);
 
 // An equirectangular panorama (width = 2 x height) as 8-bit BGR. PNG and JPEG as they are; EXR (and other
-// floating-point images) tone-mapped by ToneMapHdr. Throws std::runtime_error naming the file.
+// floating-point images) tone-mapped by ToneMapHdr; a KTX cube map (.ktx, model/cube_map.h) converted to
+// an equirectangular panorama twice the face size high, then tone-mapped. Throws std::runtime_error naming
+// the file.
 cv::Mat ReadPanorama(const std::string& path);
 
 // The project's one tone-mapping operator for HDR panoramas: negatives (DWA compression artefacts) clamped

@@ -23,6 +23,12 @@ Eigen::Vector2d PanoramaPixelOfDirection(const Eigen::Vector3d& direction, int p
   return {(longitude / (2.0 * M_PI) + 0.5) * panorama_width - 0.5, (0.5 - latitude / M_PI) * panorama_height - 0.5};
 }
 
+Eigen::Vector3d PanoramaDirectionOfPixel(double column, double row, int panorama_width, int panorama_height) {
+  const double longitude = ((column + 0.5) / panorama_width - 0.5) * 2.0 * M_PI;
+  const double latitude = (0.5 - (row + 0.5) / panorama_height) * M_PI;
+  return {std::cos(latitude) * std::sin(longitude), -std::sin(latitude), std::cos(latitude) * std::cos(longitude)};
+}
+
 Eigen::Vector3d CropPixelDirection(const CropView& view, double column, double row, int size, double fov_deg) {
   const double focal = CropFocalLengthPx(size, fov_deg);
   const Eigen::Vector3d in_camera((column + 0.5 - 0.5 * size) / focal, (row + 0.5 - 0.5 * size) / focal, 1.0);

@@ -24,6 +24,9 @@ double CropFocalLengthPx(int size, double fov_deg);
 // panorama frame.
 Eigen::Vector2d PanoramaPixelOfDirection(const Eigen::Vector3d& direction, int panorama_width, int panorama_height);
 
+// The inverse: the unit direction (panorama frame) through panorama pixel (column, row).
+Eigen::Vector3d PanoramaDirectionOfPixel(double column, double row, int panorama_width, int panorama_height);
+
 // The direction (unit, panorama frame) through crop pixel (column, row) of a view.
 Eigen::Vector3d CropPixelDirection(const CropView& view, double column, double row, int size, double fov_deg);
 

@@ -1,10 +1,13 @@
 // panorama_pair_generator: equirectangular panoramas -> perspective crop pairs with ground truth.
-//   --input_path    a folder of panoramas (PNG, JPEG, EXR), or the panoramas.csv of
-//                   scripts/data/render_panoramas.py (columns panorama_id, scene_id, kind, view, ..., file)
+//   --input_path    a folder of panoramas (PNG, JPEG, EXR, KTX cube maps), or a panoramas.csv as
+//                   scripts/data/render_panoramas.py and prepare_real_panoramas.sh write (columns
+//                   panorama_id, scene_id, kind, view, file; optional split)
 //   --output_path   gets images/ and pairs.csv (model/pair_manifest.h); written beside, then renamed
-//   --split         train, val, test or all (by scene, else by panorama: model/panorama_pairs.h)
+//   --split         train, val, test or all: the list's split column where it has one, else by scene
+//                   (folder: by panorama) as model/panorama_pairs.h hashes it
 //   --num_large/--num_small/--num_none   pairs per overlap class, spread over the panoramas
 //   --translation 1 the -T variant: crop 1 from viewpoint 0 of a scene, crop 2 from another viewpoint
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -29,7 +32,12 @@ namespace fs = std::filesystem;
 struct PanoramaEntry {
   std::string id, group, kind, path;
   int view = 0;
+  std::string split;  // empty: DatasetSplitOf(group)
+
+  std::string Split() const { return split.empty() ? DatasetSplitOf(group) : split; }
 };
+
+bool IsSplitName(const std::string& name) { return name == "train" || name == "val" || name == "test"; }
 
 std::vector<PanoramaEntry> ReadPanoramaCsv(const std::string& path) {
   std::ifstream stream(path);
@@ -43,21 +51,28 @@ std::vector<PanoramaEntry> ReadPanoramaCsv(const std::string& path) {
   std::vector<std::string> header;
   std::stringstream header_stream(line);
   for (std::string field; std::getline(header_stream, field, ',');) header.push_back(field);
+  const auto optional_column = [&](const std::string& name) {
+    return static_cast<size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
   const auto column = [&](const std::string& name) {
-    for (size_t k = 0; k < header.size(); ++k) {
-      if (header[k] == name) return k;
-    }
-    throw std::runtime_error(path + ": the panorama list has no column '" + name + "'");
+    const size_t k = optional_column(name);
+    if (k == header.size()) throw std::runtime_error(path + ": the panorama list has no column '" + name + "'");
+    return k;
   };
   const size_t id = column("panorama_id"), scene = column("scene_id"), kind = column("kind"), view = column("view"),
-               file = column("file");
+               file = column("file"), split = optional_column("split");
   std::vector<PanoramaEntry> entries;
   for (int number = 2; next_line(); ++number) {
     std::vector<std::string> f;
     std::stringstream row(line);
     for (std::string field; std::getline(row, field, ',');) f.push_back(field);
     if (f.size() != header.size()) throw std::runtime_error(path + ":" + std::to_string(number) + ": wrong column count");
-    entries.push_back({f[id], f[scene], f[kind], (fs::path(path).parent_path() / f[file]).string(), std::stoi(f[view])});
+    entries.push_back({f[id], f[scene], f[kind], (fs::path(path).parent_path() / f[file]).string(), std::stoi(f[view]),
+                       split < header.size() ? f[split] : ""});
+    if (split < header.size() && !IsSplitName(f[split])) {
+      throw std::runtime_error(path + ":" + std::to_string(number) + ": split '" + f[split] +
+                               "' is not train, val or test");
+    }
   }
   return entries;
 }
@@ -66,16 +81,20 @@ std::vector<PanoramaEntry> ReadPanoramaFolder(const std::string& path) {
   std::vector<PanoramaEntry> entries;
   for (const auto& entry : fs::directory_iterator(path)) {
     const std::string extension = entry.path().extension().string();
-    if (extension != ".png" && extension != ".jpg" && extension != ".jpeg" && extension != ".exr") continue;
+    if (extension != ".png" && extension != ".jpg" && extension != ".jpeg" && extension != ".exr" &&
+        extension != ".ktx") {
+      continue;
+    }
     const std::string stem = entry.path().stem().string();
-    entries.push_back({stem, stem, "", entry.path().string(), 0});
+    entries.push_back({stem, stem, "", entry.path().string(), 0, ""});
   }
   std::sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) { return a.id < b.id; });
   return entries;
 }
 
 double DefaultMaxPitchDeg(const std::string& kind) {
-  return kind == "room" || kind == "corridor" || kind == "hall" ? 30.0 : 45.0;  // Cai et al.: indoor +-30, outdoor +-45
+  const bool indoor = kind == "indoor" || kind == "room" || kind == "corridor" || kind == "hall";
+  return indoor ? 30.0 : 45.0;  // Cai et al.: indoor +-30, outdoor +-45
 }
 
 }  // namespace
@@ -101,7 +120,7 @@ int RunPanoramaPairGenerator(int argc, char** argv) {
 
   const fs::path partial = output_path + ".partial";
   try {
-    if (split != "all" && split != "train" && split != "val" && split != "test") {
+    if (split != "all" && !IsSplitName(split)) {
       throw std::invalid_argument("--split must be train, val, test or all, not '" + split + "'");
     }
     if (image_size < 16 || fov_deg <= 0.0 || fov_deg >= 180.0 || num_large < 0 || num_small < 0 || num_none < 0) {
@@ -117,7 +136,7 @@ int RunPanoramaPairGenerator(int argc, char** argv) {
     std::vector<std::pair<PanoramaEntry, PanoramaEntry>> sources;
     std::map<std::string, std::vector<PanoramaEntry>> by_group;
     for (const PanoramaEntry& entry : all) {
-      if (split == "all" || DatasetSplitOf(entry.group) == split) by_group[entry.group].push_back(entry);
+      if (split == "all" || entry.Split() == split) by_group[entry.group].push_back(entry);
     }
     for (auto& [group, members] : by_group) {
       std::sort(members.begin(), members.end(), [](const auto& a, const auto& b) { return a.view < b.view; });

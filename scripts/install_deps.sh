@@ -99,9 +99,10 @@ else
   log "COLMAP source $(cat "$src_dir/.colmap-extended-version") already in $src_dir"
 fi
 
-# --- texture packages for the rendered test scenes (extracted, not installed) ------------------------
-# The scenes use photos from these packages; scripts/scenes/SOURCES.md records files and licences.
-readonly TEXTURE_PACKAGES=(cube2-data python3-skimage plasma-workspace-wallpapers)
+# --- data packages, extracted, not installed -----------------------------------------------------------
+# Photo textures for the rendered scenes (scripts/scenes/SOURCES.md, scripts/data/README.md) and
+# open3d-gui-data's HDR cube maps, real panoramas for the rotation network (scripts/data/README.md).
+readonly TEXTURE_PACKAGES=(cube2-data python3-skimage plasma-workspace-wallpapers open3d-gui-data)
 texture_root="${COLMAP_EXTENDED_CACHE:-/var/cache/colmap-extended}/texture-packages"
 for p in "${TEXTURE_PACKAGES[@]}"; do
   [[ -f $texture_root/.$p.extracted ]] && continue
@@ -113,3 +114,17 @@ for p in "${TEXTURE_PACKAGES[@]}"; do
   touch "$texture_root/.$p.extracted"
   log "extracted texture package $p into $texture_root"
 done
+
+# --- npm @pmndrs/assets: 18 CC0 HDRI panoramas (base64 EXR inside hdri/*.exr.js), unpacked, pinned -------
+readonly PMNDRS_ASSETS_VERSION=1.7.0
+pmndrs_dir="$texture_root/npm/pmndrs-assets-$PMNDRS_ASSETS_VERSION"
+if [[ ! -f $pmndrs_dir/.unpacked ]]; then
+  command -v npm >/dev/null || apt-get install -y -qq npm
+  tmp=$(mktemp -d)
+  (cd "$tmp" && npm pack --silent "@pmndrs/assets@$PMNDRS_ASSETS_VERSION" >/dev/null)
+  mkdir -p "$pmndrs_dir"
+  tar -xzf "$tmp"/pmndrs-assets-*.tgz -C "$pmndrs_dir" --strip-components=1 package/hdri package/package.json
+  rm -rf "$tmp"
+  touch "$pmndrs_dir/.unpacked"
+  log "unpacked npm @pmndrs/assets $PMNDRS_ASSETS_VERSION into $pmndrs_dir"
+fi

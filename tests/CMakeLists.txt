@@ -16,6 +16,7 @@ target_compile_definitions(colmapx_test_support PUBLIC
 
 # Unit and component tests: seconds each, no rendered scenes.
 add_executable(fast_tests
+  cube_map_test.cc
   linked_libraries_test.cc
   panorama_crops_test.cc
   prior_formats_test.cc

@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
 #include <fstream>
 #include <sstream>
@@ -110,6 +111,11 @@ std::filesystem::path SceneFolder(const std::string& scene) {
 
 std::filesystem::path RoomTurnWorkspace() {
   return std::filesystem::path(COLMAPX_TEST_SCRATCH) / "room_turn_workspace";
+}
+
+std::filesystem::path DataPackagesFolder() {
+  const char* cache = std::getenv("COLMAP_EXTENDED_CACHE");
+  return std::filesystem::path(cache != nullptr ? cache : "/var/cache/colmap-extended") / "texture-packages";
 }
 
 }  // namespace colmapx::testing

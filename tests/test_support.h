@@ -51,6 +51,9 @@ std::filesystem::path ScratchFolder(const std::string& name);
 std::string ColmapExtended();   // ours
 std::string DebianColmap();     // the stock Debian binary, an independent reader
 std::filesystem::path SceneFolder(const std::string& scene);  // rendered by the scene fixtures
+// Where scripts/install_deps.sh unpacks data packages (texture-packages/ under $COLMAP_EXTENDED_CACHE,
+// default /var/cache/colmap-extended).
+std::filesystem::path DataPackagesFolder();
 // The COLMAP workspace (database.db, sparse/) that the room_turn reconstruction test leaves behind for the
 // tests that need a real database (CTest fixture room_turn_workspace). Read it; copy before writing.
 std::filesystem::path RoomTurnWorkspace();
