@@ -1,6 +1,8 @@
 // Files of the model side: image reading with clear errors, the pair manifest, weights + sidecar
 // (bit-identical reload, wrong preset, truncated file), and panorama_pair_generator through the binary.
 #include <fstream>
+#include <map>
+#include <set>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
@@ -134,6 +136,36 @@ TEST(PanoramaPairGenerator, WritesCropsAndAManifestOfTheRequestedClasses) {
   EXPECT_NE(refused.exit_code, 0);
   EXPECT_NE(refused.output.find("not overwriting"), std::string::npos) << refused.output;
   EXPECT_FALSE(fs::exists(folder / "user_folder.partial"));
+}
+
+TEST(PanoramaPairGenerator, ThePanoramaListsSplitColumnChoosesThePanoramas) {
+  const fs::path folder = ScratchFolder("panorama_pair_generator_split");
+  fs::create_directories(folder / "panoramas");
+  cv::Mat panorama(128, 256, CV_8UC3);
+  cv::randu(panorama, 0, 255);
+  std::ofstream list(folder / "panoramas.csv");
+  list << "panorama_id,scene_id,kind,view,file,split\n";
+  for (const std::string name : {"a", "b", "c"}) {
+    cv::imwrite((folder / "panoramas" / (name + ".png")).string(), panorama);
+    list << name << "," << name << ",indoor,0,panoramas/" << name << ".png," << (name == "b" ? "test" : "train") << "\n";
+  }
+  list.close();
+  const auto generate = [&](const std::string& split, const std::string& output) {
+    return RunCommand(testing::ColmapExtended() + " panorama_pair_generator --input_path " +
+                      (folder / "panoramas.csv").string() + " --output_path " + (folder / output).string() +
+                      " --split " + split + " --num_large 4 --num_small 0 --num_none 0 --image_size 32");
+  };
+  const auto test = generate("test", "test_pairs");
+  ASSERT_EQ(test.exit_code, 0) << test.output;
+  for (const PairRecord& p : ReadPairManifest((folder / "test_pairs/pairs.csv").string())) EXPECT_EQ(p.panorama_id, "b");
+  const auto train = generate("train", "train_pairs");
+  ASSERT_EQ(train.exit_code, 0) << train.output;
+  std::set<std::string> train_panoramas;
+  for (const PairRecord& p : ReadPairManifest((folder / "train_pairs/pairs.csv").string())) {
+    train_panoramas.insert(p.panorama_id);
+  }
+  EXPECT_EQ(train_panoramas, (std::set<std::string>{"a", "c"}));
+  EXPECT_NE(generate("val", "val_pairs").exit_code, 0);  // no val panorama: an error, not an empty manifest
 }
 
 }  // namespace
