@@ -2,6 +2,7 @@
 add_library(colmapx_model
   cross_image_encoder.cc
   cube_map.cc
+  dense_correlation_network.cc
   image_io.cc
   network_input.cc
   pair_manifest.cc

@@ -28,18 +28,19 @@ int64_t ReadCheckpointStep(const fs::path& folder) {
   return nlohmann::json::parse(stream).value("step", int64_t{0});
 }
 
-void SaveCheckpoint(RotationNetwork& network, torch::optim::Adam& optimizer, const fs::path& folder, int64_t step,
+void SaveCheckpoint(TrainablePairModel& model, torch::optim::Adam& optimizer, const fs::path& folder, int64_t step,
                     nlohmann::json sidecar) {
   const std::string optimizer_partial = (folder / "last.optimizer.pt.partial").string();
   torch::save(optimizer, optimizer_partial);
   fs::rename(optimizer_partial, folder / "last.optimizer.pt");
   sidecar["step"] = step;
-  SaveRotationWeights(network, (folder / "last.pt").string(), sidecar);  // the sidecar (with step) goes last
+  model.Save((folder / "last.pt").string(), sidecar);  // the sidecar (with step) goes last
 }
 
-std::string ValidationSummary(RotationNetwork& network, const PairDataset& val, std::ofstream& log_csv,
+// The validation loss is the quaternion loss of the predictions for every model, so runs compare.
+std::string ValidationSummary(TrainablePairModel& model, const PairDataset& val, std::ofstream& log_csv,
                               int64_t step, double train_loss) {
-  const torch::Tensor predicted = PredictPairs(network, val);
+  const torch::Tensor predicted = PredictPairs(model, val);
   const double val_loss = SignInvariantQuaternionLoss(predicted, val.cam2_from_cam1).item<double>();
   const std::vector<double> errors = GeodesicErrorsDeg(predicted, val.cam2_from_cam1);
   std::ostringstream text;
@@ -66,6 +67,7 @@ PairDataset PairDataset::FromPairs(const std::vector<PairRecord>& pairs, int ima
   data.images1 = torch::empty({n, 3, image_size, image_size}, torch::kUInt8);
   data.images2 = torch::empty({n, 3, image_size, image_size}, torch::kUInt8);
   data.cam2_from_cam1 = torch::empty({n, 4}, torch::kFloat32);
+  data.views_deg = torch::empty({n, 4}, torch::kFloat32);
   for (int64_t k = 0; k < n; ++k) {
     const PairRecord& pair = pairs[k];
     for (const auto& [path, target] : {std::pair{pair.image1_path, data.images1}, std::pair{pair.image2_path, data.images2}}) {
@@ -77,6 +79,8 @@ PairDataset PairDataset::FromPairs(const std::vector<PairRecord>& pairs, int ima
       target[k].copy_(RgbTensorFromImage(image));
     }
     for (int c = 0; c < 4; ++c) data.cam2_from_cam1[k][c] = static_cast<float>(pair.cam2_from_cam1(c));
+    const double views[4] = {pair.view1.yaw_deg, pair.view1.pitch_deg, pair.view2.yaw_deg, pair.view2.pitch_deg};
+    for (int c = 0; c < 4; ++c) data.views_deg[k][c] = static_cast<float>(views[c]);
     data.overlap.push_back(pair.overlap);
   }
   return data;
@@ -90,21 +94,22 @@ PairDataset PairDataset::Subset(int64_t max_pairs) const {
   subset.images1 = images1.index_select(0, index);
   subset.images2 = images2.index_select(0, index);
   subset.cam2_from_cam1 = cam2_from_cam1.index_select(0, index);
+  subset.views_deg = views_deg.index_select(0, index);
   for (int64_t k = 0; k < max_pairs; ++k) subset.overlap.push_back(overlap[index[k].item<int64_t>()]);
   return subset;
 }
 
-torch::Tensor PredictPairs(RotationNetwork& network, const PairDataset& data, int batch_size) {
+torch::Tensor PredictPairs(TrainablePairModel& model, const PairDataset& data, int batch_size) {
   torch::NoGradGuard no_grad;
-  const bool was_training = network->is_training();
-  network->eval();
+  const bool was_training = model.Module().is_training();
+  model.Module().eval();
   std::vector<torch::Tensor> outputs;
   for (int64_t start = 0; start < data.size(); start += batch_size) {
     const int64_t end = std::min(data.size(), start + batch_size);
-    outputs.push_back(network(NormalizeForNetwork(data.images1.slice(0, start, end)),
-                              NormalizeForNetwork(data.images2.slice(0, start, end))));
+    outputs.push_back(model.Predict(NormalizeForNetwork(data.images1.slice(0, start, end)),
+                                    NormalizeForNetwork(data.images2.slice(0, start, end))));
   }
-  network->train(was_training);
+  model.Module().train(was_training);
   return outputs.empty() ? torch::empty({0, 4}) : torch::cat(outputs, 0);
 }
 
@@ -119,10 +124,10 @@ std::vector<double> GeodesicErrorsDeg(const torch::Tensor& predicted, const torc
   return errors;
 }
 
-TrainingResult TrainRotationNetwork(RotationNetwork& network, const PairDataset& train, const PairDataset& val,
-                                    const TrainingOptions& options) {
+TrainingResult TrainPairModel(TrainablePairModel& model, const PairDataset& train, const PairDataset& val,
+                              const TrainingOptions& options) {
   if (train.size() == 0) throw std::invalid_argument("no training pairs");
-  torch::optim::Adam optimizer(network->parameters(), torch::optim::AdamOptions(options.learning_rate)
+  torch::optim::Adam optimizer(model.Module().parameters(), torch::optim::AdamOptions(options.learning_rate)
                                                           .betas({0.9, 0.999})
                                                           .eps(1e-10));
   TrainingResult result;
@@ -132,7 +137,7 @@ TrainingResult TrainRotationNetwork(RotationNetwork& network, const PairDataset&
     fs::create_directories(folder);
     result.first_step = ReadCheckpointStep(folder);
     if (result.first_step > 0) {
-      torch::load(network, (folder / "last.pt").string());
+      model.LoadCheckpoint((folder / "last.pt").string());
       torch::load(optimizer, (folder / "last.optimizer.pt").string());
       options.log("resumed from " + (folder / "last.pt").string() + " at step " + std::to_string(result.first_step));
     }
@@ -140,7 +145,7 @@ TrainingResult TrainRotationNetwork(RotationNetwork& network, const PairDataset&
     log_csv.open(folder / "log.csv", std::ios::app);
     if (new_log) log_csv << "step,train_loss,val_loss,val_median_large_deg,val_median_small_deg,val_median_none_deg\n";
   }
-  network->train();
+  model.Module().train();
   const int64_t n = train.size(), batch = std::min<int64_t>(options.batch_size, n);
   const int64_t batches_per_epoch = n / batch;
   torch::Tensor order;
@@ -158,6 +163,7 @@ TrainingResult TrainRotationNetwork(RotationNetwork& network, const PairDataset&
     const torch::Tensor index = order.slice(0, (step % batches_per_epoch) * batch, (step % batches_per_epoch + 1) * batch);
     torch::Tensor images1 = train.images1.index_select(0, index), images2 = train.images2.index_select(0, index);
     torch::Tensor target = train.cam2_from_cam1.index_select(0, index);
+    torch::Tensor views = train.views_deg.index_select(0, index);
     if (options.swap_augmentation) {
       torch::Generator generator = at::detail::createCPUGenerator(options.seed * 7919 + step);
       const torch::Tensor swap = torch::rand({batch}, generator) < 0.5;
@@ -165,6 +171,7 @@ TrainingResult TrainRotationNetwork(RotationNetwork& network, const PairDataset&
       std::tie(images1, images2) = std::make_tuple(torch::where(swap_images, images2, images1),
                                                    torch::where(swap_images, images1, images2));
       target = torch::where(swap.view({batch, 1}), InvertQuaternions(target), target);
+      views = torch::where(swap.view({batch, 1}), views.index_select(1, torch::tensor({2, 3, 0, 1})), views);
     }
     const double progress = options.steps > 1 ? static_cast<double>(step) / (options.steps - 1) : 0.0;
     for (auto& group : optimizer.param_groups()) {
@@ -172,8 +179,7 @@ TrainingResult TrainRotationNetwork(RotationNetwork& network, const PairDataset&
           .lr(options.learning_rate * (1.0 - progress * (1.0 - options.final_lr_fraction)));
     }
     optimizer.zero_grad();
-    const torch::Tensor loss = SignInvariantQuaternionLoss(
-        network(NormalizeForNetwork(images1), NormalizeForNetwork(images2)), target);
+    const torch::Tensor loss = model.Loss(NormalizeForNetwork(images1), NormalizeForNetwork(images2), target, views);
     loss.backward();
     optimizer.step();
     running_loss += loss.item<double>();
@@ -194,13 +200,54 @@ TrainingResult TrainRotationNetwork(RotationNetwork& network, const PairDataset&
     const bool last = step + 1 == options.steps;
     if (val.size() > 0 && ((step + 1) % options.validate_every == 0 || last)) {
       std::ofstream no_log;
-      options.log(ValidationSummary(network, val, log_csv.is_open() ? log_csv : no_log, step + 1, result.last_train_loss));
+      options.log(ValidationSummary(model, val, log_csv.is_open() ? log_csv : no_log, step + 1, result.last_train_loss));
     }
     if (!options.checkpoint_dir.empty() && ((step + 1) % options.checkpoint_every == 0 || last)) {
-      SaveCheckpoint(network, optimizer, options.checkpoint_dir, step + 1, options.sidecar);
+      SaveCheckpoint(model, optimizer, options.checkpoint_dir, step + 1, options.sidecar);
     }
   }
   return result;
 }
+
+TrainingResult TrainRotationNetwork(RotationNetwork& network, const PairDataset& train, const PairDataset& val,
+                                    const TrainingOptions& options) {
+  CascadedAttentionTrainee model(network);
+  return TrainPairModel(model, train, val, options);
+}
+
+torch::Tensor PredictPairs(RotationNetwork& network, const PairDataset& data, int batch_size) {
+  CascadedAttentionTrainee model(network);
+  return PredictPairs(model, data, batch_size);
+}
+
+torch::Tensor CascadedAttentionTrainee::Loss(const torch::Tensor& images1, const torch::Tensor& images2,
+                                             const torch::Tensor& cam2_from_cam1, const torch::Tensor&) {
+  return SignInvariantQuaternionLoss(network_(images1, images2), cam2_from_cam1);
+}
+
+torch::Tensor CascadedAttentionTrainee::Predict(const torch::Tensor& images1, const torch::Tensor& images2) {
+  return network_(images1, images2);
+}
+
+void CascadedAttentionTrainee::Save(const std::string& weights_path, const nlohmann::json& sidecar) {
+  SaveRotationWeights(network_, weights_path, sidecar);
+}
+
+void CascadedAttentionTrainee::LoadCheckpoint(const std::string& weights_path) { torch::load(network_, weights_path); }
+
+torch::Tensor DenseCorrVolTrainee::Loss(const torch::Tensor& images1, const torch::Tensor& images2,
+                                        const torch::Tensor&, const torch::Tensor& views_deg) {
+  return DenseCorrVolLoss(network_(images1, images2), views_deg);
+}
+
+torch::Tensor DenseCorrVolTrainee::Predict(const torch::Tensor& images1, const torch::Tensor& images2) {
+  return DecodeDenseCorrVol(network_(images1, images2));
+}
+
+void DenseCorrVolTrainee::Save(const std::string& weights_path, const nlohmann::json& sidecar) {
+  SaveDenseCorrVolWeights(network_, weights_path, sidecar);
+}
+
+void DenseCorrVolTrainee::LoadCheckpoint(const std::string& weights_path) { torch::load(network_, weights_path); }
 
 }  // namespace colmapx

@@ -1,5 +1,7 @@
-// Training the rotation network on a pair manifest: Adam (lr 5e-4, betas 0.9 / 0.999, eps 1e-10), batch 20,
-// the sign-invariant quaternion L2 loss; checkpoints every N steps and resumes from the last one.
+// Training a relative-rotation network on a pair manifest: Adam (lr 5e-4, betas 0.9 / 0.999, eps 1e-10),
+// batch 20; checkpoints every N steps and resumes from the last one. The cascaded-attention network trains
+// with the sign-invariant quaternion L2 loss, the DenseCorrVol baseline with its three cross-entropies, by
+// the same loop (TrainablePairModel).
 #pragma once
 
 #include <functional>
@@ -10,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "model/dense_correlation_network.h"
 #include "model/pair_manifest.h"
 #include "model/rotation_network.h"
 
@@ -19,6 +22,7 @@ namespace colmapx {
 struct PairDataset {
   torch::Tensor images1, images2;  // (N, 3, S, S) uint8
   torch::Tensor cam2_from_cam1;    // (N, 4) float, w x y z
+  torch::Tensor views_deg;         // (N, 4) float: yaw1, pitch1, yaw2, pitch2 of the crops
   std::vector<OverlapClass> overlap;
 
   int64_t size() const { return images1.defined() ? images1.size(0) : 0; }
@@ -54,12 +58,57 @@ struct TrainingResult {
   double last_train_loss = 0.0;
 };
 
-// Trains `network` in place. The batch order is a function of (seed, epoch), so a resumed run sees the
-// same batches as an uninterrupted one.
+// What the training loop needs of a network. Images are ImageNet-normalized (B, 3, S, S) batches.
+class TrainablePairModel {
+ public:
+  virtual ~TrainablePairModel() = default;
+  virtual torch::nn::Module& Module() = 0;
+  virtual torch::Tensor Loss(const torch::Tensor& images1, const torch::Tensor& images2,
+                             const torch::Tensor& cam2_from_cam1, const torch::Tensor& views_deg) = 0;
+  virtual torch::Tensor Predict(const torch::Tensor& images1, const torch::Tensor& images2) = 0;  // (B, 4)
+  // Weights file + sidecar (model/rotation_weights.h); LoadCheckpoint restores only the parameters.
+  virtual void Save(const std::string& weights_path, const nlohmann::json& sidecar) = 0;
+  virtual void LoadCheckpoint(const std::string& weights_path) = 0;
+};
+
+class CascadedAttentionTrainee : public TrainablePairModel {
+ public:
+  explicit CascadedAttentionTrainee(RotationNetwork network) : network_(std::move(network)) {}
+  torch::nn::Module& Module() override { return *network_; }
+  torch::Tensor Loss(const torch::Tensor& images1, const torch::Tensor& images2, const torch::Tensor& cam2_from_cam1,
+                     const torch::Tensor& views_deg) override;
+  torch::Tensor Predict(const torch::Tensor& images1, const torch::Tensor& images2) override;
+  void Save(const std::string& weights_path, const nlohmann::json& sidecar) override;
+  void LoadCheckpoint(const std::string& weights_path) override;
+
+ private:
+  RotationNetwork network_;
+};
+
+class DenseCorrVolTrainee : public TrainablePairModel {
+ public:
+  explicit DenseCorrVolTrainee(DenseCorrVolNetwork network) : network_(std::move(network)) {}
+  torch::nn::Module& Module() override { return *network_; }
+  torch::Tensor Loss(const torch::Tensor& images1, const torch::Tensor& images2, const torch::Tensor& cam2_from_cam1,
+                     const torch::Tensor& views_deg) override;
+  torch::Tensor Predict(const torch::Tensor& images1, const torch::Tensor& images2) override;
+  void Save(const std::string& weights_path, const nlohmann::json& sidecar) override;
+  void LoadCheckpoint(const std::string& weights_path) override;
+
+ private:
+  DenseCorrVolNetwork network_;
+};
+
+// Trains `model` in place. The batch order is a function of (seed, epoch), so a resumed run sees the
+// same batches as an uninterrupted one. Swap augmentation exchanges the images, inverts the ground truth
+// and exchanges the views.
+TrainingResult TrainPairModel(TrainablePairModel& model, const PairDataset& train, const PairDataset& val,
+                              const TrainingOptions& options);
 TrainingResult TrainRotationNetwork(RotationNetwork& network, const PairDataset& train, const PairDataset& val,
                                     const TrainingOptions& options);
 
 // Eval-mode predictions (B, 4) of every pair, in batches.
+torch::Tensor PredictPairs(TrainablePairModel& model, const PairDataset& data, int batch_size = 32);
 torch::Tensor PredictPairs(RotationNetwork& network, const PairDataset& data, int batch_size = 32);
 
 // Geodesic errors in degrees of predicted quaternions (N, 4) against the dataset's ground truth.

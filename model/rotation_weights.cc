@@ -11,6 +11,7 @@ namespace colmapx {
 namespace {
 
 constexpr const char* kFormat = "colmap-extended rotation network v1";
+constexpr const char* kDenseCorrVolFormat = "colmap-extended densecorrvol v1";
 
 void RenameOrThrow(const std::string& from, const std::string& to) {
   std::error_code error;
@@ -32,12 +33,15 @@ void WriteRotationSidecar(const std::string& weights_path, const nlohmann::json&
   RenameOrThrow(partial, path);
 }
 
-void SaveRotationWeights(RotationNetwork& network, const std::string& weights_path, nlohmann::json sidecar) {
-  sidecar["format"] = kFormat;
-  sidecar["preset"] = network->config.preset;
-  sidecar["config"] = network->config.ToJson();
-  sidecar["input"] = {{"color", "RGB"}, {"range", "[0, 1]"}, {"mean", {0.485, 0.456, 0.406}},
-                      {"std", {0.229, 0.224, 0.225}}, {"fov_deg", 90.0}, {"size", network->config.image_size}};
+namespace {
+
+nlohmann::json InputNormalization(int image_size) {
+  return {{"color", "RGB"}, {"range", "[0, 1]"}, {"mean", {0.485, 0.456, 0.406}},
+          {"std", {0.229, 0.224, 0.225}}, {"fov_deg", 90.0}, {"size", image_size}};
+}
+
+template <typename Holder>
+void SaveModuleWithSidecar(Holder& network, const std::string& weights_path, const nlohmann::json& sidecar) {
   const std::string partial = weights_path + ".partial";
   try {
     torch::save(network, partial);
@@ -48,39 +52,77 @@ void SaveRotationWeights(RotationNetwork& network, const std::string& weights_pa
   WriteRotationSidecar(weights_path, sidecar);
 }
 
-LoadedRotationNetwork LoadRotationWeights(const std::string& weights_path, const std::string& expected_preset) {
+// The sidecar of `weights_path`, checked to be of `format` (described as `what` in errors).
+nlohmann::json ReadSidecar(const std::string& weights_path, const std::string& format, const std::string& what) {
   const std::string sidecar_path = SidecarPath(weights_path);
   if (!std::filesystem::is_regular_file(weights_path)) throw std::runtime_error(weights_path + ": no such weights file");
   std::ifstream stream(sidecar_path);
   if (!stream) throw std::runtime_error(sidecar_path + ": missing sidecar of the weights (preset and sizes)");
-  LoadedRotationNetwork loaded;
+  nlohmann::json sidecar;
   try {
-    loaded.sidecar = nlohmann::json::parse(stream);
+    sidecar = nlohmann::json::parse(stream);
   } catch (const nlohmann::json::exception& error) {
     throw std::runtime_error(sidecar_path + ": not valid JSON: " + error.what());
   }
-  if (loaded.sidecar.value("format", "") != kFormat) {
-    throw std::runtime_error(sidecar_path + ": not a colmap-extended rotation network sidecar");
-  }
-  const std::string preset = loaded.sidecar.value("preset", "");
-  if (!expected_preset.empty() && preset != expected_preset) {
-    throw std::runtime_error(weights_path + ": weights of preset '" + preset + "', expected '" + expected_preset + "'");
-  }
-  RotationNetworkConfig config;
+  if (sidecar.value("format", "") != format) throw std::runtime_error(sidecar_path + ": not a " + what + " sidecar");
+  return sidecar;
+}
+
+template <typename Holder>
+void LoadModuleOrThrow(Holder& network, const std::string& weights_path, const std::string& preset) {
   try {
-    config = RotationNetworkConfig::FromJson(loaded.sidecar.at("config"));
-    loaded.network = RotationNetwork(config);
-  } catch (const std::exception& error) {
-    throw std::runtime_error(sidecar_path + ": " + error.what());
-  }
-  try {
-    torch::load(loaded.network, weights_path);
+    torch::load(network, weights_path);
   } catch (const c10::Error& error) {
     throw std::runtime_error(weights_path + ": cannot load into a '" + preset +
                              "' network (truncated file, or weights of another configuration): " +
                              error.what_without_backtrace());
   }
-  loaded.network->eval();
+  network->eval();
+}
+
+}  // namespace
+
+void SaveRotationWeights(RotationNetwork& network, const std::string& weights_path, nlohmann::json sidecar) {
+  sidecar["format"] = kFormat;
+  sidecar["preset"] = network->config.preset;
+  sidecar["config"] = network->config.ToJson();
+  sidecar["input"] = InputNormalization(network->config.image_size);
+  SaveModuleWithSidecar(network, weights_path, sidecar);
+}
+
+LoadedRotationNetwork LoadRotationWeights(const std::string& weights_path, const std::string& expected_preset) {
+  LoadedRotationNetwork loaded;
+  loaded.sidecar = ReadSidecar(weights_path, kFormat, "colmap-extended rotation network");
+  const std::string preset = loaded.sidecar.value("preset", "");
+  if (!expected_preset.empty() && preset != expected_preset) {
+    throw std::runtime_error(weights_path + ": weights of preset '" + preset + "', expected '" + expected_preset + "'");
+  }
+  try {
+    loaded.network = RotationNetwork(RotationNetworkConfig::FromJson(loaded.sidecar.at("config")));
+  } catch (const std::exception& error) {
+    throw std::runtime_error(SidecarPath(weights_path) + ": " + error.what());
+  }
+  LoadModuleOrThrow(loaded.network, weights_path, preset);
+  return loaded;
+}
+
+void SaveDenseCorrVolWeights(DenseCorrVolNetwork& network, const std::string& weights_path, nlohmann::json sidecar) {
+  sidecar["format"] = kDenseCorrVolFormat;
+  sidecar["preset"] = network->config.preset;
+  sidecar["config"] = network->config.ToJson();
+  sidecar["input"] = InputNormalization(network->config.backbone.image_size);
+  SaveModuleWithSidecar(network, weights_path, sidecar);
+}
+
+LoadedDenseCorrVol LoadDenseCorrVolWeights(const std::string& weights_path) {
+  LoadedDenseCorrVol loaded;
+  loaded.sidecar = ReadSidecar(weights_path, kDenseCorrVolFormat, "colmap-extended DenseCorrVol");
+  try {
+    loaded.network = DenseCorrVolNetwork(DenseCorrVolConfig::FromJson(loaded.sidecar.at("config")));
+  } catch (const std::exception& error) {
+    throw std::runtime_error(SidecarPath(weights_path) + ": " + error.what());
+  }
+  LoadModuleOrThrow(loaded.network, weights_path, loaded.sidecar.value("preset", ""));
   return loaded;
 }
 

@@ -1,12 +1,13 @@
-// Weights files of the rotation network: WEIGHTS (torch::save of the module) + WEIGHTS.json (sidecar:
-// format, preset, every config field, input normalization, the uncertainty calibration, the training data's
-// manifest hash, the training command and step).
+// Weights files of the rotation network and of the DenseCorrVol baseline: WEIGHTS (torch::save of the
+// module) + WEIGHTS.json (sidecar: format, preset, every config field, input normalization, the uncertainty
+// calibration, the training data's manifest hash, the training command and step).
 #pragma once
 
 #include <string>
 
 #include <nlohmann/json.hpp>
 
+#include "model/dense_correlation_network.h"
 #include "model/rotation_network.h"
 
 namespace colmapx {
@@ -26,6 +27,16 @@ void SaveRotationWeights(RotationNetwork& network, const std::string& weights_pa
 // preset other than `expected_preset` (when not empty), or weights that do not load into the sidecar's
 // network (truncated, or another configuration). The network is returned in eval mode.
 LoadedRotationNetwork LoadRotationWeights(const std::string& weights_path, const std::string& expected_preset = "");
+
+struct LoadedDenseCorrVol {
+  DenseCorrVolNetwork network{nullptr};
+  nlohmann::json sidecar;
+};
+
+// As SaveRotationWeights / LoadRotationWeights, with a sidecar format of its own: a DenseCorrVol file is
+// refused where rotation network weights are expected and the other way round.
+void SaveDenseCorrVolWeights(DenseCorrVolNetwork& network, const std::string& weights_path, nlohmann::json sidecar);
+LoadedDenseCorrVol LoadDenseCorrVolWeights(const std::string& weights_path);
 
 // Rewrites only the sidecar (e.g. after calibrating the uncertainty), atomically.
 void WriteRotationSidecar(const std::string& weights_path, const nlohmann::json& sidecar);

@@ -22,7 +22,7 @@ add_library(colmapx_plugin
   view_graph_drawing.cc)
 target_include_directories(colmapx_plugin PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(colmapx_plugin PRIVATE
-  COLMAPX_DEFAULT_WEIGHTS="${PROJECT_SOURCE_DIR}/model/weights/compact.pt")
+  COLMAPX_WEIGHTS_FOLDER="${PROJECT_SOURCE_DIR}/model/weights")
 target_link_libraries(colmapx_plugin PUBLIC colmapx_model colmapx_priors colmap_patched
                       nlohmann_json::nlohmann_json ${OpenCV_LIBS})
 

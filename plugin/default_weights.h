@@ -5,7 +5,8 @@
 
 namespace colmapx {
 
-// --weights if given, else the shipped default; throws std::runtime_error when neither exists.
-std::string ResolveWeightsPath(const std::string& weights_option);
+// --weights if given, else the shipped file of that name in model/weights/ (compact.pt: the rotation
+// network; densecorrvol_compact.pt: the DenseCorrVol baseline); throws std::runtime_error when neither exists.
+std::string ResolveWeightsPath(const std::string& weights_option, const std::string& shipped_name = "compact.pt");
 
 }  // namespace colmapx

@@ -1,5 +1,7 @@
 // rotation_model_evaluator: a pair manifest + weights (and/or baselines) -> the seed paper's Table 1 as
-// Markdown and CSV, and every pair's prediction. --calibrate 1 fits the uncertainty calibration on this
+// Markdown and CSV, and every pair's prediction. Baselines: sift (OpenCV SIFT + RANSAC), densecorrvol (Cai
+// et al.'s network, --densecorrvol_weights, default the shipped model/weights/densecorrvol_compact.pt) and
+// identity. --calibrate 1 fits the uncertainty calibration on this
 // manifest (use validation pairs) and records it in the weights' sidecar, with the reliability curve.
 #include <filesystem>
 #include <iomanip>
@@ -11,6 +13,7 @@
 #include "model/panorama_crops.h"
 #include "model/rotation_estimator.h"
 #include "model/rotation_evaluation.h"
+#include "model/rotation_training.h"
 #include "model/rotation_weights.h"
 #include "model/sift_rotation_baseline.h"
 #include "plugin/atomic_file.h"
@@ -66,6 +69,24 @@ MethodResult EvaluateSift(const std::vector<PairRecord>& pairs, double fov_deg) 
   return result;
 }
 
+MethodResult EvaluateDenseCorrVol(const std::string& weights, const std::vector<PairRecord>& pairs) {
+  LoadedDenseCorrVol loaded = LoadDenseCorrVolWeights(weights);
+  DenseCorrVolTrainee model(loaded.network);
+  const PairDataset data = PairDataset::FromPairs(pairs, loaded.network->config.backbone.image_size);
+  const torch::Tensor predicted = PredictPairs(model, data).to(torch::kDouble);
+  MethodResult result{"DenseCorrVol " + loaded.sidecar.value("preset", "") + ":" + FileDigest(weights).substr(0, 8),
+                      {}, {}, {}, {}, nullptr};
+  for (size_t k = 0; k < pairs.size(); ++k) {
+    const auto q = predicted[static_cast<int64_t>(k)];
+    const QuaternionWxyz prediction(q[0].item<double>(), q[1].item<double>(), q[2].item<double>(), q[3].item<double>());
+    result.predictions.push_back(prediction);
+    result.sigma_deg.push_back(std::nan(""));
+    result.disagreement_deg.push_back(std::nan(""));
+    result.evaluated.push_back({pairs[k].overlap, true, GeodesicErrorDeg(prediction, pairs[k].cam2_from_cam1)});
+  }
+  return result;
+}
+
 // The rotation a method that learned nothing would predict: the identity. Its error is the pair's angle.
 MethodResult EvaluateIdentity(const std::vector<PairRecord>& pairs) {
   MethodResult result{"identity", {}, {}, {}, {}, nullptr};
@@ -96,7 +117,7 @@ std::string PredictionsCsv(const std::vector<PairRecord>& pairs, const std::vect
 }  // namespace
 
 int RunRotationModelEvaluator(int argc, char** argv) {
-  std::string manifest, weights, baselines, output_path;
+  std::string manifest, weights, densecorrvol_weights, baselines, output_path;
   int max_pairs = 0, num_threads = 2;
   double fov_deg = 90.0;
   bool network = true, calibrate = false;
@@ -104,7 +125,8 @@ int RunRotationModelEvaluator(int argc, char** argv) {
   options.AddRequiredOption("manifest", &manifest, "pairs.csv of panorama_pair_generator");
   options.AddDefaultOption("weights", &weights, "default: the shipped weights");
   options.AddDefaultOption("network", &network, "0: baselines only");
-  options.AddDefaultOption("baselines", &baselines, "comma-separated: sift, identity");
+  options.AddDefaultOption("baselines", &baselines, "comma-separated: sift, densecorrvol, identity");
+  options.AddDefaultOption("densecorrvol_weights", &densecorrvol_weights, "default: the shipped DenseCorrVol weights");
   options.AddRequiredOption("output_path", &output_path, "folder for table.md, table.csv, predictions.csv");
   options.AddDefaultOption("max_pairs", &max_pairs, "0: all");
   options.AddDefaultOption("fov_deg", &fov_deg);
@@ -132,10 +154,12 @@ int RunRotationModelEvaluator(int argc, char** argv) {
     for (std::string name; std::getline(names, name, ',');) {
       if (name == "sift") {
         methods.push_back(EvaluateSift(pairs, fov_deg));
+      } else if (name == "densecorrvol") {
+        methods.push_back(EvaluateDenseCorrVol(ResolveWeightsPath(densecorrvol_weights, "densecorrvol_compact.pt"), pairs));
       } else if (name == "identity") {
         methods.push_back(EvaluateIdentity(pairs));
       } else {
-        throw std::invalid_argument("unknown baseline '" + name + "' (available: sift, identity)");
+        throw std::invalid_argument("unknown baseline '" + name + "' (available: sift, densecorrvol, identity)");
       }
     }
     if (methods.empty()) throw std::invalid_argument("nothing to evaluate (--network 0 and no --baselines)");

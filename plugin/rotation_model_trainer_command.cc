@@ -1,7 +1,10 @@
-// rotation_model_trainer: trains the rotation network on pair manifests (panorama_pair_generator), with
-// checkpoints every N steps; re-running the same command resumes from the last checkpoint.
+// rotation_model_trainer: trains the rotation network (--architecture cascaded_attention, the default) or the
+// DenseCorrVol baseline (--architecture densecorrvol) on pair manifests (panorama_pair_generator; several
+// comma-separated manifests are concatenated), with checkpoints every N steps; re-running the same command
+// resumes from the last checkpoint.
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <sstream>
 
 #include "model/pair_manifest.h"
@@ -26,17 +29,64 @@ std::vector<PairRecord> KeepClasses(std::vector<PairRecord> pairs, const std::st
   return pairs;
 }
 
+std::vector<PairRecord> ReadPairManifests(const std::string& paths) {
+  std::vector<PairRecord> pairs;
+  std::stringstream stream(paths);
+  for (std::string path; std::getline(stream, path, ',');) {
+    const std::vector<PairRecord> more = ReadPairManifest(path);
+    pairs.insert(pairs.end(), more.begin(), more.end());
+  }
+  return pairs;
+}
+
+std::string ManifestsDigest(const std::string& paths) {
+  std::string digest;
+  std::stringstream stream(paths);
+  for (std::string path; std::getline(stream, path, ',');) digest += (digest.empty() ? "" : ",") + FileDigest(path);
+  return digest;
+}
+
+void CopyParametersAndBuffers(const torch::nn::Module& from, torch::nn::Module& to) {
+  torch::NoGradGuard no_grad;
+  const auto parameters = from.named_parameters();
+  for (auto& parameter : to.named_parameters()) parameter.value().copy_(parameters[parameter.key()]);
+  const auto buffers = from.named_buffers();
+  for (auto& buffer : to.named_buffers()) buffer.value().copy_(buffers[buffer.key()]);
+}
+
+struct Trainee {
+  std::unique_ptr<TrainablePairModel> model;
+  int image_size = 0;
+};
+
+Trainee MakeTrainee(const std::string& architecture, const std::string& preset, const std::string& init_weights) {
+  if (architecture == "cascaded_attention") {
+    RotationNetwork network(RotationNetworkConfig::FromSpec(preset));
+    if (!init_weights.empty()) {
+      CopyParametersAndBuffers(*LoadRotationWeights(init_weights, network->config.preset).network, *network);
+    }
+    return {std::make_unique<CascadedAttentionTrainee>(network), network->config.image_size};
+  }
+  if (architecture == "densecorrvol") {
+    DenseCorrVolNetwork network(DenseCorrVolConfig::FromPreset(preset));
+    if (!init_weights.empty()) CopyParametersAndBuffers(*LoadDenseCorrVolWeights(init_weights).network, *network);
+    return {std::make_unique<DenseCorrVolTrainee>(network), network->config.backbone.image_size};
+  }
+  throw std::invalid_argument("--architecture must be cascaded_attention or densecorrvol, not '" + architecture + "'");
+}
+
 }  // namespace
 
 int RunRotationModelTrainer(int argc, char** argv) {
-  std::string preset = "compact", train_manifest, val_manifest, output_path, checkpoint_path, overlap_classes = "all",
+  std::string architecture = "cascaded_attention", preset = "compact", train_manifest, val_manifest, output_path, checkpoint_path, overlap_classes = "all",
               init_weights;
   TrainingOptions training;
   int num_threads = 2, max_val_pairs = 300, seed = 1, steps = 1000;
   colmap::OptionManager options;
-  options.AddDefaultOption("preset", &preset, "paper or compact, optionally with overrides: compact:model_dim=64");
-  options.AddRequiredOption("train_manifest", &train_manifest);
-  options.AddDefaultOption("val_manifest", &val_manifest);
+  options.AddDefaultOption("architecture", &architecture, "cascaded_attention or densecorrvol (baseline)");
+  options.AddDefaultOption("preset", &preset, "paper or compact (cascaded_attention: with overrides, compact:model_dim=64)");
+  options.AddRequiredOption("train_manifest", &train_manifest, "pairs.csv, or several separated by commas");
+  options.AddDefaultOption("val_manifest", &val_manifest, "pairs.csv, or several separated by commas");
   options.AddRequiredOption("output_path", &output_path, "weights file (a .json sidecar is written beside it)");
   options.AddDefaultOption("checkpoint_path", &checkpoint_path, "default: OUTPUT_PATH.checkpoints");
   options.AddDefaultOption("init_weights", &init_weights, "start from these weights (e.g. a Large/Small stage)");
@@ -64,31 +114,23 @@ int RunRotationModelTrainer(int argc, char** argv) {
     std::ostringstream command;
     for (int k = 0; k < argc; ++k) command << (k ? " " : "") << argv[k];
     training.sidecar = {{"training_command", command.str()},
-                        {"train_manifest_digest", FileDigest(train_manifest)},
+                        {"train_manifest_digest", ManifestsDigest(train_manifest)},
                         {"overlap_classes", overlap_classes}};
-    RotationNetwork network(RotationNetworkConfig::FromSpec(preset));
-    if (!init_weights.empty()) {
-      LoadedRotationNetwork initial = LoadRotationWeights(init_weights, network->config.preset);
-      torch::NoGradGuard no_grad;
-      const auto source = initial.network->named_parameters();
-      for (auto& parameter : network->named_parameters()) parameter.value().copy_(source[parameter.key()]);
-      const auto source_buffers = initial.network->named_buffers();
-      for (auto& buffer : network->named_buffers()) buffer.value().copy_(source_buffers[buffer.key()]);
-    }
-    const int size = network->config.image_size;
+    Trainee trainee = MakeTrainee(architecture, preset, init_weights);
+    const int size = trainee.image_size;
     const PairDataset train =
-        PairDataset::FromPairs(KeepClasses(ReadPairManifest(train_manifest), overlap_classes), size);
+        PairDataset::FromPairs(KeepClasses(ReadPairManifests(train_manifest), overlap_classes), size);
     const PairDataset val = val_manifest.empty()
                                 ? PairDataset()
-                                : PairDataset::FromPairs(ReadPairManifest(val_manifest), size).Subset(max_val_pairs);
-    training.log("preset " + preset + ", " + std::to_string(train.size()) + " training pairs, " +
+                                : PairDataset::FromPairs(ReadPairManifests(val_manifest), size).Subset(max_val_pairs);
+    training.log(architecture + " preset " + preset + ", " + std::to_string(train.size()) + " training pairs, " +
                  std::to_string(val.size()) + " validation pairs, " + std::to_string(steps) + " steps of " +
                  std::to_string(training.batch_size));
-    const TrainingResult result = TrainRotationNetwork(network, train, val, training);
+    const TrainingResult result = TrainPairModel(*trainee.model, train, val, training);
     nlohmann::json sidecar = training.sidecar;
     sidecar["step"] = result.steps_done;
     sidecar["final_train_loss"] = result.last_train_loss;
-    SaveRotationWeights(network, output_path, sidecar);
+    trainee.model->Save(output_path, sidecar);
     training.log("weights: " + output_path + " (+ .json)");
   } catch (const std::exception& error) {
     std::cerr << "ERROR: rotation_model_trainer: " << error.what() << std::endl;

@@ -1,0 +1,137 @@
+#include "model/dense_correlation_network.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "model/panorama_pairs.h"
+
+namespace colmapx {
+namespace {
+
+int PooledSize(int size) { return size >= 2 ? size / 2 : size; }
+
+// Each head halves the volume's spatial size twice by stride and twice by pooling, as long as it is >= 2.
+int FlattenedHeadSize(int volume_size, const DenseCorrVolConfig& config) {
+  int size = PooledSize(std::max(1, (volume_size + 1) / 2));
+  size = PooledSize(std::max(1, (size + 1) / 2));
+  return 4 * config.head_planes[1] * size * size;
+}
+
+torch::Tensor PoolIfLarge(const torch::Tensor& x) {
+  return x.size(-1) >= 2 ? torch::avg_pool2d(x, 2) : x;
+}
+
+}  // namespace
+
+DenseCorrVolConfig DenseCorrVolConfig::Paper() {
+  DenseCorrVolConfig config;
+  config.preset = "paper";
+  config.backbone = RotationNetworkConfig::Paper();
+  config.backbone.feature_channels = 32;
+  return config;
+}
+
+DenseCorrVolConfig DenseCorrVolConfig::Compact() {
+  DenseCorrVolConfig config;
+  config.preset = "compact";
+  config.backbone = RotationNetworkConfig::Compact();
+  config.backbone.feature_channels = 32;
+  config.head_planes = {32, 16};
+  return config;
+}
+
+DenseCorrVolConfig DenseCorrVolConfig::FromPreset(const std::string& name) {
+  if (name == "paper") return Paper();
+  if (name == "compact") return Compact();
+  throw std::invalid_argument("unknown DenseCorrVol preset '" + name + "' (paper or compact)");
+}
+
+nlohmann::json DenseCorrVolConfig::ToJson() const {
+  return {{"preset", preset}, {"backbone", backbone.ToJson()}, {"head_planes", head_planes},
+          {"head_hidden_dim", head_hidden_dim}, {"angle_bins", angle_bins}};
+}
+
+DenseCorrVolConfig DenseCorrVolConfig::FromJson(const nlohmann::json& json) {
+  DenseCorrVolConfig config;
+  try {
+    for (const auto& item : json.items()) {
+      if (item.key() == "preset") {
+        item.value().get_to(config.preset);
+      } else if (item.key() == "backbone") {
+        config.backbone = RotationNetworkConfig::FromJson(item.value());
+      } else if (item.key() == "head_planes") {
+        item.value().get_to(config.head_planes);
+      } else if (item.key() == "head_hidden_dim") {
+        item.value().get_to(config.head_hidden_dim);
+      } else if (item.key() == "angle_bins") {
+        item.value().get_to(config.angle_bins);
+      } else {
+        throw std::invalid_argument("DenseCorrVol config: unknown field '" + item.key() + "'");
+      }
+    }
+  } catch (const nlohmann::json::exception& error) {
+    throw std::invalid_argument(std::string("DenseCorrVol config: wrong type: ") + error.what());
+  }
+  return config;
+}
+
+AngleClassificationHeadImpl::AngleClassificationHeadImpl(int volume_channels, int volume_size,
+                                                         const DenseCorrVolConfig& config) {
+  block1 = register_module("block1", PreActBottleneck(volume_channels, config.head_planes[0], 2));
+  block2 = register_module("block2", PreActBottleneck(4 * config.head_planes[0], config.head_planes[1], 2));
+  hidden = register_module("hidden", torch::nn::Linear(FlattenedHeadSize(volume_size, config), config.head_hidden_dim));
+  logits = register_module("logits", torch::nn::Linear(config.head_hidden_dim, config.angle_bins));
+}
+
+torch::Tensor AngleClassificationHeadImpl::forward(const torch::Tensor& volume) {
+  torch::Tensor x = PoolIfLarge(block1(volume));
+  x = PoolIfLarge(block2(x));
+  return logits(hidden(x.flatten(1)));  // no activation between the two linear layers, as Cai's code
+}
+
+DenseCorrVolNetworkImpl::DenseCorrVolNetworkImpl(const DenseCorrVolConfig& config_) : config(config_) {
+  config.backbone.Check();
+  backbone = register_module("backbone", ResUNetBackbone(config.backbone));
+  const int size = config.backbone.FeatureSize(), channels = size * size;
+  yaw_difference = register_module("yaw_difference", AngleClassificationHead(channels, size, config));
+  pitch1 = register_module("pitch1", AngleClassificationHead(channels, size, config));
+  pitch2 = register_module("pitch2", AngleClassificationHead(channels, size, config));
+}
+
+torch::Tensor DenseCorrVolNetworkImpl::forward(const torch::Tensor& images1, const torch::Tensor& images2) {
+  const int64_t batch = images1.size(0);
+  const torch::Tensor features = backbone(torch::cat({images1, images2}, 0));  // one Siamese pass
+  const torch::Tensor f1 = features.slice(0, 0, batch).flatten(2), f2 = features.slice(0, batch).flatten(2);
+  const int64_t channels = f1.size(1), size = features.size(-1);
+  // channel = image-2 pixel, spatial = image-1 pixel
+  const torch::Tensor volume =
+      torch::bmm(f2.transpose(1, 2), f1).div(std::sqrt(static_cast<double>(channels))).view({batch, -1, size, size});
+  return torch::stack({yaw_difference(volume), pitch1(volume), pitch2(volume)}, 1);
+}
+
+torch::Tensor DenseCorrVolLabels(const torch::Tensor& views_deg, int bins) {
+  const torch::Tensor v = views_deg.to(torch::kDouble);
+  const torch::Tensor yaw_difference = torch::remainder(v.select(1, 2) - v.select(1, 0) + 180.0, 360.0) - 180.0;
+  const torch::Tensor angles = torch::stack({yaw_difference, v.select(1, 1), v.select(1, 3)}, 1);
+  return torch::remainder(torch::floor((angles + 180.0) * (bins / 360.0)), bins).to(torch::kLong);
+}
+
+torch::Tensor DenseCorrVolLoss(const torch::Tensor& logits, const torch::Tensor& views_deg) {
+  const int64_t bins = logits.size(2);
+  const torch::Tensor labels = DenseCorrVolLabels(views_deg, static_cast<int>(bins));
+  return torch::nn::functional::cross_entropy(logits.reshape({-1, bins}), labels.reshape({-1})) * 3.0;
+}
+
+torch::Tensor DecodeDenseCorrVol(const torch::Tensor& logits) {
+  const int64_t bins = logits.size(2);
+  const torch::Tensor angles = (logits.argmax(2).to(torch::kDouble) + 0.5) * (360.0 / bins) - 180.0;
+  const auto a = angles.accessor<double, 2>();
+  torch::Tensor quaternions = torch::empty({logits.size(0), 4}, torch::kFloat32);
+  for (int64_t k = 0; k < logits.size(0); ++k) {
+    const QuaternionWxyz q = CropPairRotation(CropView{0.0, a[k][1]}, CropView{a[k][0], a[k][2]});
+    for (int c = 0; c < 4; ++c) quaternions[k][c] = static_cast<float>(q(c));
+  }
+  return quaternions;
+}
+
+}  // namespace colmapx

@@ -1,0 +1,70 @@
+// DenseCorrVol (Cai et al., "Extreme Rotation Estimation using Dense Correlation Volumes", CVPR 2021), the
+// baseline of the cascaded-attention paper: the same Siamese ResUNet (C = 32) -> 4-D correlation volume
+// laid out as (image-2 pixel) channels x (image-1 pixel) spatial -> three independent classification heads
+// of 360 one-degree bins for (yaw2 - yaw1, pitch1, pitch2) -> cross-entropy. Decoding takes each head's
+// most likely bin (its centre; Cai's code takes the lower edge, a 0.5 deg bias) and composes the crop
+// rotations: R = CamFromWorld(dyaw, pitch2) CamFromWorld(0, pitch1)^T, model/panorama_pairs.h.
+#pragma once
+
+#include <array>
+#include <string>
+
+#include <nlohmann/json.hpp>
+#include <torch/torch.h>
+
+#include "model/resunet_backbone.h"
+#include "model/rotation_network_config.h"
+
+namespace colmapx {
+
+struct DenseCorrVolConfig {
+  std::string preset = "paper";
+  RotationNetworkConfig backbone;        // only the ResUNet fields and image_size are used
+  std::array<int, 2> head_planes = {128, 64};  // the two bottlenecks of each head (outputs 4x)
+  int head_hidden_dim = 512;
+  int angle_bins = 360;
+
+  // Cai et al.: the paper backbone with C = 32 (32 x 32 features, 1024 x 32 x 32 volume).
+  static DenseCorrVolConfig Paper();
+  // The compact preset's backbone (8 x 8 features) with C = 32, heads scaled to the 64-channel volume: the
+  // same data and budget as the compact cascaded-attention network on 2 CPU cores.
+  static DenseCorrVolConfig Compact();
+  // "paper" or "compact"; throws std::invalid_argument naming another name.
+  static DenseCorrVolConfig FromPreset(const std::string& name);
+
+  nlohmann::json ToJson() const;
+  // Throws std::invalid_argument naming an unknown or mistyped field.
+  static DenseCorrVolConfig FromJson(const nlohmann::json& json);
+};
+
+struct AngleClassificationHeadImpl : torch::nn::Module {
+  AngleClassificationHeadImpl(int volume_channels, int volume_size, const DenseCorrVolConfig& config);
+  torch::Tensor forward(const torch::Tensor& volume);  // (B, F^2, F, F) -> (B, bins) logits
+
+  PreActBottleneck block1{nullptr}, block2{nullptr};
+  torch::nn::Linear hidden{nullptr}, logits{nullptr};
+};
+TORCH_MODULE(AngleClassificationHead);
+
+struct DenseCorrVolNetworkImpl : torch::nn::Module {
+  explicit DenseCorrVolNetworkImpl(const DenseCorrVolConfig& config);
+  // ImageNet-normalized (B, 3, S, S) pairs -> (B, 3, bins) logits of (yaw2 - yaw1, pitch1, pitch2).
+  torch::Tensor forward(const torch::Tensor& images1, const torch::Tensor& images2);
+
+  DenseCorrVolConfig config;
+  ResUNetBackbone backbone{nullptr};
+  AngleClassificationHead yaw_difference{nullptr}, pitch1{nullptr}, pitch2{nullptr};
+};
+TORCH_MODULE(DenseCorrVolNetwork);
+
+// Class labels (B, 3) of (yaw2 - yaw1 wrapped to [-180, 180), pitch1, pitch2) from views (B, 4) in degrees
+// (yaw1, pitch1, yaw2, pitch2): bin k covers [k - 180, k - 179) degrees.
+torch::Tensor DenseCorrVolLabels(const torch::Tensor& views_deg, int bins);
+
+// Summed cross-entropy of the three heads.
+torch::Tensor DenseCorrVolLoss(const torch::Tensor& logits, const torch::Tensor& views_deg);
+
+// (B, 3, bins) logits -> (B, 4) cam2_from_cam1 quaternions (w, x, y, z).
+torch::Tensor DecodeDenseCorrVol(const torch::Tensor& logits);
+
+}  // namespace colmapx
