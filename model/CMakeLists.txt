@@ -1,5 +1,6 @@
 # model/ knows no COLMAP.
 add_library(colmapx_model
+  attention_maps.cc
   cross_image_encoder.cc
   cube_map.cc
   dense_correlation_network.cc

@@ -35,6 +35,12 @@ torch::Tensor CrossImageEncoderLayerImpl::ForwardMasked(const torch::Tensor& tok
   return AfterAttention(tokens, attended);
 }
 
+std::pair<torch::Tensor, torch::Tensor> CrossImageEncoderLayerImpl::AttentionWeights(const torch::Tensor& tokens1,
+                                                                                     const torch::Tensor& tokens2) {
+  return {std::get<1>(attention->forward(tokens1, tokens2, tokens2, torch::Tensor(), /*need_weights=*/true)),
+          std::get<1>(attention->forward(tokens2, tokens1, tokens1, torch::Tensor(), /*need_weights=*/true))};
+}
+
 CrossImageEncoderImpl::CrossImageEncoderImpl(int num_layers, int model_dim, int num_heads, int ffn_dim,
                                              double dropout) {
   layers = register_module("layers", torch::nn::ModuleList());
@@ -54,6 +60,17 @@ torch::Tensor CrossImageEncoderImpl::ForwardMasked(torch::Tensor tokens, int tok
   const torch::Tensor mask = CrossImageAttentionMask(tokens_per_image).to(tokens.device(), tokens.scalar_type());
   for (const auto& layer : *layers) tokens = layer->as<CrossImageEncoderLayer>()->ForwardMasked(tokens, mask);
   return tokens;
+}
+
+std::vector<std::pair<torch::Tensor, torch::Tensor>> CrossImageEncoderImpl::AttentionWeights(torch::Tensor tokens1,
+                                                                                             torch::Tensor tokens2) {
+  std::vector<std::pair<torch::Tensor, torch::Tensor>> weights;
+  for (const auto& layer : *layers) {
+    auto* encoder_layer = layer->as<CrossImageEncoderLayer>();
+    weights.push_back(encoder_layer->AttentionWeights(tokens1, tokens2));
+    std::tie(tokens1, tokens2) = encoder_layer->forward(tokens1, tokens2);
+  }
+  return weights;
 }
 
 torch::Tensor CrossImageAttentionMask(int tokens_per_image) {

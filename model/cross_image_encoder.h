@@ -7,6 +7,7 @@
 #pragma once
 
 #include <utility>
+#include <vector>
 
 #include <torch/torch.h>
 
@@ -18,6 +19,9 @@ struct CrossImageEncoderLayerImpl : torch::nn::Module {
   std::pair<torch::Tensor, torch::Tensor> forward(const torch::Tensor& tokens1, const torch::Tensor& tokens2);
   // tokens: (2N, B, D), image 1 first -> same shape; attention_mask (2N, 2N) with -inf within images.
   torch::Tensor ForwardMasked(const torch::Tensor& tokens, const torch::Tensor& attention_mask);
+  // The layer's attention weights averaged over heads: (B, N, N) of image-1 queries over image-2 keys, and
+  // of image-2 queries over image-1 keys; each row sums to 1.
+  std::pair<torch::Tensor, torch::Tensor> AttentionWeights(const torch::Tensor& tokens1, const torch::Tensor& tokens2);
 
   torch::nn::MultiheadAttention attention{nullptr};
   torch::nn::Linear linear1{nullptr}, linear2{nullptr};
@@ -34,6 +38,8 @@ struct CrossImageEncoderImpl : torch::nn::Module {
   std::pair<torch::Tensor, torch::Tensor> forward(torch::Tensor tokens1, torch::Tensor tokens2);
   // The plain masked form over the concatenated tokens (2N, B, D).
   torch::Tensor ForwardMasked(torch::Tensor tokens, int tokens_per_image);
+  // Every layer's AttentionWeights, first layer first (the paper's Fig. 5 shows such maps).
+  std::vector<std::pair<torch::Tensor, torch::Tensor>> AttentionWeights(torch::Tensor tokens1, torch::Tensor tokens2);
 
   torch::nn::ModuleList layers{nullptr};
 };

@@ -37,13 +37,17 @@ torch::Tensor RotationNetworkImpl::Embed(const torch::Tensor& images) {
   return FeatureMapToTokens(projection(backbone(images))) + positional_encoding();
 }
 
-torch::Tensor RotationNetworkImpl::PairHead(const torch::Tensor& tokens1, const torch::Tensor& tokens2,
-                                            bool masked_encoder) {
+std::pair<torch::Tensor, torch::Tensor> RotationNetworkImpl::DecodeAgainstEachOther(const torch::Tensor& tokens1,
+                                                                                   const torch::Tensor& tokens2) {
   // Decoder-0, one set of weights for both directions: each image's tokens query the other's.
   // Then which image each token came from: every later stage treats the tokens as a set, so without this
   // the output would be the same for (I1, I2) and (I2, I1) and could not tell R from R^-1.
-  const torch::Tensor decoded1 = decoder0(tokens1, tokens2) + image_identity[0];
-  const torch::Tensor decoded2 = decoder0(tokens2, tokens1) + image_identity[1];
+  return {decoder0(tokens1, tokens2) + image_identity[0], decoder0(tokens2, tokens1) + image_identity[1]};
+}
+
+torch::Tensor RotationNetworkImpl::PairHead(const torch::Tensor& tokens1, const torch::Tensor& tokens2,
+                                            bool masked_encoder) {
+  const auto [decoded1, decoded2] = DecodeAgainstEachOther(tokens1, tokens2);
   torch::Tensor encoded;
   if (masked_encoder) {
     encoded = encoder->ForwardMasked(torch::cat({decoded1, decoded2}, 0), config.TokensPerImage());
@@ -61,6 +65,12 @@ torch::Tensor RotationNetworkImpl::PairHead(const torch::Tensor& tokens1, const 
 
 torch::Tensor RotationNetworkImpl::forward(const torch::Tensor& images1, const torch::Tensor& images2) {
   return PairHead(Embed(images1), Embed(images2));
+}
+
+std::vector<std::pair<torch::Tensor, torch::Tensor>> RotationNetworkImpl::EncoderAttention(const torch::Tensor& images1,
+                                                                                          const torch::Tensor& images2) {
+  const auto [decoded1, decoded2] = DecodeAgainstEachOther(Embed(images1), Embed(images2));
+  return encoder->AttentionWeights(decoded1, decoded2);
 }
 
 }  // namespace colmapx

@@ -28,6 +28,11 @@ struct RotationNetworkImpl : torch::nn::Module {
   // encoder in its plain masked 2N x 2N form (same result, for tests and benchmarks).
   torch::Tensor PairHead(const torch::Tensor& tokens1, const torch::Tensor& tokens2, bool masked_encoder = false);
   torch::Tensor forward(const torch::Tensor& images1, const torch::Tensor& images2);
+  // Decoder-0 in both directions plus the image identities: the tokens the encoder reads, (N, B, D) each.
+  std::pair<torch::Tensor, torch::Tensor> DecodeAgainstEachOther(const torch::Tensor& tokens1, const torch::Tensor& tokens2);
+  // The cross-image encoder's attention weights per layer for a pair (CrossImageEncoderImpl::AttentionWeights).
+  std::vector<std::pair<torch::Tensor, torch::Tensor>> EncoderAttention(const torch::Tensor& images1,
+                                                                        const torch::Tensor& images2);
 
   RotationNetworkConfig config;
   ResUNetBackbone backbone{nullptr};

@@ -1,6 +1,7 @@
 # plugin/ ties model/ and priors/ to COLMAP.
 add_library(colmapx_plugin
   atomic_file.cc
+  attention_map_renderer_command.cc
   bridged_reconstructor_command.cc
   commands.cc
   default_weights.cc

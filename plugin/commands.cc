@@ -11,6 +11,7 @@ void RegisterPluginCommands() {
   colmap::RegisterCommand("prior_pair_selector", &RunPriorPairSelector);
   colmap::RegisterCommand("rotation_averager", &RunRotationAverager);
   colmap::RegisterCommand("rotation_estimator", &RunRotationEstimator);
+  colmap::RegisterCommand("attention_map_renderer", &RunAttentionMapRenderer);
   colmap::RegisterCommand("rotation_model_evaluator", &RunRotationModelEvaluator);
   colmap::RegisterCommand("rotation_model_trainer", &RunRotationModelTrainer);
   colmap::RegisterCommand("rotation_prior_estimator", &RunRotationPriorEstimator);

@@ -12,6 +12,7 @@ int RunPanoramaPairGenerator(int argc, char** argv);
 int RunPriorPairSelector(int argc, char** argv);
 int RunRotationAverager(int argc, char** argv);
 int RunRotationEstimator(int argc, char** argv);
+int RunAttentionMapRenderer(int argc, char** argv);
 int RunRotationModelEvaluator(int argc, char** argv);
 int RunRotationModelTrainer(int argc, char** argv);
 int RunRotationPriorEstimator(int argc, char** argv);

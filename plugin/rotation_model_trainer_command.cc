@@ -57,20 +57,29 @@ void CopyParametersAndBuffers(const torch::nn::Module& from, torch::nn::Module& 
 struct Trainee {
   std::unique_ptr<TrainablePairModel> model;
   int image_size = 0;
+  nlohmann::json init_sidecar;  // of --init_weights, null without
 };
 
 Trainee MakeTrainee(const std::string& architecture, const std::string& preset, const std::string& init_weights) {
   if (architecture == "cascaded_attention") {
     RotationNetwork network(RotationNetworkConfig::FromSpec(preset));
+    nlohmann::json init_sidecar;
     if (!init_weights.empty()) {
-      CopyParametersAndBuffers(*LoadRotationWeights(init_weights, network->config.preset).network, *network);
+      LoadedRotationNetwork initial = LoadRotationWeights(init_weights, network->config.preset);
+      CopyParametersAndBuffers(*initial.network, *network);
+      init_sidecar = initial.sidecar;
     }
-    return {std::make_unique<CascadedAttentionTrainee>(network), network->config.image_size};
+    return {std::make_unique<CascadedAttentionTrainee>(network), network->config.image_size, init_sidecar};
   }
   if (architecture == "densecorrvol") {
     DenseCorrVolNetwork network(DenseCorrVolConfig::FromPreset(preset));
-    if (!init_weights.empty()) CopyParametersAndBuffers(*LoadDenseCorrVolWeights(init_weights).network, *network);
-    return {std::make_unique<DenseCorrVolTrainee>(network), network->config.backbone.image_size};
+    nlohmann::json init_sidecar;
+    if (!init_weights.empty()) {
+      LoadedDenseCorrVol initial = LoadDenseCorrVolWeights(init_weights);
+      CopyParametersAndBuffers(*initial.network, *network);
+      init_sidecar = initial.sidecar;
+    }
+    return {std::make_unique<DenseCorrVolTrainee>(network), network->config.backbone.image_size, init_sidecar};
   }
   throw std::invalid_argument("--architecture must be cascaded_attention or densecorrvol, not '" + architecture + "'");
 }
@@ -117,6 +126,17 @@ int RunRotationModelTrainer(int argc, char** argv) {
                         {"train_manifest_digest", ManifestsDigest(train_manifest)},
                         {"overlap_classes", overlap_classes}};
     Trainee trainee = MakeTrainee(architecture, preset, init_weights);
+    // The history of the weights: the stages of --init_weights, then this one.
+    nlohmann::json stages = nlohmann::json::array();
+    if (!trainee.init_sidecar.is_null()) {
+      stages = trainee.init_sidecar.value("training_stages", nlohmann::json::array());
+      if (stages.empty()) {
+        stages.push_back({{"command", trainee.init_sidecar.value("training_command", "")},
+                          {"steps_used", trainee.init_sidecar.value("step", 0)}});
+      }
+    }
+    stages.push_back({{"command", command.str()}, {"steps_used", steps}, {"overlap_classes", overlap_classes}});
+    training.sidecar["training_stages"] = stages;
     const int size = trainee.image_size;
     const PairDataset train =
         PairDataset::FromPairs(KeepClasses(ReadPairManifests(train_manifest), overlap_classes), size);

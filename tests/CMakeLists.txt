@@ -16,7 +16,9 @@ target_compile_definitions(colmapx_test_support PUBLIC
 
 # Unit and component tests: seconds each, no rendered scenes.
 add_executable(fast_tests
+  attention_map_test.cc
   cube_map_test.cc
+  dense_correlation_network_test.cc
   linked_libraries_test.cc
   panorama_crops_test.cc
   prior_formats_test.cc

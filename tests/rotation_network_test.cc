@@ -88,6 +88,27 @@ TEST(RotationNetwork, EncoderMaskZeroesWithinImageAttention) {
   }
 }
 
+TEST(RotationNetwork, EncoderAttentionWeightsAreTheCrossBlocksOfTheMaskedAttention) {
+  torch::manual_seed(4);
+  CrossImageEncoder encoder(2, 32, 4, 64, 0.1);
+  encoder->eval();
+  const int n = 9;
+  const torch::Tensor tokens1 = torch::randn({n, 2, 32}), tokens2 = torch::randn({n, 2, 32});
+  const auto per_layer = encoder->AttentionWeights(tokens1, tokens2);
+  ASSERT_EQ(per_layer.size(), 2u);
+  // Layer 0 against the plain masked 2N x 2N attention over the concatenated tokens.
+  const torch::Tensor full = std::get<1>(encoder->layers[0]->as<CrossImageEncoderLayer>()->attention->forward(
+      torch::cat({tokens1, tokens2}, 0), torch::cat({tokens1, tokens2}, 0), torch::cat({tokens1, tokens2}, 0),
+      torch::Tensor(), /*need_weights=*/true, CrossImageAttentionMask(n)));
+  const auto& [one_to_two, two_to_one] = per_layer[0];
+  ASSERT_EQ(one_to_two.sizes(), torch::IntArrayRef({2, n, n}));
+  EXPECT_LT((one_to_two - full.slice(1, 0, n).slice(2, n, 2 * n)).abs().max().item<double>(), 1e-6);
+  EXPECT_LT((two_to_one - full.slice(1, n, 2 * n).slice(2, 0, n)).abs().max().item<double>(), 1e-6);
+  // Layer 1 sees the first layer's output: rows are distributions, and differ from layer 0's.
+  EXPECT_LT((per_layer[1].first.sum(2) - 1.0).abs().max().item<double>(), 1e-5);
+  EXPECT_GT((per_layer[1].first - one_to_two).abs().max().item<double>(), 1e-4);
+}
+
 TEST(RotationNetwork, ImageIdentityEmbeddingMakesTheOrderOfThePairMatter) {
   torch::manual_seed(3);
   RotationNetwork network(RotationNetworkConfig::Compact());

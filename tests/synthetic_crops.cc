@@ -29,6 +29,7 @@ PairDataset SyntheticCropPairs(int count, int size, int seed) {
   data.images1 = torch::empty({count, 3, size, size}, torch::kUInt8);
   data.images2 = torch::empty({count, 3, size, size}, torch::kUInt8);
   data.cam2_from_cam1 = torch::empty({count, 4});
+  data.views_deg = torch::empty({count, 4});
   for (int k = 0; k < count; ++k) {
     const OverlapClass c = static_cast<OverlapClass>(k % 3);
     const auto [v1, v2] = SampleViewPair(c, 30.0, rng);
@@ -36,6 +37,8 @@ PairDataset SyntheticCropPairs(int count, int size, int seed) {
     data.images2[k].copy_(RgbTensorFromImage(RenderPerspectiveCrop(panorama, v2, size, 90.0)));
     const QuaternionWxyz q = CropPairRotation(v1, v2);
     for (int i = 0; i < 4; ++i) data.cam2_from_cam1[k][i] = static_cast<float>(q(i));
+    const double views[4] = {v1.yaw_deg, v1.pitch_deg, v2.yaw_deg, v2.pitch_deg};
+    for (int i = 0; i < 4; ++i) data.views_deg[k][i] = static_cast<float>(views[i]);
     data.overlap.push_back(c);
   }
   return data;

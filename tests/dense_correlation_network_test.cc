@@ -1,0 +1,102 @@
+// The DenseCorrVol baseline: Cai et al.'s shapes, labels and decoding against the crop geometry, the
+// weights format, and that it learns (a few pairs) through the shared training loop.
+#include "model/dense_correlation_network.h"
+
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "model/network_input.h"
+#include "model/panorama_pairs.h"
+#include "model/rotation_training.h"
+#include "model/rotation_weights.h"
+#include "tests/synthetic_crops.h"
+#include "tests/test_support.h"
+
+namespace colmapx {
+namespace {
+
+int64_t CountParameters(const torch::nn::Module& module) {
+  int64_t count = 0;
+  for (const auto& parameter : module.parameters()) count += parameter.numel();
+  return count;
+}
+
+TEST(DenseCorrVol, PaperPresetHasCaisShapes) {
+  torch::manual_seed(0);
+  DenseCorrVolNetwork network(DenseCorrVolConfig::Paper());
+  // Reference notes, section 4.2: about 1.80 M parameters per head (in 1024 x 32 x 32, flatten 1024).
+  EXPECT_NEAR(CountParameters(*network->pitch1) / 1e6, 1.80, 0.02);
+  EXPECT_EQ(network->pitch1->hidden->options.in_features(), 1024);
+  network->eval();
+  torch::NoGradGuard no_grad;
+  EXPECT_EQ(network(torch::randn({2, 3, 128, 128}), torch::randn({2, 3, 128, 128})).sizes(),
+            torch::IntArrayRef({2, 3, 360}));
+}
+
+TEST(DenseCorrVol, LabelsDecodeToTheGroundTruthWithinTheBinSize) {
+  std::mt19937 random(3);
+  std::uniform_real_distribution<double> yaw(-180.0, 180.0), pitch(-45.0, 45.0);
+  for (int k = 0; k < 50; ++k) {
+    const CropView view1{yaw(random), pitch(random)}, view2{yaw(random), pitch(random)};
+    const torch::Tensor views =
+        torch::tensor({view1.yaw_deg, view1.pitch_deg, view2.yaw_deg, view2.pitch_deg}, torch::kDouble).view({1, 4});
+    const torch::Tensor labels = DenseCorrVolLabels(views, 360);
+    // One-hot logits on the labels decode to the bins' centres: within half a degree per angle.
+    const torch::Tensor logits = torch::zeros({1, 3, 360}).scatter_(2, labels.view({1, 3, 1}), 1.0);
+    const torch::Tensor q = DecodeDenseCorrVol(logits).to(torch::kDouble);
+    const QuaternionWxyz decoded(q[0][0].item<double>(), q[0][1].item<double>(), q[0][2].item<double>(),
+                                 q[0][3].item<double>());
+    EXPECT_LT(GeodesicErrorDeg(decoded, CropPairRotation(view1, view2)), 1.5) << view1.yaw_deg << " " << view2.yaw_deg;
+  }
+  // Bin edges: -180 is bin 0, 179.5 is bin 359, a yaw difference of +190 wraps to -170 (bin 10).
+  const torch::Tensor edges = DenseCorrVolLabels(torch::tensor({{0.0, -180.0, 190.0, 179.5}}), 360);
+  EXPECT_EQ(edges[0][0].item<int64_t>(), 10);
+  EXPECT_EQ(edges[0][1].item<int64_t>(), 0);
+  EXPECT_EQ(edges[0][2].item<int64_t>(), 359);
+}
+
+TEST(DenseCorrVol, WeightsRoundTripAndAreNotTakenForTheRotationNetwork) {
+  torch::manual_seed(1);
+  DenseCorrVolNetwork network(DenseCorrVolConfig::Compact());
+  const std::string path = (testing::ScratchFolder("densecorrvol_weights") / "dcv.pt").string();
+  SaveDenseCorrVolWeights(network, path, {{"training_command", "test"}});
+  LoadedDenseCorrVol loaded = LoadDenseCorrVolWeights(path);
+  network->eval();
+  torch::NoGradGuard no_grad;
+  const torch::Tensor a = torch::randn({1, 3, 128, 128}), b = torch::randn({1, 3, 128, 128});
+  EXPECT_TRUE(torch::equal(network(a, b), loaded.network(a, b)));
+  try {
+    LoadRotationWeights(path);
+    FAIL() << "DenseCorrVol weights loaded as a rotation network";
+  } catch (const std::runtime_error& error) {
+    EXPECT_NE(std::string(error.what()).find("dcv.pt.json: not a colmap-extended rotation network"), std::string::npos)
+        << error.what();
+  }
+}
+
+TEST(DenseCorrVol, TrainingLoopFitsAFewPairs) {
+  torch::manual_seed(2);
+  torch::set_num_threads(1);
+  const PairDataset data = testing::SyntheticCropPairs(4, 64, 11);
+  DenseCorrVolConfig config = DenseCorrVolConfig::Compact();
+  config.backbone.image_size = 64;  // 4 x 4 features: a 16-channel volume
+  DenseCorrVolTrainee model{DenseCorrVolNetwork(config)};
+  TrainingOptions options;
+  options.steps = 60;
+  options.batch_size = 4;
+  options.learning_rate = 1e-3;
+  options.swap_augmentation = false;
+  const double before = model.Loss(NormalizeForNetwork(data.images1), NormalizeForNetwork(data.images2),
+                                   data.cam2_from_cam1, data.views_deg).item<double>();
+  TrainPairModel(model, data, PairDataset(), options);
+  model.Module().train();
+  const double after = model.Loss(NormalizeForNetwork(data.images1), NormalizeForNetwork(data.images2),
+                                  data.cam2_from_cam1, data.views_deg).item<double>();
+  // Three 360-way cross-entropies start near 3 ln 360 = 17.7; memorizing 4 pairs drives them far down.
+  EXPECT_GT(before, 14.0);
+  EXPECT_LT(after, 0.5 * before);
+}
+
+}  // namespace
+}  // namespace colmapx
