@@ -5,6 +5,7 @@ add_library(colmapx_plugin
   bridged_reconstructor_command.cc
   commands.cc
   default_weights.cc
+  known_rotation_baseline.cc
   model_bridger_command.cc
   model_bridging.cc
   panorama_pair_generator_command.cc
@@ -20,7 +21,8 @@ add_library(colmapx_plugin
   view_graph.cc
   view_graph_analysis.cc
   view_graph_analyzer_command.cc
-  view_graph_drawing.cc)
+  view_graph_drawing.cc
+  weak_match_bridging.cc)
 target_include_directories(colmapx_plugin PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(colmapx_plugin PRIVATE
   COLMAPX_WEIGHTS_FOLDER="${PROJECT_SOURCE_DIR}/model/weights")

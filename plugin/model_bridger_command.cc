@@ -1,3 +1,4 @@
+#include <cmath>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -66,6 +67,7 @@ void BundleAdjustWithPriors(const BridgingResult& result, const colmap::BundleAd
 int RunModelBridger(int argc, char** argv) {
   std::string database_path, image_path, input_path, output_path;
   ModelBridgingOptions bridging;
+  double weak_match_max_error_deg = std::asin(bridging.weak_matches.baseline.max_epipolar_error_rad) * 180.0 / M_PI;
   colmap::OptionManager options;
   options.AddRequiredOption("database_path", &database_path);
   options.AddRequiredOption("image_path", &image_path);
@@ -73,6 +75,11 @@ int RunModelBridger(int argc, char** argv) {
   options.AddRequiredOption("output_path", &output_path, "folder for the bridged model and bridges.json");
   options.AddDefaultOption("Bridging.use_pose_priors", &bridging.use_pose_priors);
   options.AddDefaultOption("Bridging.min_pose_priors_per_model", &bridging.min_pose_priors_per_model);
+  options.AddDefaultOption("Bridging.use_weak_matches", &bridging.use_weak_matches,
+                           "place models through raw matches with a placed image (direction + shared points)");
+  options.AddDefaultOption("Bridging.min_weak_matches", &bridging.weak_matches.min_matches);
+  options.AddDefaultOption("Bridging.weak_match_max_error_deg", &weak_match_max_error_deg,
+                           "epipolar error of an inlier, degrees");
   options.AddDefaultOption("ViewGraph.min_num_inliers", &bridging.view_graph.min_num_inliers);
   options.AddDefaultOption("ViewGraph.default_prior_sigma_deg", &bridging.view_graph.default_prior_sigma_deg);
   options.AddDefaultOption("RotationAveraging.max_edge_error_deg", &bridging.rotation_averaging.max_edge_error_deg);
@@ -81,6 +88,7 @@ int RunModelBridger(int argc, char** argv) {
   options.AddMapperOptions();
   options.AddBundleAdjustmentOptions();
   options.Parse(argc, argv);
+  bridging.weak_matches.baseline.max_epipolar_error_rad = std::sin(weak_match_max_error_deg * M_PI / 180.0);
 
   const fs::path staging = output_path + ".tmp";
   try {

@@ -111,6 +111,7 @@ class Bridger {
     placement.scale = scale;
     result_.placements.push_back(placement);
     placed_models_.push_back(&model);
+    placed_frames_.push_back({&model, A, scale, offset});
   }
 
   void PlaceRotationOnly() {
@@ -192,6 +193,36 @@ class Bridger {
     return best;
   }
 
+  static double DepthRatioScale(const SparseModel& model, double reference_depth) {
+    const double depth = MedianSceneDepth(model.reconstruction);
+    return std::isfinite(depth) && std::isfinite(reference_depth) ? reference_depth / depth : 1.0;
+  }
+
+  // The unplaced model with the best weak-match bridge to the placed models, placed; false when none has one.
+  bool PlaceByWeakMatches(const std::unordered_map<ImageId, const SparseModel*>& unplaced_model_of,
+                          double reference_depth) {
+    std::vector<const SparseModel*> candidates;
+    for (const auto& [id, model] : unplaced_model_of) {
+      if (std::find(candidates.begin(), candidates.end(), model) == candidates.end()) candidates.push_back(model);
+    }
+    std::sort(candidates.begin(), candidates.end(), [](const SparseModel* a, const SparseModel* b) { return a->path < b->path; });
+    const colmap::Database database(database_path_);
+    WeakMatchBridge best;
+    for (const SparseModel* model : candidates) {
+      WeakMatchBridge bridge =
+          FindWeakMatchBridge(database, *model, ModelToReferenceRotation(*model, result_.rotations),
+                              DepthRatioScale(*model, reference_depth), placed_frames_, options_.weak_matches);
+      if (bridge.found && (!best.found || bridge.num_inliers > best.num_inliers)) best = bridge;
+    }
+    if (!best.found) return false;
+    BridgePlacement placement;
+    placement.method = PlacementMethod::kWeakMatches;
+    placement.confidence = best.confidence;
+    placement.weak_match = best;
+    PlaceModel(*best.frame.model, best.frame.A, best.frame.scale, best.frame.offset, placement);
+    return true;
+  }
+
   void PlaceByCoLocatedBridges() {
     const SparseModel& reference = models_.front();
     BridgePlacement placement;
@@ -206,14 +237,14 @@ class Bridger {
         }
         for (const ImageId id : model.registered_image_ids) unplaced_model_of.emplace(id, &model);
       }
+      if (options_.use_weak_matches && PlaceByWeakMatches(unplaced_model_of, reference_depth)) continue;
       ImageId candidate = 0, anchor = 0;
       const int edge = BestBridgeEdge([&](ImageId id) { return unplaced_model_of.count(id) > 0; }, &candidate,
                                       &anchor);
       if (edge < 0) break;
       const SparseModel& model = *unplaced_model_of.at(candidate);
       const Eigen::Matrix3d A = ModelToReferenceRotation(model, result_.rotations);
-      const double depth = MedianSceneDepth(model.reconstruction);
-      const double scale = std::isfinite(depth) && std::isfinite(reference_depth) ? reference_depth / depth : 1.0;
+      const double scale = DepthRatioScale(model, reference_depth);
       const Eigen::Vector3d offset =
           placed_.at(anchor).center - scale * A * model.reconstruction.Image(candidate).ProjectionCenter();
       BridgePlacement bridge;
@@ -296,6 +327,7 @@ class Bridger {
   std::unordered_map<ImageId, long> name_rank_;
   std::unordered_map<ImageId, PlacedPose> placed_;
   std::vector<const SparseModel*> placed_models_;
+  std::vector<PlacedModelFrame> placed_frames_;
   int reference_component_ = -1;
 };
 
@@ -305,6 +337,7 @@ const char* PlacementMethodName(PlacementMethod method) {
   switch (method) {
     case PlacementMethod::kReference: return "reference";
     case PlacementMethod::kPosePriors: return "pose_priors";
+    case PlacementMethod::kWeakMatches: return "weak_matches";
     case PlacementMethod::kCoLocatedBridge: return "co_located_bridge";
     case PlacementMethod::kRotationOnly: return "rotation_only";
   }
@@ -331,6 +364,18 @@ nlohmann::json BridgesToJson(const BridgingResult& result) {
                          {"source", EdgeSourceName(edge.source)},
                          {"sigma_deg", edge.sigma_rad * 180.0 / M_PI},
                          {"residual_deg", result.rotations.edge_residual_deg[placement.bridge_edge]}};
+    }
+    if (placement.method == PlacementMethod::kWeakMatches) {
+      const WeakMatchBridge& weak = placement.weak_match;
+      entry["weak_matches"] = {{"image1", result.graph.image_names.at(weak.candidate_image)},
+                               {"image2", result.graph.image_names.at(weak.anchor_image)},
+                               {"matches", weak.num_matches},
+                               {"inliers", weak.num_inliers},
+                               {"inliers_with_placed_points", weak.num_anchor_points},
+                               {"inliers_with_own_points", weak.num_candidate_points}};
+      if (weak.num_anchor_points == 0 || weak.num_candidate_points == 0) {
+        entry["approximation"] = "one side of the matches has no 3-D points: scale from the ratio of median scene depths";
+      }
     }
     if (placement.method == PlacementMethod::kCoLocatedBridge) {
       entry["approximation"] = placement.image_ids.size() == 1

@@ -3,7 +3,10 @@
 // Position and scale of each bridged model, in this order of preference:
 //   1. pose priors: images.prior_tx/ty/tz of at least two images in every model put all of them in the
 //      priors' frame (scale and translation by least squares; the rotation stays the averaged one);
-//   2. co-located bridge (an approximation, reported as such): the two images of the chosen bridge edge
+//   2. weak matches (weak_match_bridging.h): raw feature matches between one of the model's images and a
+//      placed image give the direction between them (the rotation is known), the placed model's points
+//      its length and the model's own points its scale;
+//   3. co-located bridge (an approximation, reported as such): the two images of the chosen bridge edge
 //      share a camera centre, and the model's scale is set so that its median scene depth matches the
 //      reference model's.
 // The bridge edge of a model is the edge linking it to the already placed part whose images are closest
@@ -20,6 +23,7 @@
 
 #include "base/reconstruction.h"
 #include "plugin/view_graph.h"
+#include "plugin/weak_match_bridging.h"
 #include "priors/rotation_averaging.h"
 
 namespace colmapx {
@@ -29,9 +33,11 @@ struct ModelBridgingOptions {
   RotationAveragingOptions rotation_averaging;
   bool use_pose_priors = true;
   int min_pose_priors_per_model = 2;
+  bool use_weak_matches = true;
+  WeakMatchOptions weak_matches;
 };
 
-enum class PlacementMethod { kReference, kPosePriors, kCoLocatedBridge, kRotationOnly };
+enum class PlacementMethod { kReference, kPosePriors, kWeakMatches, kCoLocatedBridge, kRotationOnly };
 const char* PlacementMethodName(PlacementMethod method);
 
 struct BridgePlacement {
@@ -41,6 +47,7 @@ struct BridgePlacement {
   double confidence = 1.0;  // 1: measured; lower: an assumption
   double scale = 1.0;       // applied to the model
   int bridge_edge = -1;     // index into the view graph's edges, -1 for none
+  WeakMatchBridge weak_match;  // for kWeakMatches: the image pair and its evidence
 };
 
 struct BridgingResult {

@@ -31,7 +31,8 @@ add_executable(fast_tests
   rotation_prior_io_test.cc
   rotation_priors_database_test.cc
   rotation_training_test.cc
-  view_graph_analyzer_test.cc)
+  view_graph_analyzer_test.cc
+  weak_match_bridging_test.cc)
 target_link_libraries(fast_tests PRIVATE colmapx_test_support GTest::gtest_main)
 add_dependencies(fast_tests colmap-extended)
 # Added at configure time (not discovered) so that the list-valued LABELS survive.
