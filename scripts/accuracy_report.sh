@@ -1,26 +1,29 @@
 #!/usr/bin/env bash
 # Regenerates docs/accuracy.md and docs/accuracy.csv: the seed paper's Table 1 layout for the shipped
-# weights, SIFT + RANSAC and the identity on the rendered test split and its -T variant, and the sigma
-# reliability curve.
+# weights, the shipped DenseCorrVol baseline (same data and steps), SIFT + RANSAC and the identity on the
+# rendered test split, its -T variant and the real-panorama test split, with the sigma reliability curve.
 # Expects the data of scripts/data/README.md under $COLMAP_EXTENDED_CACHE/data (default
 # /var/cache/colmap-extended/data) and a built colmap-extended.
-#   scripts/accuracy_report.sh [WEIGHTS]     (default: model/weights/compact.pt)
+#   scripts/accuracy_report.sh [WEIGHTS [DENSECORRVOL_WEIGHTS]]
+#   (defaults: model/weights/compact.pt, model/weights/densecorrvol_compact.pt)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 weights=${1:-model/weights/compact.pt}
+densecorrvol=${2:-model/weights/densecorrvol_compact.pt}
 data=${COLMAP_EXTENDED_CACHE:-/var/cache/colmap-extended}/data/pairs
 bin=build/plugin/colmap-extended
 out=build/accuracy
 rm -rf "$out"
 # split folder -> heading; a split whose pairs are missing is skipped (and said so in the report)
-splits=(rendered_test rendered_test_T)
+splits=(rendered_test rendered_test_T real_test)
 declare -A heading=(
   [rendered_test]="Rendered test split (scenes never seen in training; both crops from one panorama)"
-  [rendered_test_T]="Rendered -T test split (crop 2 from a second viewpoint up to 3 m away)")
+  [rendered_test_T]="Rendered -T test split (crop 2 from a second viewpoint up to 3 m away)"
+  [real_test]="Real-panorama test split (6 held-out HDRIs: pmndrs lobby, workshop, city, forest; open3d konzerthaus, pillars)")
 for split in "${splits[@]}"; do
   [ -f "$data/$split/pairs.csv" ] || continue
   "$bin" rotation_model_evaluator --manifest "$data/$split/pairs.csv" --weights "$weights" \
-    --baselines sift,identity --output_path "$out/$split" >/dev/null
+    --baselines densecorrvol,sift,identity --densecorrvol_weights "$densecorrvol" --output_path "$out/$split" >/dev/null
 done
 mkdir -p docs
 {
@@ -30,6 +33,12 @@ mkdir -p docs
   echo "Geodesic error of cam2_from_cam1 in degrees; Large < 45° ≤ Small ≤ 90° < None by the ground-truth angle."
   echo "SIFT + RANSAC is summarized over the pairs it estimated (\"estimated\" column), as the seed paper reports it."
   echo "\"identity\" predicts no rotation: what a network that learned nothing would score (its error is the pair's angle)."
+  echo "DenseCorrVol (\`$densecorrvol\`) is Cai et al.'s network at the compact backbone size, trained on the same pairs for the same number of steps."
+  echo
+  echo "For scale only, Cai et al.'s published DenseCorrVol medians (Med° / % ≤ 10°) on their data, GPU-trained for 20 epochs:"
+  echo "StreetLearn Large 1.12 / 100, Small 1.41 / 98.3, None 1.65 / 96.6; InteriorNet Large 0.88 / 98.8, Small 1.16 / 96.6,"
+  echo "None 3.15 / 62.0. Our networks saw 4000 steps of 20 pairs (80k pair-steps, a small fraction of theirs) on 2 CPU cores;"
+  echo "see model/README.md for what that means and what would close the gap."
   echo
   for split in "${splits[@]}"; do
     echo "## ${heading[$split]}"

@@ -98,3 +98,5 @@ target_link_libraries(bench_rotation_averaging PRIVATE colmapx_test_support)
 
 add_executable(bench_rotation_network bench_rotation_network.cc)
 target_link_libraries(bench_rotation_network PRIVATE colmapx_model)
+add_executable(bench_python_comparison bench_python_comparison.cc)
+target_link_libraries(bench_python_comparison PRIVATE colmapx_model)
