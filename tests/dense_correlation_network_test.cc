@@ -16,11 +16,7 @@
 namespace colmapx {
 namespace {
 
-int64_t CountParameters(const torch::nn::Module& module) {
-  int64_t count = 0;
-  for (const auto& parameter : module.parameters()) count += parameter.numel();
-  return count;
-}
+using testing::CountParameters;
 
 TEST(DenseCorrVol, PaperPresetHasCaisShapes) {
   torch::manual_seed(0);

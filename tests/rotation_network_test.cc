@@ -6,15 +6,12 @@
 #include <gtest/gtest.h>
 
 #include "model/quaternion_loss.h"
+#include "tests/synthetic_crops.h"
 
 namespace colmapx {
 namespace {
 
-int64_t CountParameters(const torch::nn::Module& module) {
-  int64_t count = 0;
-  for (const auto& parameter : module.parameters()) count += parameter.numel();
-  return count;
-}
+using testing::CountParameters;
 
 TEST(RotationNetwork, BackboneMatchesCaiEtAl) {
   torch::manual_seed(0);

@@ -44,6 +44,12 @@ PairDataset SyntheticCropPairs(int count, int size, int seed) {
   return data;
 }
 
+int64_t CountParameters(const torch::nn::Module& module) {
+  int64_t count = 0;
+  for (const auto& parameter : module.parameters()) count += parameter.numel();
+  return count;
+}
+
 RotationNetworkConfig SmallCompactConfig() {
   RotationNetworkConfig config = RotationNetworkConfig::Compact();
   config.image_size = 64;  // 4 x 4 tokens: fast enough for a unit test

@@ -1,4 +1,4 @@
-// Crops of synthetic textured panoramas for model tests (no files, deterministic).
+// Helpers for model tests: crops of synthetic textured panoramas (no files, deterministic), sizes.
 #pragma once
 
 #include <opencv2/core.hpp>
@@ -13,6 +13,8 @@ cv::Mat SyntheticPanorama(int seed, int width = 512);
 
 // `count` pairs of `size`-pixel crops of one synthetic panorama, overlap classes in turn.
 PairDataset SyntheticCropPairs(int count, int size, int seed);
+
+int64_t CountParameters(const torch::nn::Module& module);
 
 // The compact preset at 64 px (4 x 4 tokens) without dropout: fast and deterministic for unit tests.
 RotationNetworkConfig SmallCompactConfig();
