@@ -100,9 +100,15 @@ DenseCorrVolNetworkImpl::DenseCorrVolNetworkImpl(const DenseCorrVolConfig& confi
 
 torch::Tensor DenseCorrVolNetworkImpl::forward(const torch::Tensor& images1, const torch::Tensor& images2) {
   const int64_t batch = images1.size(0);
-  const torch::Tensor features = backbone(torch::cat({images1, images2}, 0));  // one Siamese pass
-  const torch::Tensor f1 = features.slice(0, 0, batch).flatten(2), f2 = features.slice(0, batch).flatten(2);
-  const int64_t channels = f1.size(1), size = features.size(-1);
+  const torch::Tensor features = Embed(torch::cat({images1, images2}, 0));  // one Siamese pass
+  return PairLogits(features.slice(0, 0, batch), features.slice(0, batch));
+}
+
+torch::Tensor DenseCorrVolNetworkImpl::Embed(const torch::Tensor& images) { return backbone(images); }
+
+torch::Tensor DenseCorrVolNetworkImpl::PairLogits(const torch::Tensor& features1, const torch::Tensor& features2) {
+  const int64_t batch = features1.size(0), channels = features1.size(1), size = features1.size(-1);
+  const torch::Tensor f1 = features1.flatten(2), f2 = features2.flatten(2);
   // channel = image-2 pixel, spatial = image-1 pixel
   const torch::Tensor volume =
       torch::bmm(f2.transpose(1, 2), f1).div(std::sqrt(static_cast<double>(channels))).view({batch, -1, size, size});

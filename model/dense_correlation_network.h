@@ -50,6 +50,10 @@ struct DenseCorrVolNetworkImpl : torch::nn::Module {
   explicit DenseCorrVolNetworkImpl(const DenseCorrVolConfig& config);
   // ImageNet-normalized (B, 3, S, S) pairs -> (B, 3, bins) logits of (yaw2 - yaw1, pitch1, pitch2).
   torch::Tensor forward(const torch::Tensor& images1, const torch::Tensor& images2);
+  // The Siamese backbone per image, reusable for every pair: (B, 3, S, S) -> (B, C, F, F).
+  torch::Tensor Embed(const torch::Tensor& images);
+  // The correlation volume and the three heads on two images' features -> (B, 3, bins) logits.
+  torch::Tensor PairLogits(const torch::Tensor& features1, const torch::Tensor& features2);
 
   DenseCorrVolConfig config;
   ResUNetBackbone backbone{nullptr};

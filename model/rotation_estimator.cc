@@ -16,22 +16,43 @@ QuaternionWxyz RowQuaternion(const torch::Tensor& q, int64_t row) {
 }  // namespace
 
 RotationEstimator::RotationEstimator(const std::string& weights_path, const std::string& expected_preset) {
-  LoadedRotationNetwork loaded = LoadRotationWeights(weights_path, expected_preset);
-  network_ = loaded.network;
-  sidecar_ = loaded.sidecar;
+  std::string preset;
+  if (IsDenseCorrVolWeights(weights_path)) {
+    LoadedDenseCorrVol loaded = LoadDenseCorrVolWeights(weights_path);
+    densecorrvol_ = loaded.network;
+    sidecar_ = loaded.sidecar;
+    image_size_ = densecorrvol_->config.backbone.image_size;
+    embedding_batch_dim_ = 0;
+    preset = "densecorrvol-" + densecorrvol_->config.preset;
+  } else {
+    LoadedRotationNetwork loaded = LoadRotationWeights(weights_path, expected_preset);
+    network_ = loaded.network;
+    sidecar_ = loaded.sidecar;
+    image_size_ = network_->config.image_size;
+    embedding_batch_dim_ = 1;
+    preset = network_->config.preset;
+  }
   calibration_ = SigmaCalibration::FromJson(sidecar_.value("sigma_calibration", nlohmann::json()));
-  weights_id_ = network_->config.preset + ":" + FileDigest(weights_path);
+  weights_id_ = preset + ":" + FileDigest(weights_path);
+}
+
+torch::Tensor RotationEstimator::Embed(const torch::Tensor& normalized_images) {
+  return network_ ? network_->Embed(normalized_images) : densecorrvol_->Embed(normalized_images);
+}
+
+torch::Tensor RotationEstimator::PairQuaternions(const torch::Tensor& embeddings1, const torch::Tensor& embeddings2) {
+  if (network_) return network_->PairHead(embeddings1, embeddings2).contiguous();
+  return DecodeDenseCorrVol(densecorrvol_->PairLogits(embeddings1, embeddings2));
 }
 
 void RotationEstimator::AddImage(const std::string& key, const cv::Mat& crop_bgr) {
   if (HasImage(key)) return;
-  const int size = network_->config.image_size;
-  if (crop_bgr.cols != size || crop_bgr.rows != size || crop_bgr.type() != CV_8UC3) {
-    throw std::invalid_argument(key + ": the network takes " + std::to_string(size) + "x" + std::to_string(size) +
-                                " 8-bit colour crops");
+  if (crop_bgr.cols != image_size_ || crop_bgr.rows != image_size_ || crop_bgr.type() != CV_8UC3) {
+    throw std::invalid_argument(key + ": the network takes " + std::to_string(image_size_) + "x" +
+                                std::to_string(image_size_) + " 8-bit colour crops");
   }
   torch::NoGradGuard no_grad;
-  embeddings_[key] = network_->Embed(NormalizeForNetwork(RgbTensorFromImage(crop_bgr).unsqueeze(0)));
+  embeddings_[key] = Embed(NormalizeForNetwork(RgbTensorFromImage(crop_bgr).unsqueeze(0)));
   ++num_embeddings_computed_;
 }
 
@@ -41,17 +62,16 @@ std::vector<RotationEstimate> RotationEstimator::EstimatePairs(
   std::vector<RotationEstimate> estimates;
   for (size_t start = 0; start < pairs.size(); start += batch_size) {
     const size_t end = std::min(pairs.size(), start + static_cast<size_t>(batch_size));
-    std::vector<torch::Tensor> tokens1, tokens2;
+    std::vector<torch::Tensor> embeddings1, embeddings2;
     for (size_t k = start; k < end; ++k) {
       for (const std::string& key : {pairs[k].first, pairs[k].second}) {
         if (!HasImage(key)) throw std::invalid_argument(key + ": image not embedded (AddImage first)");
       }
-      tokens1.push_back(embeddings_.at(pairs[k].first));
-      tokens2.push_back(embeddings_.at(pairs[k].second));
+      embeddings1.push_back(embeddings_.at(pairs[k].first));
+      embeddings2.push_back(embeddings_.at(pairs[k].second));
     }
-    const torch::Tensor t1 = torch::cat(tokens1, 1), t2 = torch::cat(tokens2, 1);
-    const torch::Tensor forward = network_->PairHead(t1, t2).contiguous();
-    const torch::Tensor backward = network_->PairHead(t2, t1).contiguous();
+    const torch::Tensor e1 = torch::cat(embeddings1, embedding_batch_dim_), e2 = torch::cat(embeddings2, embedding_batch_dim_);
+    const torch::Tensor forward = PairQuaternions(e1, e2), backward = PairQuaternions(e2, e1);
     for (size_t k = start; k < end; ++k) {
       const QuaternionWxyz q12 = CanonicalQuaternion(RowQuaternion(forward, k - start));
       QuaternionWxyz q21_inverse = InverseQuaternion(CanonicalQuaternion(RowQuaternion(backward, k - start)));

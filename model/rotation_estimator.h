@@ -2,6 +2,8 @@
 // positional encoding cached per image key), the pair head run per pair in batches. Every estimate comes
 // with an uncertainty: the network is run in both orders, the estimate is the mean of f(I1, I2) and
 // f(I2, I1)^-1, and sigma is calibrated from their disagreement (rotation_calibration.h).
+// Takes either kind of weights: the cascaded-attention network's or the DenseCorrVol baseline's (embedding =
+// its backbone features; pair head = correlation volume, heads and bin decoding), told by the sidecar.
 #pragma once
 
 #include <map>
@@ -12,6 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
+#include "model/dense_correlation_network.h"
 #include "model/rotation_calibration.h"
 #include "model/rotation_network.h"
 #include "priors/rotation_conventions.h"
@@ -27,14 +30,17 @@ struct RotationEstimate {
 class RotationEstimator {
  public:
   // Throws std::runtime_error (rotation_weights.h) for missing, truncated or wrong-preset weights.
+  // `expected_preset` applies to cascaded-attention weights.
   explicit RotationEstimator(const std::string& weights_path, const std::string& expected_preset = "");
 
-  const RotationNetworkConfig& config() const { return network_->config; }
+  // The side of the square crops the network takes (90 deg FoV).
+  int image_size() const { return image_size_; }
   const nlohmann::json& sidecar() const { return sidecar_; }
-  // "preset:digest" of the weights file, the `source` of the priors it writes.
+  // "preset:digest" ("densecorrvol-preset:digest" for DenseCorrVol) of the weights file, the `source` of
+  // the priors it writes.
   const std::string& weights_id() const { return weights_id_; }
 
-  // Embeds a network-ready crop (config().image_size square, 8-bit BGR) under `key`, once.
+  // Embeds a network-ready crop (image_size() square, 8-bit BGR) under `key`, once.
   void AddImage(const std::string& key, const cv::Mat& crop_bgr);
   bool HasImage(const std::string& key) const { return embeddings_.count(key) > 0; }
   int64_t num_embeddings_computed() const { return num_embeddings_computed_; }
@@ -45,11 +51,18 @@ class RotationEstimator {
                                               int batch_size = 32);
 
  private:
-  RotationNetwork network_{nullptr};
+  torch::Tensor Embed(const torch::Tensor& normalized_images);
+  // (B, 4) cam2_from_cam1 quaternions of embeddings batched along embedding_batch_dim_.
+  torch::Tensor PairQuaternions(const torch::Tensor& embeddings1, const torch::Tensor& embeddings2);
+
+  RotationNetwork network_{nullptr};             // cascaded-attention weights, or
+  DenseCorrVolNetwork densecorrvol_{nullptr};    // DenseCorrVol weights
+  int image_size_ = 0;
+  int64_t embedding_batch_dim_ = 1;              // tokens are (N, B, D); DenseCorrVol features (B, C, F, F)
   nlohmann::json sidecar_;
   std::string weights_id_;
   SigmaCalibration calibration_;
-  std::map<std::string, torch::Tensor> embeddings_;  // (N, 1, D)
+  std::map<std::string, torch::Tensor> embeddings_;  // batch of one along embedding_batch_dim_
   int64_t num_embeddings_computed_ = 0;
 };
 

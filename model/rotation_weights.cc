@@ -126,6 +126,13 @@ LoadedDenseCorrVol LoadDenseCorrVolWeights(const std::string& weights_path) {
   return loaded;
 }
 
+bool IsDenseCorrVolWeights(const std::string& weights_path) {
+  std::ifstream stream(SidecarPath(weights_path));
+  if (!stream) return false;
+  const nlohmann::json sidecar = nlohmann::json::parse(stream, nullptr, /*allow_exceptions=*/false);
+  return sidecar.is_object() && sidecar.value("format", "") == kDenseCorrVolFormat;
+}
+
 std::string FileDigest(const std::string& path) {
   std::ifstream stream(path, std::ios::binary);
   if (!stream) throw std::runtime_error(path + ": cannot read");

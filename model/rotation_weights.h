@@ -38,6 +38,10 @@ struct LoadedDenseCorrVol {
 void SaveDenseCorrVolWeights(DenseCorrVolNetwork& network, const std::string& weights_path, nlohmann::json sidecar);
 LoadedDenseCorrVol LoadDenseCorrVolWeights(const std::string& weights_path);
 
+// Whether the sidecar of `weights_path` names the DenseCorrVol format (false when it is missing or
+// unreadable: loading then reports what is wrong).
+bool IsDenseCorrVolWeights(const std::string& weights_path);
+
 // Rewrites only the sidecar (e.g. after calibrating the uncertainty), atomically.
 void WriteRotationSidecar(const std::string& weights_path, const nlohmann::json& sidecar);
 

@@ -34,7 +34,7 @@ int RunRotationEstimator(int argc, char** argv) {
     torch::set_num_threads(num_threads);
     const std::string weights_path = ResolveWeightsPath(weights);
     RotationEstimator estimator(weights_path);
-    const int size = estimator.config().image_size;
+    const int size = estimator.image_size();
     estimator.AddImage("1", NetworkCropOfImage(ReadColorImage(image_path1), size, fov_deg, focal_length1));
     estimator.AddImage("2", NetworkCropOfImage(ReadColorImage(image_path2), size, fov_deg, focal_length2));
     const RotationEstimate estimate = estimator.EstimatePairs({{"1", "2"}}).front();

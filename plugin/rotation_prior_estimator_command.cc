@@ -90,7 +90,7 @@ int RunRotationPriorEstimator(int argc, char** argv) {
         const colmap::Image image = database.ReadImageWithName(name);
         const colmap::Camera camera = database.ReadCamera(image.CameraId());
         const cv::Mat pixels = ReadColorImage((fs::path(image_path) / name).string());
-        estimator.AddImage(name, NetworkCropOfImage(pixels, estimator.config().image_size, fov_deg,
+        estimator.AddImage(name, NetworkCropOfImage(pixels, estimator.image_size(), fov_deg,
                                                     camera.MeanFocalLength() * pixels.cols / camera.Width()));
       }
       ids.emplace_back(database.ReadImageWithName(name1).ImageId(), database.ReadImageWithName(name2).ImageId());

@@ -7,7 +7,9 @@
 #include <gtest/gtest.h>
 
 #include "model/network_input.h"
+#include "model/panorama_crops.h"
 #include "model/panorama_pairs.h"
+#include "model/rotation_estimator.h"
 #include "model/rotation_training.h"
 #include "model/rotation_weights.h"
 #include "tests/synthetic_crops.h"
@@ -92,6 +94,47 @@ TEST(DenseCorrVol, TrainingLoopFitsAFewPairs) {
   // Three 360-way cross-entropies start near 3 ln 360 = 17.7; memorizing 4 pairs drives them far down.
   EXPECT_GT(before, 14.0);
   EXPECT_LT(after, 0.5 * before);
+}
+
+// The SfM side runs DenseCorrVol weights through the same RotationEstimator: backbone features cached per
+// image, correlation volume and heads per pair, both orders. Its numbers must be the network's own.
+TEST(DenseCorrVol, RotationEstimatorRunsItFromCachedFeatures) {
+  torch::manual_seed(3);
+  torch::set_num_threads(1);
+  DenseCorrVolNetwork network(DenseCorrVolConfig::Compact());
+  const std::string path = (testing::ScratchFolder("densecorrvol_estimator") / "dcv.pt").string();
+  SaveDenseCorrVolWeights(network, path, {});
+  network->eval();
+  RotationEstimator estimator(path);
+  EXPECT_EQ(estimator.image_size(), 128);
+  EXPECT_EQ(estimator.weights_id().rfind("densecorrvol-compact:", 0), 0u) << estimator.weights_id();
+
+  const cv::Mat panorama = testing::SyntheticPanorama(6);
+  const std::vector<CropView> views = {{0.0, 0.0}, {60.0, 10.0}, {150.0, -20.0}};
+  std::vector<torch::Tensor> inputs;
+  for (size_t k = 0; k < views.size(); ++k) {
+    const cv::Mat crop = RenderPerspectiveCrop(panorama, views[k], 128, 90.0);
+    estimator.AddImage("v" + std::to_string(k), crop);
+    inputs.push_back(NormalizeForNetwork(RgbTensorFromImage(crop).unsqueeze(0)));
+  }
+  const auto estimates = estimator.EstimatePairs({{"v0", "v1"}, {"v1", "v2"}, {"v2", "v0"}}, 2);
+  ASSERT_EQ(estimates.size(), 3u);
+  torch::NoGradGuard no_grad;
+  const std::vector<std::pair<int, int>> pairs = {{0, 1}, {1, 2}, {2, 0}};
+  for (size_t k = 0; k < pairs.size(); ++k) {
+    const torch::Tensor a = inputs[pairs[k].first], b = inputs[pairs[k].second];
+    // Embed + PairLogits is the network's forward (one Siamese pass over both images).
+    EXPECT_TRUE(torch::allclose(network->PairLogits(network->Embed(a), network->Embed(b)), network(a, b), 1e-4, 1e-4));
+    const auto row = [](const torch::Tensor& q) {
+      return QuaternionWxyz(q[0][0].item<double>(), q[0][1].item<double>(), q[0][2].item<double>(), q[0][3].item<double>());
+    };
+    const QuaternionWxyz forward = row(DecodeDenseCorrVol(network(a, b)));
+    const QuaternionWxyz backward_inverse = InverseQuaternion(row(DecodeDenseCorrVol(network(b, a))));
+    const double disagreement = GeodesicErrorDeg(forward, backward_inverse);
+    EXPECT_NEAR(estimates[k].swap_disagreement_deg, disagreement, 1e-3) << "pair " << k;
+    EXPECT_NEAR(GeodesicErrorDeg(estimates[k].cam2_from_cam1, forward), disagreement / 2.0, 1e-3) << "pair " << k;
+    EXPECT_GT(estimates[k].sigma_deg, 0.0);
+  }
 }
 
 }  // namespace
