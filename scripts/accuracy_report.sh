@@ -24,6 +24,9 @@ for split in "${splits[@]}"; do
   [ -f "$data/$split/pairs.csv" ] || continue
   "$bin" rotation_model_evaluator --manifest "$data/$split/pairs.csv" --weights "$weights" \
     --baselines densecorrvol,sift,identity --densecorrvol_weights "$densecorrvol" --output_path "$out/$split" >/dev/null
+  # DenseCorrVol as the SfM side runs it (rotation_estimator.h): both orders averaged, calibrated sigma
+  "$bin" rotation_model_evaluator --manifest "$data/$split/pairs.csv" --weights "$densecorrvol" \
+    --output_path "$out/$split/estimator" >/dev/null
 done
 mkdir -p docs
 {
@@ -33,17 +36,25 @@ mkdir -p docs
   echo "Geodesic error of cam2_from_cam1 in degrees; Large < 45° ≤ Small ≤ 90° < None by the ground-truth angle."
   echo "SIFT + RANSAC is summarized over the pairs it estimated (\"estimated\" column), as the seed paper reports it."
   echo "\"identity\" predicts no rotation: what a network that learned nothing would score (its error is the pair's angle)."
-  echo "DenseCorrVol (\`$densecorrvol\`) is Cai et al.'s network at the compact backbone size, trained on the same pairs for the same number of steps."
+  echo "DenseCorrVol (\`$densecorrvol\`) is Cai et al.'s network at the compact backbone size, trained on the same pairs for the same number of steps (scripts/train_weights.sh)."
   echo
   echo "For scale only, Cai et al.'s published DenseCorrVol medians (Med° / % ≤ 10°) on their data, GPU-trained for 20 epochs:"
   echo "StreetLearn Large 1.12 / 100, Small 1.41 / 98.3, None 1.65 / 96.6; InteriorNet Large 0.88 / 98.8, Small 1.16 / 96.6,"
-  echo "None 3.15 / 62.0. Our networks saw 4000 steps of 20 pairs (80k pair-steps, a small fraction of theirs) on 2 CPU cores;"
+  echo "None 3.15 / 62.0. Our networks saw 2000 steps of 20 pairs (40k pair-steps, a small fraction of theirs) on 2 CPU cores;"
   echo "see model/README.md for what that means and what would close the gap."
   echo
   for split in "${splits[@]}"; do
     echo "## ${heading[$split]}"
     echo
-    if [ -f "$out/$split/table.md" ]; then cat "$out/$split/table.md"; else echo "(no pairs at $data/$split)"; fi
+    if [ -f "$out/$split/table.md" ]; then
+      cat "$out/$split/table.md"
+      echo
+      echo "DenseCorrVol through \`RotationEstimator\` (what \`rotation_prior_estimator --weights $densecorrvol\` writes: the mean of both orders, sigma from their disagreement):"
+      echo
+      cat "$out/$split/estimator/table.md"
+    else
+      echo "(no pairs at $data/$split)"
+    fi
     echo
   done
 } >docs/accuracy.md.partial
@@ -52,6 +63,7 @@ mv docs/accuracy.md.partial docs/accuracy.md
   echo "split,method,overlap,pairs,estimated,mean_deg,median_deg,percent_within_10_deg"
   for split in "${splits[@]}"; do
     [ -f "$out/$split/table.csv" ] && tail -n +2 "$out/$split/table.csv" | sed "s/^/$split,/"
+    [ -f "$out/$split/estimator/table.csv" ] && tail -n +2 "$out/$split/estimator/table.csv" | sed "s/^/$split,/"
   done
 } >docs/accuracy.csv
 echo "wrote docs/accuracy.md and docs/accuracy.csv"
