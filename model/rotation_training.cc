@@ -233,8 +233,6 @@ void CascadedAttentionTrainee::Save(const std::string& weights_path, const nlohm
   SaveRotationWeights(network_, weights_path, sidecar);
 }
 
-void CascadedAttentionTrainee::LoadCheckpoint(const std::string& weights_path) { torch::load(network_, weights_path); }
-
 torch::Tensor DenseCorrVolTrainee::Loss(const torch::Tensor& images1, const torch::Tensor& images2,
                                         const torch::Tensor&, const torch::Tensor& views_deg) {
   return DenseCorrVolLoss(network_(images1, images2), views_deg);
@@ -247,7 +245,5 @@ torch::Tensor DenseCorrVolTrainee::Predict(const torch::Tensor& images1, const t
 void DenseCorrVolTrainee::Save(const std::string& weights_path, const nlohmann::json& sidecar) {
   SaveDenseCorrVolWeights(network_, weights_path, sidecar);
 }
-
-void DenseCorrVolTrainee::LoadCheckpoint(const std::string& weights_path) { torch::load(network_, weights_path); }
 
 }  // namespace colmapx

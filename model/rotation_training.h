@@ -71,32 +71,36 @@ class TrainablePairModel {
   virtual void LoadCheckpoint(const std::string& weights_path) = 0;
 };
 
-class CascadedAttentionTrainee : public TrainablePairModel {
+// What both trainees share: the network holder, its module and checkpoint parameters.
+template <typename Network>
+class NetworkTrainee : public TrainablePairModel {
  public:
-  explicit CascadedAttentionTrainee(RotationNetwork network) : network_(std::move(network)) {}
+  explicit NetworkTrainee(Network network) : network_(std::move(network)) {}
   torch::nn::Module& Module() override { return *network_; }
-  torch::Tensor Loss(const torch::Tensor& images1, const torch::Tensor& images2, const torch::Tensor& cam2_from_cam1,
-                     const torch::Tensor& views_deg) override;
-  torch::Tensor Predict(const torch::Tensor& images1, const torch::Tensor& images2) override;
-  void Save(const std::string& weights_path, const nlohmann::json& sidecar) override;
-  void LoadCheckpoint(const std::string& weights_path) override;
+  void LoadCheckpoint(const std::string& weights_path) override { torch::load(network_, weights_path); }
 
- private:
-  RotationNetwork network_;
+ protected:
+  Network network_;
 };
 
-class DenseCorrVolTrainee : public TrainablePairModel {
+// The cascaded-attention network: the sign-invariant quaternion L2 loss.
+class CascadedAttentionTrainee : public NetworkTrainee<RotationNetwork> {
  public:
-  explicit DenseCorrVolTrainee(DenseCorrVolNetwork network) : network_(std::move(network)) {}
-  torch::nn::Module& Module() override { return *network_; }
+  using NetworkTrainee::NetworkTrainee;
   torch::Tensor Loss(const torch::Tensor& images1, const torch::Tensor& images2, const torch::Tensor& cam2_from_cam1,
                      const torch::Tensor& views_deg) override;
   torch::Tensor Predict(const torch::Tensor& images1, const torch::Tensor& images2) override;
   void Save(const std::string& weights_path, const nlohmann::json& sidecar) override;
-  void LoadCheckpoint(const std::string& weights_path) override;
+};
 
- private:
-  DenseCorrVolNetwork network_;
+// The DenseCorrVol baseline: three angle cross-entropies on the views, bin decoding.
+class DenseCorrVolTrainee : public NetworkTrainee<DenseCorrVolNetwork> {
+ public:
+  using NetworkTrainee::NetworkTrainee;
+  torch::Tensor Loss(const torch::Tensor& images1, const torch::Tensor& images2, const torch::Tensor& cam2_from_cam1,
+                     const torch::Tensor& views_deg) override;
+  torch::Tensor Predict(const torch::Tensor& images1, const torch::Tensor& images2) override;
+  void Save(const std::string& weights_path, const nlohmann::json& sidecar) override;
 };
 
 // Trains `model` in place. The batch order is a function of (seed, epoch), so a resumed run sees the
