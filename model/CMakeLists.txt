@@ -9,6 +9,7 @@ add_library(colmapx_model
   pair_manifest.cc
   panorama_crops.cc
   panorama_pairs.cc
+  parameter_transfer.cc
   positional_encoding.cc
   quaternion_loss.cc
   rotation_calibration.cc

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "model/pair_manifest.h"
+#include "model/parameter_transfer.h"
 #include "model/rotation_training.h"
 #include "model/rotation_weights.h"
 #include "plugin/commands.h"
@@ -46,21 +47,25 @@ std::string ManifestsDigest(const std::string& paths) {
   return digest;
 }
 
-void CopyParametersAndBuffers(const torch::nn::Module& from, torch::nn::Module& to) {
-  torch::NoGradGuard no_grad;
-  const auto parameters = from.named_parameters();
-  for (auto& parameter : to.named_parameters()) parameter.value().copy_(parameters[parameter.key()]);
-  const auto buffers = from.named_buffers();
-  for (auto& buffer : to.named_buffers()) buffer.value().copy_(buffers[buffer.key()]);
-}
-
 struct Trainee {
   std::unique_ptr<TrainablePairModel> model;
   int image_size = 0;
   nlohmann::json init_sidecar;  // of --init_weights, null without
 };
 
-Trainee MakeTrainee(const std::string& architecture, const std::string& preset, const std::string& init_weights) {
+// The backbone tensors of either kind of weights that match `backbone` by name and shape, copied into it;
+// throws std::invalid_argument when none match.
+TransferCount InitializeBackbone(const std::string& weights_path, ResUNetBackbone& backbone) {
+  const TransferCount count =
+      IsDenseCorrVolWeights(weights_path)
+          ? CopyMatchingTensors(*LoadDenseCorrVolWeights(weights_path).network->backbone, *backbone)
+          : CopyMatchingTensors(*LoadRotationWeights(weights_path).network->backbone, *backbone);
+  if (count.copied == 0) throw std::invalid_argument(weights_path + ": no backbone tensor matches this network's");
+  return count;
+}
+
+Trainee MakeTrainee(const std::string& architecture, const std::string& preset, const std::string& init_weights,
+                    const std::string& init_backbone_weights) {
   if (architecture == "cascaded_attention") {
     RotationNetwork network(RotationNetworkConfig::FromSpec(preset));
     nlohmann::json init_sidecar;
@@ -69,8 +74,14 @@ Trainee MakeTrainee(const std::string& architecture, const std::string& preset, 
       CopyParametersAndBuffers(*initial.network, *network);
       init_sidecar = initial.sidecar;
     }
+    if (!init_backbone_weights.empty()) {
+      const TransferCount count = InitializeBackbone(init_backbone_weights, network->backbone);
+      std::cout << "[rotation_model_trainer] backbone from " << init_backbone_weights << ": " << count.copied
+                << " tensors copied, " << count.skipped << " left as initialized" << std::endl;
+    }
     return {std::make_unique<CascadedAttentionTrainee>(network), network->config.image_size, init_sidecar};
   }
+  if (!init_backbone_weights.empty()) throw std::invalid_argument("--init_backbone_weights is for cascaded_attention");
   if (architecture == "densecorrvol") {
     DenseCorrVolNetwork network(DenseCorrVolConfig::FromPreset(preset));
     nlohmann::json init_sidecar;
@@ -88,7 +99,7 @@ Trainee MakeTrainee(const std::string& architecture, const std::string& preset, 
 
 int RunRotationModelTrainer(int argc, char** argv) {
   std::string architecture = "cascaded_attention", preset = "compact", train_manifest, val_manifest, output_path, checkpoint_path, overlap_classes = "all",
-              init_weights;
+              init_weights, init_backbone_weights;
   TrainingOptions training;
   int num_threads = 2, max_val_pairs = 300, seed = 1, steps = 1000;
   colmap::OptionManager options;
@@ -99,6 +110,8 @@ int RunRotationModelTrainer(int argc, char** argv) {
   options.AddRequiredOption("output_path", &output_path, "weights file (a .json sidecar is written beside it)");
   options.AddDefaultOption("checkpoint_path", &checkpoint_path, "default: OUTPUT_PATH.checkpoints");
   options.AddDefaultOption("init_weights", &init_weights, "start from these weights (e.g. a Large/Small stage)");
+  options.AddDefaultOption("init_backbone_weights", &init_backbone_weights,
+                           "start the backbone from these weights' (e.g. DenseCorrVol's), where names and shapes match");
   options.AddDefaultOption("overlap_classes", &overlap_classes, "all, or e.g. Large,Small");
   options.AddDefaultOption("steps", &steps);
   options.AddDefaultOption("batch_size", &training.batch_size);
@@ -125,7 +138,7 @@ int RunRotationModelTrainer(int argc, char** argv) {
     training.sidecar = {{"training_command", command.str()},
                         {"train_manifest_digest", ManifestsDigest(train_manifest)},
                         {"overlap_classes", overlap_classes}};
-    Trainee trainee = MakeTrainee(architecture, preset, init_weights);
+    Trainee trainee = MakeTrainee(architecture, preset, init_weights, init_backbone_weights);
     // The history of the weights: the stages of --init_weights, then this one.
     nlohmann::json stages = nlohmann::json::array();
     if (!trainee.init_sidecar.is_null()) {

@@ -8,6 +8,7 @@
 
 #include "model/network_input.h"
 #include "model/panorama_crops.h"
+#include "model/parameter_transfer.h"
 #include "model/panorama_pairs.h"
 #include "model/rotation_estimator.h"
 #include "model/rotation_training.h"
@@ -134,6 +135,29 @@ TEST(DenseCorrVol, RotationEstimatorRunsItFromCachedFeatures) {
     EXPECT_NEAR(estimates[k].swap_disagreement_deg, disagreement, 1e-3) << "pair " << k;
     EXPECT_NEAR(GeodesicErrorDeg(estimates[k].cam2_from_cam1, forward), disagreement / 2.0, 1e-3) << "pair " << k;
     EXPECT_GT(estimates[k].sigma_deg, 0.0);
+  }
+}
+
+// rotation_model_trainer --init_backbone_weights: DenseCorrVol's trained backbone starts the cascaded
+// network's; the two differ only in the output convolution's width (32 vs 96 channels).
+TEST(DenseCorrVol, BackboneTransfersToTheCascadedNetworkButTheOutputConvolution) {
+  torch::manual_seed(4);
+  DenseCorrVolNetwork source(DenseCorrVolConfig::Compact());
+  RotationNetwork target(RotationNetworkConfig::Compact());
+  const TransferCount count = CopyMatchingTensors(*source->backbone, *target->backbone);
+  EXPECT_GT(count.copied, 20);
+  EXPECT_GT(count.skipped, 0);
+  const auto source_parameters = source->backbone->named_parameters();
+  for (const auto& item : target->backbone->named_parameters()) {
+    const bool output_convolution = item.key().rfind("outconv.", 0) == 0;
+    EXPECT_EQ(torch::equal(item.value(), source_parameters[item.key()]), !output_convolution) << item.key();
+  }
+  // The strict whole-module copy refuses the mismatch and names the tensor.
+  try {
+    CopyParametersAndBuffers(*source->backbone, *target->backbone);
+    FAIL() << "copied a backbone of another width";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find("outconv."), std::string::npos) << error.what();
   }
 }
 
