@@ -5,6 +5,7 @@ add_library(colmapx_model
   cube_map.cc
   dense_correlation_network.cc
   image_io.cc
+  memory_reuse.cc
   network_input.cc
   pair_manifest.cc
   panorama_crops.cc

@@ -20,6 +20,7 @@ add_executable(fast_tests
   cube_map_test.cc
   dense_correlation_network_test.cc
   linked_libraries_test.cc
+  memory_reuse_test.cc
   panorama_crops_test.cc
   prior_formats_test.cc
   prior_pair_selector_test.cc

@@ -5,10 +5,14 @@
 // SPEC is a preset, optionally with field overrides: compact:upsampling_stages=0,model_dim=96
 // The paper preset at batch 20 needs more memory than a 24 GB CPU machine has (Decoder-1 self-attends
 // over 2N = 2048 tokens): measure it with a small batch here, train it on a GPU.
+// The last table: a training step of each network with glibc's allocator defaults against freed memory
+// kept for reuse (model/memory_reuse.h), in the same run, with the page faults per step.
 #include <chrono>
 #include <cstdio>
 #include <string>
 
+#include "model/dense_correlation_network.h"
+#include "model/memory_reuse.h"
 #include "model/quaternion_loss.h"
 #include "model/rotation_network.h"
 
@@ -56,6 +60,33 @@ double AllPairsSeconds(colmapx::RotationNetwork& network, int size, bool cache) 
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+struct MemoryReuseRow {
+  std::string network;
+  double default_ms = 0.0, kept_ms = 0.0;
+  double default_faults = 0.0, kept_faults = 0.0;
+};
+
+// ms per pair and page faults per step of `step`, with glibc's defaults and then with freed memory kept.
+template <typename Step>
+MemoryReuseRow CompareMemoryReuse(const std::string& network, int batch, Step step) {
+  MemoryReuseRow row{network};
+  for (const bool keep : {false, true}) {
+    colmapx::KeepFreedMemoryForReuse(keep);
+    constexpr int kSteps = 3;
+    step();  // two warm-up rounds: a kept heap reaches its peak in two (tests/memory_reuse_test.cc)
+    step();
+    const long faults = colmapx::MinorPageFaults();
+    const auto start = std::chrono::steady_clock::now();
+    for (int k = 0; k < kSteps; ++k) step();
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() / kSteps / batch;
+    const double faults_per_step = static_cast<double>(colmapx::MinorPageFaults() - faults) / kSteps;
+    (keep ? row.kept_ms : row.default_ms) = ms;
+    (keep ? row.kept_faults : row.default_faults) = faults_per_step;
+  }
+  return row;  // freed memory kept, as before
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -65,10 +96,12 @@ int main(int argc, char** argv) {
   for (int k = 3; k < argc; ++k) presets.push_back(argv[k]);
   if (presets.empty()) presets = {"compact"};
   torch::set_num_threads(threads);
+  colmapx::KeepFreedMemoryForReuse();  // as the colmap-extended commands run; the last table compares
   std::printf("threads: %d, training batch: %d\n\n", threads, batch);
   std::printf("| preset  | params M | train ms/pair | of which embedding | full forward ms/pair | pair head ms/pair (embedded) | masked encoder ms/pair |\n");
   std::printf("|---------|---------:|--------------:|-------------------:|---------------------:|-----------------------------:|-----------------------:|\n");
   std::vector<AllPairsRow> rows;
+  std::vector<MemoryReuseRow> memory_rows;
   for (const std::string& preset : presets) {
     torch::manual_seed(0);
     const colmapx::RotationNetworkConfig config = colmapx::RotationNetworkConfig::FromSpec(preset);
@@ -81,11 +114,13 @@ int main(int argc, char** argv) {
         torch::randn({batch, 4}), torch::nn::functional::NormalizeFuncOptions().dim(1));
     torch::optim::Adam optimizer(network->parameters(), torch::optim::AdamOptions(5e-4).eps(1e-10));
     network->train();
-    const double train = MillisecondsPer(2, [&] {
-                           optimizer.zero_grad();
-                           colmapx::SignInvariantQuaternionLoss(network(images1, images2), target).backward();
-                           optimizer.step();
-                         }) / batch;
+    const auto train_step = [&] {
+      optimizer.zero_grad();
+      colmapx::SignInvariantQuaternionLoss(network(images1, images2), target).backward();
+      optimizer.step();
+    };
+    const double train = MillisecondsPer(2, train_step) / batch;
+    memory_rows.push_back(CompareMemoryReuse("cascaded " + preset, batch, train_step));
     // The backbone's share of a training step: forward and backward of both images' embeddings only.
     const double train_embedding = MillisecondsPer(2, [&] {
                                      optimizer.zero_grad();
@@ -107,6 +142,28 @@ int main(int argc, char** argv) {
   std::printf("| preset | embedding cache on, s | off, s | speed-up |\n|---|---:|---:|---:|\n");
   for (const AllPairsRow& row : rows) {
     std::printf("| %s | %.2f | %.2f | %.1fx |\n", row.preset.c_str(), row.cached, row.uncached, row.uncached / row.cached);
+  }
+
+  {  // DenseCorrVol compact: the same data path, its own loss
+    torch::manual_seed(0);
+    colmapx::DenseCorrVolNetwork network(colmapx::DenseCorrVolConfig::Compact());
+    const int s = network->config.backbone.image_size;
+    const torch::Tensor images1 = torch::randn({batch, 3, s, s}), images2 = torch::randn({batch, 3, s, s});
+    const torch::Tensor views = torch::rand({batch, 4}) * 60.0 - 30.0;
+    torch::optim::Adam optimizer(network->parameters(), torch::optim::AdamOptions(5e-4).eps(1e-10));
+    network->train();
+    memory_rows.push_back(CompareMemoryReuse("DenseCorrVol compact", batch, [&] {
+      optimizer.zero_grad();
+      colmapx::DenseCorrVolLoss(network(images1, images2), views).backward();
+      optimizer.step();
+    }));
+  }
+  std::printf("\nTraining step, glibc's allocator defaults against freed memory kept for reuse (batch %d):\n\n", batch);
+  std::printf("| network | default ms/pair | kept ms/pair | speed-up | page faults per step: default | kept |\n");
+  std::printf("|---|---:|---:|---:|---:|---:|\n");
+  for (const MemoryReuseRow& row : memory_rows) {
+    std::printf("| %s | %.1f | %.1f | %.2fx | %.0f | %.0f |\n", row.network.c_str(), row.default_ms, row.kept_ms,
+                row.default_ms / row.kept_ms, row.default_faults, row.kept_faults);
   }
   return 0;
 }
