@@ -2,11 +2,15 @@
 // overfit model swapping the inputs gives (approximately) the inverse rotation. About two minutes: full label.
 #include <gtest/gtest.h>
 
+#include "model/memory_reuse.h"
 #include "model/rotation_training.h"
 #include "tests/synthetic_crops.h"
 
 namespace colmapx {
 namespace {
+
+// As rotation_model_trainer trains (model/memory_reuse.h).
+const bool kFreedMemoryKept = (KeepFreedMemoryForReuse(), true);
 
 using testing::SmallCompactConfig;
 using testing::SyntheticCropPairs;
