@@ -70,7 +70,8 @@ std::vector<RotationEstimate> RotationEstimator::EstimatePairs(
       embeddings1.push_back(embeddings_.at(pairs[k].first));
       embeddings2.push_back(embeddings_.at(pairs[k].second));
     }
-    const torch::Tensor e1 = torch::cat(embeddings1, embedding_batch_dim_), e2 = torch::cat(embeddings2, embedding_batch_dim_);
+    const torch::Tensor e1 = torch::cat(embeddings1, embedding_batch_dim_);
+    const torch::Tensor e2 = torch::cat(embeddings2, embedding_batch_dim_);
     const torch::Tensor forward = PairQuaternions(e1, e2), backward = PairQuaternions(e2, e1);
     for (size_t k = start; k < end; ++k) {
       const QuaternionWxyz q12 = CanonicalQuaternion(RowQuaternion(forward, k - start));

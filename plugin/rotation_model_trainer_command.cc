@@ -111,7 +111,8 @@ int RunRotationModelTrainer(int argc, char** argv) {
   options.AddDefaultOption("checkpoint_path", &checkpoint_path, "default: OUTPUT_PATH.checkpoints");
   options.AddDefaultOption("init_weights", &init_weights, "start from these weights (e.g. a Large/Small stage)");
   options.AddDefaultOption("init_backbone_weights", &init_backbone_weights,
-                           "start the backbone from these weights' (e.g. DenseCorrVol's), where names and shapes match");
+                           "start the backbone from these weights' (e.g. DenseCorrVol's) where names and "
+                           "shapes match");
   options.AddDefaultOption("overlap_classes", &overlap_classes, "all, or e.g. Large,Small");
   options.AddDefaultOption("steps", &steps);
   options.AddDefaultOption("batch_size", &training.batch_size);

@@ -127,7 +127,8 @@ TEST(DenseCorrVol, RotationEstimatorRunsItFromCachedFeatures) {
     // Embed + PairLogits is the network's forward (one Siamese pass over both images).
     EXPECT_TRUE(torch::allclose(network->PairLogits(network->Embed(a), network->Embed(b)), network(a, b), 1e-4, 1e-4));
     const auto row = [](const torch::Tensor& q) {
-      return QuaternionWxyz(q[0][0].item<double>(), q[0][1].item<double>(), q[0][2].item<double>(), q[0][3].item<double>());
+      const auto a = q.accessor<float, 2>();
+      return QuaternionWxyz(a[0][0], a[0][1], a[0][2], a[0][3]);
     };
     const QuaternionWxyz forward = row(DecodeDenseCorrVol(network(a, b)));
     const QuaternionWxyz backward_inverse = InverseQuaternion(row(DecodeDenseCorrVol(network(b, a))));
