@@ -8,7 +8,8 @@
 
 namespace colmapx {
 
-// `keep` = true: no mmap for large blocks, no heap trimming. false: glibc's defaults again.
+// `keep` = true: no mmap for large blocks, no heap trimming. false: glibc's default values again (set
+// explicitly, so its dynamic mmap threshold stays off; for tests and benchmarks that compare).
 void KeepFreedMemoryForReuse(bool keep = true);
 
 // Minor page faults of this process so far (getrusage).

@@ -81,8 +81,8 @@ Trainee MakeTrainee(const std::string& architecture, const std::string& preset, 
     }
     return {std::make_unique<CascadedAttentionTrainee>(network), network->config.image_size, init_sidecar};
   }
-  if (!init_backbone_weights.empty()) throw std::invalid_argument("--init_backbone_weights is for cascaded_attention");
   if (architecture == "densecorrvol") {
+    if (!init_backbone_weights.empty()) throw std::invalid_argument("--init_backbone_weights is for cascaded_attention");
     DenseCorrVolNetwork network(DenseCorrVolConfig::FromPreset(preset));
     nlohmann::json init_sidecar;
     if (!init_weights.empty()) {
