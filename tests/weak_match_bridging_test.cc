@@ -42,7 +42,9 @@ struct Observation {
 class WeakMatchScene : public ::testing::Test {
  protected:
   void SetUp() override {
-    folder_ = testing::ScratchFolder("weak_match_bridging");
+    // One folder per test: CTest runs the two tests of this fixture in parallel processes.
+    folder_ = testing::ScratchFolder(std::string("weak_match_bridging_") +
+                                     ::testing::UnitTest::GetInstance()->current_test_info()->name());
     std::mt19937 random(7);
     std::uniform_real_distribution<double> u(0.0, 1.0);
     std::normal_distribution<double> pixel_noise(0.0, 0.3);
