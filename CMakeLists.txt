@@ -26,6 +26,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs features2d calib3
 find_package(nlohmann_json REQUIRED)
 
 add_compile_options(-Wall -Wextra)
+add_subdirectory(common)
 add_subdirectory(priors)
 add_subdirectory(model)
 add_subdirectory(plugin)

@@ -1,27 +1,35 @@
-# model/ knows no COLMAP.
+# model/: the rotation networks (LibTorch), their data, training and evaluation. Knows no COLMAP.
 add_library(colmapx_model
+  attention_map_rendering.cc
   attention_maps.cc
   cross_image_encoder.cc
   cube_map.cc
   dense_correlation_network.cc
   image_io.cc
+  image_pair_rotation.cc
   memory_reuse.cc
+  method_comparison.cc
   network_input.cc
   pair_manifest.cc
   panorama_crops.cc
+  panorama_list.cc
+  panorama_pair_generation.cc
   panorama_pairs.cc
   parameter_transfer.cc
   positional_encoding.cc
   quaternion_loss.cc
+  resunet_backbone.cc
   rotation_calibration.cc
   rotation_estimator.cc
   rotation_evaluation.cc
-  resunet_backbone.cc
   rotation_network.cc
   rotation_network_config.cc
   rotation_training.cc
   rotation_weights.cc
-  sift_rotation_baseline.cc)
+  shipped_weights.cc
+  sift_rotation_baseline.cc
+  training_run.cc)
 target_include_directories(colmapx_model PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(colmapx_model PUBLIC colmapx_priors ${TORCH_LIBRARIES} ${OpenCV_LIBS})
+target_compile_definitions(colmapx_model PRIVATE COLMAPX_WEIGHTS_FOLDER="${PROJECT_SOURCE_DIR}/model/weights")
+target_link_libraries(colmapx_model PUBLIC colmapx_common ${TORCH_LIBRARIES} ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
 target_compile_options(colmapx_model PUBLIC ${TORCH_CXX_FLAGS})

@@ -5,6 +5,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "common/option_checks.h"
+
 namespace colmapx {
 namespace {
 
@@ -64,6 +66,11 @@ cv::Mat RenderAttentionPicture(const cv::Mat& image1, const cv::Mat& image2, con
   panel1.copyTo(canvas(cv::Rect(0, 0, s, s)));
   panel2.copyTo(canvas(cv::Rect(s + kGap, 0, s, s)));
   return canvas;
+}
+
+void AttentionPicture::Check() const {
+  CheckOptionInRange("panel_size", panel_size, 16, 4096);
+  if (query_token < -1) ThrowInvalidOption("query_token", ">= -1", query_token);
 }
 
 }  // namespace colmapx

@@ -13,6 +13,9 @@ struct AttentionPicture {
   // image looks in the other). >= 0: the token of image 1 (row-major on the token grid) whose attention
   // over image 2 is shown; it is marked with a circle in panel 1.
   int query_token = -1;
+
+  // Throws std::invalid_argument naming the first bad value.
+  void Check() const;
 };
 
 // image1, image2: the network's 8-bit BGR crops. one_to_two, two_to_one: (N, N) head-averaged weights of

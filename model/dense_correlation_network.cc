@@ -90,7 +90,7 @@ torch::Tensor AngleClassificationHeadImpl::forward(const torch::Tensor& volume) 
 }
 
 DenseCorrVolNetworkImpl::DenseCorrVolNetworkImpl(const DenseCorrVolConfig& config_) : config(config_) {
-  config.backbone.Check();
+  config.Check();
   backbone = register_module("backbone", ResUNetBackbone(config.backbone));
   const int size = config.backbone.FeatureSize(), channels = size * size;
   yaw_difference = register_module("yaw_difference", AngleClassificationHead(channels, size, config));
@@ -138,6 +138,15 @@ torch::Tensor DecodeDenseCorrVol(const torch::Tensor& logits) {
     for (int c = 0; c < 4; ++c) quaternions[k][c] = static_cast<float>(q(c));
   }
   return quaternions;
+}
+
+void DenseCorrVolConfig::Check() const {
+  backbone.Check();
+  for (int k = 0; k < 2; ++k) {
+    if (head_planes[k] <= 0) throw std::invalid_argument("DenseCorrVol config: head_planes must be positive");
+  }
+  if (head_hidden_dim <= 0) throw std::invalid_argument("DenseCorrVol config: head_hidden_dim must be positive");
+  if (angle_bins < 2) throw std::invalid_argument("DenseCorrVol config: angle_bins must be at least 2");
 }
 
 }  // namespace colmapx

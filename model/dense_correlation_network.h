@@ -35,6 +35,9 @@ struct DenseCorrVolConfig {
   nlohmann::json ToJson() const;
   // Throws std::invalid_argument naming an unknown or mistyped field.
   static DenseCorrVolConfig FromJson(const nlohmann::json& json);
+
+  // Throws std::invalid_argument naming the first bad value (the backbone's with it).
+  void Check() const;
 };
 
 struct AngleClassificationHeadImpl : torch::nn::Module {

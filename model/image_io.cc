@@ -10,6 +10,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "common/atomic_file.h"
 #include "model/cube_map.h"
 
 namespace colmapx {
@@ -101,11 +102,9 @@ cv::Mat ToneMapHdr(const cv::Mat& linear_bgr) {
 }
 
 void WritePngAtomically(const std::string& path, const cv::Mat& image) {
-  const std::string partial = path + ".partial.png";
-  if (!cv::imwrite(partial, image)) throw std::runtime_error(path + ": cannot write the image");
-  std::error_code error;
-  std::filesystem::rename(partial, path, error);
-  if (error) throw std::runtime_error(path + ": cannot write the image: " + error.message());
+  WriteThroughTemporary(path, [&](const std::string& temporary) {
+    if (!cv::imwrite(temporary, image)) throw std::runtime_error(path + ": cannot write the image");
+  });
 }
 
 }  // namespace colmapx

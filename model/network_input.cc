@@ -1,6 +1,9 @@
 #include "model/network_input.h"
+#include "common/units.h"
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include <opencv2/imgproc.hpp>
 
@@ -18,10 +21,28 @@ torch::Tensor NormalizeForNetwork(const torch::Tensor& rgb_uint8) {
   return (rgb_uint8.to(torch::kFloat32) / 255.0f - mean) / std;
 }
 
+namespace {
+
+// The side of the centred square of the original image that becomes the crop.
+int CropSquareSide(const cv::Size& image_size, double fov_deg, double focal_px) {
+  if (!(fov_deg > 0.0 && fov_deg < 180.0)) {
+    throw std::invalid_argument("field of view " + std::to_string(fov_deg) + " deg: must be in (0, 180)");
+  }
+  if (!(focal_px > 0.0)) return std::min(image_size.width, image_size.height);
+  return static_cast<int>(std::lround(2.0 * focal_px * std::tan(0.5 * DegToRad(fov_deg))));
+}
+
+}  // namespace
+
+cv::Point2d NetworkCropPixel(const cv::Size& image_size, int size, double fov_deg, double focal_px, double column,
+                             double row) {
+  const double scale = static_cast<double>(size) / CropSquareSide(image_size, fov_deg, focal_px);
+  return {0.5 * size + (column - 0.5 * image_size.width) * scale, 0.5 * size + (row - 0.5 * image_size.height) * scale};
+}
+
 cv::Mat NetworkCropOfImage(const cv::Mat& bgr, int size, double fov_deg, double focal_px) {
   const int shorter = std::min(bgr.cols, bgr.rows);
-  int side = shorter;
-  if (focal_px > 0.0) side = static_cast<int>(std::lround(2.0 * focal_px * std::tan(0.5 * fov_deg * M_PI / 180.0)));
+  const int side = CropSquareSide(bgr.size(), fov_deg, focal_px);
   cv::Mat square;
   if (side <= shorter) {
     square = bgr(cv::Rect((bgr.cols - side) / 2, (bgr.rows - side) / 2, side, side));

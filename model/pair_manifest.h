@@ -2,7 +2,7 @@
 //   pair_id,panorama_id,panorama_id2,image1,image2,yaw1_deg,pitch1_deg,yaw2_deg,pitch2_deg,qw,qx,qy,qz,overlap
 // Lines starting with '#' are comments (the generator records its seed and options there). Image paths are
 // relative to the manifest's folder. q = cam2_from_cam1 in COLMAP camera axes; overlap is Large, Small or
-// None (priors/rotation_conventions.h). panorama_id2 differs from panorama_id only for pairs of two
+// None (common/rotation_conventions.h). panorama_id2 differs from panorama_id only for pairs of two
 // viewpoints (the -T variant).
 #pragma once
 
@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "model/panorama_crops.h"
-#include "priors/rotation_conventions.h"
+#include "common/rotation_conventions.h"
 
 namespace colmapx {
 

@@ -5,17 +5,17 @@
 #include <Eigen/Dense>
 #include <opencv2/imgproc.hpp>
 
-#include "priors/rotation_conventions.h"
+#include "common/rotation_conventions.h"
+#include "common/units.h"
 
 namespace colmapx {
 namespace {
 
-constexpr double kDegToRad = M_PI / 180.0;
 constexpr int kBorder = 2;  // wrapped / replicated pixels around the panorama for interpolation
 
 }  // namespace
 
-double CropFocalLengthPx(int size, double fov_deg) { return 0.5 * size / std::tan(0.5 * fov_deg * kDegToRad); }
+double CropFocalLengthPx(int size, double fov_deg) { return 0.5 * size / std::tan(0.5 * DegToRad(fov_deg)); }
 
 Eigen::Vector2d PanoramaPixelOfDirection(const Eigen::Vector3d& direction, int panorama_width, int panorama_height) {
   const double longitude = std::atan2(direction.x(), direction.z());
@@ -33,7 +33,7 @@ Eigen::Vector3d CropPixelDirection(const CropView& view, double column, double r
   const double focal = CropFocalLengthPx(size, fov_deg);
   const Eigen::Vector3d in_camera((column + 0.5 - 0.5 * size) / focal, (row + 0.5 - 0.5 * size) / focal, 1.0);
   const Eigen::Matrix3d cam_from_world =
-      PanoramaCropCamFromWorld(view.yaw_deg * kDegToRad, view.pitch_deg * kDegToRad);
+      PanoramaCropCamFromWorld(DegToRad(view.yaw_deg), DegToRad(view.pitch_deg));
   return (cam_from_world.transpose() * in_camera).normalized();
 }
 

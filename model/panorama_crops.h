@@ -3,7 +3,7 @@
 //
 // Panorama frame = the camera frame of the crop at yaw = pitch = 0 (COLMAP axes: x right, y down,
 // z forward; the panorama's centre column looks along +z). A crop's world->camera rotation is
-// PanoramaCropCamFromWorld(yaw, pitch) of priors/rotation_conventions.h. Pixel centres are at integer
+// PanoramaCropCamFromWorld(yaw, pitch) of common/rotation_conventions.h. Pixel centres are at integer
 // coordinates of the cv::Mat, i.e. COLMAP's (col + 0.5, row + 0.5).
 #pragma once
 

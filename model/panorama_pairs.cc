@@ -1,9 +1,9 @@
 #include "model/panorama_pairs.h"
+#include "common/units.h"
 
 namespace colmapx {
 namespace {
 
-constexpr double kDegToRad = M_PI / 180.0;
 
 uint64_t Fnv1a(const std::string& text, uint64_t hash = 1469598103934665603ull) {
   for (const unsigned char c : text) hash = (hash ^ c) * 1099511628211ull;
@@ -14,8 +14,8 @@ uint64_t Fnv1a(const std::string& text, uint64_t hash = 1469598103934665603ull) 
 
 QuaternionWxyz CropPairRotation(const CropView& view1, const CropView& view2) {
   return QuaternionFromRotationMatrix(
-      RelativeRotation(PanoramaCropCamFromWorld(view1.yaw_deg * kDegToRad, view1.pitch_deg * kDegToRad),
-                       PanoramaCropCamFromWorld(view2.yaw_deg * kDegToRad, view2.pitch_deg * kDegToRad)));
+      RelativeRotation(PanoramaCropCamFromWorld(DegToRad(view1.yaw_deg), DegToRad(view1.pitch_deg)),
+                       PanoramaCropCamFromWorld(DegToRad(view2.yaw_deg), DegToRad(view2.pitch_deg))));
 }
 
 std::pair<CropView, CropView> SampleViewPair(OverlapClass overlap, double max_pitch_deg, std::mt19937_64& rng) {

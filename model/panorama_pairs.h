@@ -6,7 +6,7 @@
 #include <utility>
 
 #include "model/panorama_crops.h"
-#include "priors/rotation_conventions.h"
+#include "common/rotation_conventions.h"
 
 namespace colmapx {
 

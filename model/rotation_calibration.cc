@@ -7,7 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "model/statistics.h"
+#include "common/statistics.h"
 
 namespace colmapx {
 namespace {

@@ -33,6 +33,7 @@ RotationEstimator::RotationEstimator(const std::string& weights_path, const std:
     preset = network_->config.preset;
   }
   calibration_ = SigmaCalibration::FromJson(sidecar_.value("sigma_calibration", nlohmann::json()));
+  fov_deg_ = NetworkFovDeg(sidecar_);
   weights_id_ = preset + ":" + FileDigest(weights_path);
 }
 

@@ -17,7 +17,7 @@
 #include "model/dense_correlation_network.h"
 #include "model/rotation_calibration.h"
 #include "model/rotation_network.h"
-#include "priors/rotation_conventions.h"
+#include "common/rotation_conventions.h"
 
 namespace colmapx {
 
@@ -35,6 +35,8 @@ class RotationEstimator {
 
   // The side of the square crops the network takes (90 deg FoV).
   int image_size() const { return image_size_; }
+  // The field of view of those crops, from the weights' sidecar.
+  double fov_deg() const { return fov_deg_; }
   const nlohmann::json& sidecar() const { return sidecar_; }
   // "preset:digest" ("densecorrvol-preset:digest" for DenseCorrVol) of the weights file, the `source` of
   // the priors it writes.
@@ -58,6 +60,7 @@ class RotationEstimator {
   RotationNetwork network_{nullptr};             // cascaded-attention weights, or
   DenseCorrVolNetwork densecorrvol_{nullptr};    // DenseCorrVol weights
   int image_size_ = 0;
+  double fov_deg_ = 0.0;
   int64_t embedding_batch_dim_ = 1;              // tokens are (N, B, D); DenseCorrVol features (B, C, F, F)
   nlohmann::json sidecar_;
   std::string weights_id_;

@@ -4,7 +4,7 @@
 #include <iomanip>
 #include <sstream>
 
-#include "model/statistics.h"
+#include "common/statistics.h"
 
 namespace colmapx {
 namespace {

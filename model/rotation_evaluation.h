@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "priors/rotation_conventions.h"
+#include "common/rotation_conventions.h"
 
 namespace colmapx {
 

@@ -38,7 +38,7 @@ struct RotationNetworkConfig {
   int TokensPerImage() const { return FeatureSize() * FeatureSize(); }
 
   static RotationNetworkConfig Paper();
-  // Provisional until measured against the budget (100k pair-steps in <= 2 h, <= 40 ms/pair on 2 cores).
+  // Sized for a 2-core CPU: 100k pair-steps in under an hour, <= 20 ms/pair inference (model/README.md).
   static RotationNetworkConfig Compact();
   // Throws std::invalid_argument naming the preset when it is not "paper" or "compact".
   static RotationNetworkConfig FromPreset(const std::string& name);

@@ -5,12 +5,14 @@
 #include <iomanip>
 #include <sstream>
 
+#include "common/atomic_file.h"
+#include "common/option_checks.h"
 #include "model/image_io.h"
 #include "model/network_input.h"
 #include "model/quaternion_loss.h"
 #include "model/rotation_weights.h"
-#include "model/statistics.h"
-#include "priors/rotation_conventions.h"
+#include "common/statistics.h"
+#include "common/rotation_conventions.h"
 
 namespace colmapx {
 namespace {
@@ -28,19 +30,18 @@ int64_t ReadCheckpointStep(const fs::path& folder) {
   return nlohmann::json::parse(stream).value("step", int64_t{0});
 }
 
-void SaveCheckpoint(TrainablePairModel& model, torch::optim::Adam& optimizer, const fs::path& folder, int64_t step,
+void SaveCheckpoint(TrainableNetwork& network, torch::optim::Adam& optimizer, const fs::path& folder, int64_t step,
                     nlohmann::json sidecar) {
-  const std::string optimizer_partial = (folder / "last.optimizer.pt.partial").string();
-  torch::save(optimizer, optimizer_partial);
-  fs::rename(optimizer_partial, folder / "last.optimizer.pt");
+  WriteThroughTemporary((folder / "last.optimizer.pt").string(),
+                        [&](const std::string& temporary) { torch::save(optimizer, temporary); });
   sidecar["step"] = step;
-  model.Save((folder / "last.pt").string(), sidecar);  // the sidecar (with step) goes last
+  network.Save((folder / "last.pt").string(), sidecar);  // the sidecar (with step) goes last
 }
 
-// The validation loss is the quaternion loss of the predictions for every model, so runs compare.
-std::string ValidationSummary(TrainablePairModel& model, const PairDataset& val, std::ofstream& log_csv,
+// The validation loss is the quaternion loss of the predictions for every network, so runs compare.
+std::string ValidationSummary(TrainableNetwork& network, const PairDataset& val, std::ofstream& log_csv,
                               int64_t step, double train_loss) {
-  const torch::Tensor predicted = PredictPairs(model, val);
+  const torch::Tensor predicted = PredictPairs(network, val);
   const double val_loss = SignInvariantQuaternionLoss(predicted, val.cam2_from_cam1).item<double>();
   const std::vector<double> errors = GeodesicErrorsDeg(predicted, val.cam2_from_cam1);
   std::ostringstream text;
@@ -99,17 +100,17 @@ PairDataset PairDataset::Subset(int64_t max_pairs) const {
   return subset;
 }
 
-torch::Tensor PredictPairs(TrainablePairModel& model, const PairDataset& data, int batch_size) {
+torch::Tensor PredictPairs(TrainableNetwork& network, const PairDataset& data, int batch_size) {
   torch::NoGradGuard no_grad;
-  const bool was_training = model.Module().is_training();
-  model.Module().eval();
+  const bool was_training = network.Module().is_training();
+  network.Module().eval();
   std::vector<torch::Tensor> outputs;
   for (int64_t start = 0; start < data.size(); start += batch_size) {
     const int64_t end = std::min(data.size(), start + batch_size);
-    outputs.push_back(model.Predict(NormalizeForNetwork(data.images1.slice(0, start, end)),
+    outputs.push_back(network.Predict(NormalizeForNetwork(data.images1.slice(0, start, end)),
                                     NormalizeForNetwork(data.images2.slice(0, start, end))));
   }
-  model.Module().train(was_training);
+  network.Module().train(was_training);
   return outputs.empty() ? torch::empty({0, 4}) : torch::cat(outputs, 0);
 }
 
@@ -124,86 +125,126 @@ std::vector<double> GeodesicErrorsDeg(const torch::Tensor& predicted, const torc
   return errors;
 }
 
-TrainingResult TrainPairModel(TrainablePairModel& model, const PairDataset& train, const PairDataset& val,
+namespace {
+
+// Opens the checkpoint folder's log and loads its last checkpoint; returns the step to continue from (0
+// for a new run).
+int64_t ResumeFromCheckpoint(TrainableNetwork& network, torch::optim::Adam& optimizer, const TrainingOptions& options,
+                             std::ofstream* log_csv) {
+  if (options.checkpoint_dir.empty()) return 0;
+  const fs::path folder(options.checkpoint_dir);
+  fs::create_directories(folder);
+  const int64_t first_step = ReadCheckpointStep(folder);
+  if (first_step > 0) {
+    network.LoadCheckpoint((folder / "last.pt").string());
+    torch::load(optimizer, (folder / "last.optimizer.pt").string());
+    options.log("resumed from " + (folder / "last.pt").string() + " at step " + std::to_string(first_step));
+  }
+  const bool new_log = !fs::exists(folder / "log.csv");
+  log_csv->open(folder / "log.csv", std::ios::app);
+  if (new_log) *log_csv << "step,train_loss,val_loss,val_median_large_deg,val_median_small_deg,val_median_none_deg\n";
+  return first_step;
+}
+
+struct TrainingBatch {
+  torch::Tensor images1, images2, target, views;
+};
+
+// The batch of a step: a slice of the epoch's permutation (a function of seed and epoch, so that a resumed
+// run sees the batches an uninterrupted one would), each sample swapped with probability 1/2.
+class BatchSampler {
+ public:
+  BatchSampler(const PairDataset& train, const TrainingOptions& options)
+      : train_(train), options_(options), batch_(std::min<int64_t>(options.batch_size, train.size())),
+        batches_per_epoch_(train.size() / batch_) {}
+
+  int64_t batch_size() const { return batch_; }
+
+  TrainingBatch Batch(int64_t step) {
+    const int64_t epoch = step / batches_per_epoch_;
+    if (epoch != order_epoch_) {
+      torch::Generator generator = at::detail::createCPUGenerator(options_.seed * 1000003 + epoch);
+      order_ = torch::randperm(train_.size(), generator, torch::kLong);
+      order_epoch_ = epoch;
+    }
+    const int64_t first = (step % batches_per_epoch_) * batch_;
+    const torch::Tensor index = order_.slice(0, first, first + batch_);
+    TrainingBatch b{train_.images1.index_select(0, index), train_.images2.index_select(0, index),
+                    train_.cam2_from_cam1.index_select(0, index), train_.views_deg.index_select(0, index)};
+    if (!options_.swap_augmentation) return b;
+    torch::Generator generator = at::detail::createCPUGenerator(options_.seed * 7919 + step);
+    const torch::Tensor swap = torch::rand({batch_}, generator) < 0.5;
+    const torch::Tensor swap_images = swap.view({batch_, 1, 1, 1});
+    std::tie(b.images1, b.images2) =
+        std::make_tuple(torch::where(swap_images, b.images2, b.images1), torch::where(swap_images, b.images1, b.images2));
+    b.target = torch::where(swap.view({batch_, 1}), InvertQuaternions(b.target), b.target);
+    b.views = torch::where(swap.view({batch_, 1}), b.views.index_select(1, torch::tensor({2, 3, 0, 1})), b.views);
+    return b;
+  }
+
+ private:
+  const PairDataset& train_;
+  const TrainingOptions& options_;
+  const int64_t batch_, batches_per_epoch_;
+  torch::Tensor order_;
+  int64_t order_epoch_ = -1;
+};
+
+// Linear decay from learning_rate at step 0 to learning_rate * final_lr_fraction at the last step.
+void SetLearningRate(torch::optim::Adam& optimizer, const TrainingOptions& options, int64_t step) {
+  const double progress = options.steps > 1 ? static_cast<double>(step) / (options.steps - 1) : 0.0;
+  for (auto& group : optimizer.param_groups()) {
+    static_cast<torch::optim::AdamOptions&>(group.options())
+        .lr(options.learning_rate * (1.0 - progress * (1.0 - options.final_lr_fraction)));
+  }
+}
+
+}  // namespace
+
+TrainingResult TrainNetwork(TrainableNetwork& network, const PairDataset& train, const PairDataset& val,
                               const TrainingOptions& options) {
+  options.Check();
   if (train.size() == 0) throw std::invalid_argument("no training pairs");
-  torch::optim::Adam optimizer(model.Module().parameters(), torch::optim::AdamOptions(options.learning_rate)
+  torch::optim::Adam optimizer(network.Module().parameters(), torch::optim::AdamOptions(options.learning_rate)
                                                           .betas({0.9, 0.999})
                                                           .eps(1e-10));
   TrainingResult result;
   std::ofstream log_csv;
-  if (!options.checkpoint_dir.empty()) {
-    const fs::path folder(options.checkpoint_dir);
-    fs::create_directories(folder);
-    result.first_step = ReadCheckpointStep(folder);
-    if (result.first_step > 0) {
-      model.LoadCheckpoint((folder / "last.pt").string());
-      torch::load(optimizer, (folder / "last.optimizer.pt").string());
-      options.log("resumed from " + (folder / "last.pt").string() + " at step " + std::to_string(result.first_step));
-    }
-    const bool new_log = !fs::exists(folder / "log.csv");
-    log_csv.open(folder / "log.csv", std::ios::app);
-    if (new_log) log_csv << "step,train_loss,val_loss,val_median_large_deg,val_median_small_deg,val_median_none_deg\n";
-  }
-  model.Module().train();
-  const int64_t n = train.size(), batch = std::min<int64_t>(options.batch_size, n);
-  const int64_t batches_per_epoch = n / batch;
-  torch::Tensor order;
-  int64_t order_epoch = -1;
+  result.first_step = ResumeFromCheckpoint(network, optimizer, options, &log_csv);
+  network.Module().train();
+  BatchSampler sampler(train, options);
   double running_loss = 0.0;
   int64_t running_count = 0;
   const auto start_time = std::chrono::steady_clock::now();
   for (int64_t step = result.first_step; step < options.steps; ++step) {
-    const int64_t epoch = step / batches_per_epoch;
-    if (epoch != order_epoch) {
-      torch::Generator generator = at::detail::createCPUGenerator(options.seed * 1000003 + epoch);
-      order = torch::randperm(n, generator, torch::kLong);
-      order_epoch = epoch;
-    }
-    const torch::Tensor index = order.slice(0, (step % batches_per_epoch) * batch, (step % batches_per_epoch + 1) * batch);
-    torch::Tensor images1 = train.images1.index_select(0, index), images2 = train.images2.index_select(0, index);
-    torch::Tensor target = train.cam2_from_cam1.index_select(0, index);
-    torch::Tensor views = train.views_deg.index_select(0, index);
-    if (options.swap_augmentation) {
-      torch::Generator generator = at::detail::createCPUGenerator(options.seed * 7919 + step);
-      const torch::Tensor swap = torch::rand({batch}, generator) < 0.5;
-      const torch::Tensor swap_images = swap.view({batch, 1, 1, 1});
-      std::tie(images1, images2) = std::make_tuple(torch::where(swap_images, images2, images1),
-                                                   torch::where(swap_images, images1, images2));
-      target = torch::where(swap.view({batch, 1}), InvertQuaternions(target), target);
-      views = torch::where(swap.view({batch, 1}), views.index_select(1, torch::tensor({2, 3, 0, 1})), views);
-    }
-    const double progress = options.steps > 1 ? static_cast<double>(step) / (options.steps - 1) : 0.0;
-    for (auto& group : optimizer.param_groups()) {
-      static_cast<torch::optim::AdamOptions&>(group.options())
-          .lr(options.learning_rate * (1.0 - progress * (1.0 - options.final_lr_fraction)));
-    }
+    const TrainingBatch batch = sampler.Batch(step);
+    SetLearningRate(optimizer, options, step);
     optimizer.zero_grad();
-    const torch::Tensor loss = model.Loss(NormalizeForNetwork(images1), NormalizeForNetwork(images2), target, views);
+    const torch::Tensor loss =
+        network.Loss(NormalizeForNetwork(batch.images1), NormalizeForNetwork(batch.images2), batch.target, batch.views);
     loss.backward();
     optimizer.step();
     running_loss += loss.item<double>();
     ++running_count;
     result.steps_done = step + 1;
-    if ((step + 1) % options.log_every == 0 || step + 1 == options.steps) {
+    const bool last = step + 1 == options.steps;
+    if ((step + 1) % options.log_every == 0 || last) {
       result.last_train_loss = running_loss / running_count;
-      const double seconds =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
+      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
       std::ostringstream line;
       line << std::fixed << std::setprecision(4) << "step " << step + 1 << "/" << options.steps << " train loss "
-           << result.last_train_loss << std::setprecision(1) << " (" << 1000.0 * seconds / (step + 1 - result.first_step) / batch
-           << " ms/pair)";
+           << result.last_train_loss << std::setprecision(1) << " ("
+           << 1000.0 * seconds / (step + 1 - result.first_step) / sampler.batch_size() << " ms/pair)";
       options.log(line.str());
       running_loss = 0.0;
       running_count = 0;
     }
-    const bool last = step + 1 == options.steps;
     if (val.size() > 0 && ((step + 1) % options.validate_every == 0 || last)) {
       std::ofstream no_log;
-      options.log(ValidationSummary(model, val, log_csv.is_open() ? log_csv : no_log, step + 1, result.last_train_loss));
+      options.log(ValidationSummary(network, val, log_csv.is_open() ? log_csv : no_log, step + 1, result.last_train_loss));
     }
     if (!options.checkpoint_dir.empty() && ((step + 1) % options.checkpoint_every == 0 || last)) {
-      SaveCheckpoint(model, optimizer, options.checkpoint_dir, step + 1, options.sidecar);
+      SaveCheckpoint(network, optimizer, options.checkpoint_dir, step + 1, options.sidecar);
     }
   }
   return result;
@@ -211,13 +252,13 @@ TrainingResult TrainPairModel(TrainablePairModel& model, const PairDataset& trai
 
 TrainingResult TrainRotationNetwork(RotationNetwork& network, const PairDataset& train, const PairDataset& val,
                                     const TrainingOptions& options) {
-  CascadedAttentionTrainee model(network);
-  return TrainPairModel(model, train, val, options);
+  CascadedAttentionTrainee trainee(network);
+  return TrainNetwork(trainee, train, val, options);
 }
 
 torch::Tensor PredictPairs(RotationNetwork& network, const PairDataset& data, int batch_size) {
-  CascadedAttentionTrainee model(network);
-  return PredictPairs(model, data, batch_size);
+  CascadedAttentionTrainee trainee(network);
+  return PredictPairs(trainee, data, batch_size);
 }
 
 torch::Tensor CascadedAttentionTrainee::Loss(const torch::Tensor& images1, const torch::Tensor& images2,
@@ -244,6 +285,16 @@ torch::Tensor DenseCorrVolTrainee::Predict(const torch::Tensor& images1, const t
 
 void DenseCorrVolTrainee::Save(const std::string& weights_path, const nlohmann::json& sidecar) {
   SaveDenseCorrVolWeights(network_, weights_path, sidecar);
+}
+
+void TrainingOptions::Check() const {
+  CheckOptionPositive("steps", steps);
+  CheckOptionPositive("batch_size", batch_size);
+  CheckOptionPositive("learning_rate", learning_rate);
+  CheckOptionInRange("final_lr_fraction", final_lr_fraction, 0.0, 1.0);
+  CheckOptionPositive("checkpoint_every", checkpoint_every);
+  CheckOptionPositive("validate_every", validate_every);
+  CheckOptionPositive("log_every", log_every);
 }
 
 }  // namespace colmapx

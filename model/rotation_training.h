@@ -1,7 +1,7 @@
 // Training a relative-rotation network on a pair manifest: Adam (lr 5e-4, betas 0.9 / 0.999, eps 1e-10),
 // batch 20; checkpoints every N steps and resumes from the last one. The cascaded-attention network trains
 // with the sign-invariant quaternion L2 loss, the DenseCorrVol baseline with its three cross-entropies, by
-// the same loop (TrainablePairModel).
+// the same loop (TrainableNetwork).
 #pragma once
 
 #include <functional>
@@ -50,6 +50,9 @@ struct TrainingOptions {
   std::string checkpoint_dir;
   nlohmann::json sidecar;  // recorded in every checkpoint's sidecar (command, manifest digest)
   std::function<void(const std::string&)> log = [](const std::string&) {};
+
+  // Throws std::invalid_argument naming the first bad value.
+  void Check() const;
 };
 
 struct TrainingResult {
@@ -59,9 +62,9 @@ struct TrainingResult {
 };
 
 // What the training loop needs of a network. Images are ImageNet-normalized (B, 3, S, S) batches.
-class TrainablePairModel {
+class TrainableNetwork {
  public:
-  virtual ~TrainablePairModel() = default;
+  virtual ~TrainableNetwork() = default;
   virtual torch::nn::Module& Module() = 0;
   virtual torch::Tensor Loss(const torch::Tensor& images1, const torch::Tensor& images2,
                              const torch::Tensor& cam2_from_cam1, const torch::Tensor& views_deg) = 0;
@@ -73,7 +76,7 @@ class TrainablePairModel {
 
 // What both trainees share: the network holder, its module and checkpoint parameters.
 template <typename Network>
-class NetworkTrainee : public TrainablePairModel {
+class NetworkTrainee : public TrainableNetwork {
  public:
   explicit NetworkTrainee(Network network) : network_(std::move(network)) {}
   torch::nn::Module& Module() override { return *network_; }
@@ -103,16 +106,16 @@ class DenseCorrVolTrainee : public NetworkTrainee<DenseCorrVolNetwork> {
   void Save(const std::string& weights_path, const nlohmann::json& sidecar) override;
 };
 
-// Trains `model` in place. The batch order is a function of (seed, epoch), so a resumed run sees the
+// Trains `network` in place. The batch order is a function of (seed, epoch), so a resumed run sees the
 // same batches as an uninterrupted one. Swap augmentation exchanges the images, inverts the ground truth
 // and exchanges the views.
-TrainingResult TrainPairModel(TrainablePairModel& model, const PairDataset& train, const PairDataset& val,
+TrainingResult TrainNetwork(TrainableNetwork& network, const PairDataset& train, const PairDataset& val,
                               const TrainingOptions& options);
 TrainingResult TrainRotationNetwork(RotationNetwork& network, const PairDataset& train, const PairDataset& val,
                                     const TrainingOptions& options);
 
 // Eval-mode predictions (B, 4) of every pair, in batches.
-torch::Tensor PredictPairs(TrainablePairModel& model, const PairDataset& data, int batch_size = 32);
+torch::Tensor PredictPairs(TrainableNetwork& network, const PairDataset& data, int batch_size = 32);
 torch::Tensor PredictPairs(RotationNetwork& network, const PairDataset& data, int batch_size = 32);
 
 // Geodesic errors in degrees of predicted quaternions (N, 4) against the dataset's ground truth.

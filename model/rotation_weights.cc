@@ -1,5 +1,8 @@
 #include "model/rotation_weights.h"
 
+#include "common/atomic_file.h"
+#include "model/network_input.h"
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -13,42 +16,30 @@ namespace {
 constexpr const char* kFormat = "colmap-extended rotation network v1";
 constexpr const char* kDenseCorrVolFormat = "colmap-extended densecorrvol v1";
 
-void RenameOrThrow(const std::string& from, const std::string& to) {
-  std::error_code error;
-  std::filesystem::rename(from, to, error);
-  if (error) throw std::runtime_error(to + ": cannot write: " + error.message());
-}
-
 }  // namespace
 
 std::string SidecarPath(const std::string& weights_path) { return weights_path + ".json"; }
 
 void WriteRotationSidecar(const std::string& weights_path, const nlohmann::json& sidecar) {
-  const std::string path = SidecarPath(weights_path), partial = path + ".partial";
-  {
-    std::ofstream out(partial);
-    out << sidecar.dump(2) << "\n";
-    if (!out) throw std::runtime_error(path + ": cannot write the sidecar");
-  }
-  RenameOrThrow(partial, path);
+  WriteFileAtomically(SidecarPath(weights_path), sidecar.dump(2) + "\n");
 }
 
 namespace {
 
 nlohmann::json InputNormalization(int image_size) {
   return {{"color", "RGB"}, {"range", "[0, 1]"}, {"mean", {0.485, 0.456, 0.406}},
-          {"std", {0.229, 0.224, 0.225}}, {"fov_deg", 90.0}, {"size", image_size}};
+          {"std", {0.229, 0.224, 0.225}}, {"fov_deg", kNetworkFovDeg}, {"size", image_size}};
 }
 
 template <typename Holder>
 void SaveModuleWithSidecar(Holder& network, const std::string& weights_path, const nlohmann::json& sidecar) {
-  const std::string partial = weights_path + ".partial";
-  try {
-    torch::save(network, partial);
-  } catch (const c10::Error& error) {
-    throw std::runtime_error(weights_path + ": cannot write the weights: " + error.what_without_backtrace());
-  }
-  RenameOrThrow(partial, weights_path);
+  WriteThroughTemporary(weights_path, [&](const std::string& temporary) {
+    try {
+      torch::save(network, temporary);
+    } catch (const c10::Error& error) {
+      throw std::runtime_error(weights_path + ": cannot write the weights: " + error.what_without_backtrace());
+    }
+  });
   WriteRotationSidecar(weights_path, sidecar);
 }
 
@@ -133,19 +124,14 @@ bool IsDenseCorrVolWeights(const std::string& weights_path) {
   return sidecar.is_object() && sidecar.value("format", "") == kDenseCorrVolFormat;
 }
 
-std::string FileDigest(const std::string& path) {
-  std::ifstream stream(path, std::ios::binary);
-  if (!stream) throw std::runtime_error(path + ": cannot read");
-  uint64_t hash = 1469598103934665603ull;
-  char buffer[1 << 16];
-  while (stream.read(buffer, sizeof(buffer)) || stream.gcount() > 0) {
-    for (std::streamsize k = 0; k < stream.gcount(); ++k) {
-      hash = (hash ^ static_cast<unsigned char>(buffer[k])) * 1099511628211ull;
-    }
+
+double NetworkFovDeg(const nlohmann::json& sidecar) {
+  const nlohmann::json input = sidecar.value("input", nlohmann::json::object());
+  const double fov_deg = input.value("fov_deg", kNetworkFovDeg);
+  if (!(fov_deg > 0.0 && fov_deg < 180.0)) {
+    throw std::runtime_error("weights sidecar: input.fov_deg " + std::to_string(fov_deg) + " is not in (0, 180)");
   }
-  std::ostringstream out;
-  out << std::hex << std::setw(16) << std::setfill('0') << hash;
-  return out.str();
+  return fov_deg;
 }
 
 }  // namespace colmapx

@@ -7,6 +7,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/file_digest.h"
+
 #include "model/dense_correlation_network.h"
 #include "model/rotation_network.h"
 
@@ -18,6 +20,10 @@ struct LoadedRotationNetwork {
 };
 
 std::string SidecarPath(const std::string& weights_path);
+
+// The field of view of the network's input crops (input.fov_deg of the sidecar; kNetworkFovDeg when the
+// sidecar predates the field), degrees. Throws std::runtime_error for a value outside (0, 180).
+double NetworkFovDeg(const nlohmann::json& sidecar);
 
 // Writes both files atomically (temporary names, then renames; the sidecar last). `sidecar` gets the config,
 // format and normalization added. Throws std::runtime_error naming the path.
@@ -44,8 +50,5 @@ bool IsDenseCorrVolWeights(const std::string& weights_path);
 
 // Rewrites only the sidecar (e.g. after calibrating the uncertainty), atomically.
 void WriteRotationSidecar(const std::string& weights_path, const nlohmann::json& sidecar);
-
-// A stable digest (64-bit FNV-1a, hex) of a file's bytes, to record which manifest trained the weights.
-std::string FileDigest(const std::string& path);
 
 }  // namespace colmapx

@@ -1,22 +1,16 @@
 #include "model/sift_rotation_baseline.h"
 
+#include <limits>
+
 #include <Eigen/Dense>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "common/option_checks.h"
+
 namespace colmapx {
-namespace {
-
-Eigen::Matrix3d NearestRotation(const Eigen::Matrix3d& M) {
-  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix3d R = svd.matrixU() * svd.matrixV().transpose();
-  if (R.determinant() < 0) R = -R;
-  return R;
-}
-
-}  // namespace
 
 SiftRotationEstimate EstimateRotationWithSift(const cv::Mat& bgr1, const cv::Mat& bgr2, double focal_px,
                                               const SiftRotationOptions& options) {
@@ -61,7 +55,10 @@ SiftRotationEstimate EstimateRotationWithSift(const cv::Mat& bgr1, const cv::Mat
   if (homography_inliers >= options.min_inliers && homography_inliers >= 0.8 * essential_inliers) {
     Eigen::Matrix3d H_eigen;
     cv::cv2eigen(H, H_eigen);
-    R = NearestRotation(K_eigen.inverse() * H_eigen * K_eigen);
+    // H = lambda K R K^-1 with lambda of either sign: make the determinant positive first.
+    Eigen::Matrix3d rotation_up_to_scale = K_eigen.inverse() * H_eigen * K_eigen;
+    if (rotation_up_to_scale.determinant() < 0) rotation_up_to_scale = -rotation_up_to_scale;
+    R = NearestRotation(rotation_up_to_scale);
     estimate.num_inliers = homography_inliers;
     estimate.model = "homography";
   } else if (essential_inliers >= options.min_inliers) {
@@ -74,6 +71,12 @@ SiftRotationEstimate EstimateRotationWithSift(const cv::Mat& bgr1, const cv::Mat
   estimate.has_estimate = true;
   estimate.cam2_from_cam1 = QuaternionFromRotationMatrix(R);  // x2 = R x1: cam2_from_cam1
   return estimate;
+}
+
+void SiftRotationOptions::Check() const {
+  CheckOptionInRange("sift_ratio", ratio, 0.0, 1.0);
+  CheckOptionInRange("sift_min_inliers", min_inliers, 5, std::numeric_limits<int>::max());
+  CheckOptionPositive("sift_max_reprojection_px", max_reprojection_px);
 }
 
 }  // namespace colmapx

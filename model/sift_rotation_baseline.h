@@ -7,7 +7,7 @@
 
 #include <opencv2/core.hpp>
 
-#include "priors/rotation_conventions.h"
+#include "common/rotation_conventions.h"
 
 namespace colmapx {
 
@@ -23,6 +23,9 @@ struct SiftRotationOptions {
   double ratio = 0.8;
   int min_inliers = 8;
   double max_reprojection_px = 2.0;
+
+  // Throws std::invalid_argument naming the first bad value.
+  void Check() const;
 };
 
 // Square images of the same size with principal point at the centre and `focal_px`.

@@ -1,31 +1,39 @@
-# plugin/ ties model/ and priors/ to COLMAP.
+# plugin/ ties model/ and priors/ to COLMAP: sfm/ (view graph, analysis, pair selection, prior estimation
+# into the database, bridging), pipeline/ (bridged_reconstructor's stages), commands/ (one thin file per
+# command: options, one call, printing).
 add_library(colmapx_plugin
-  atomic_file.cc
-  attention_map_renderer_command.cc
-  bridged_reconstructor_command.cc
-  commands.cc
-  default_weights.cc
-  known_rotation_baseline.cc
-  model_bridger_command.cc
-  model_bridging.cc
-  panorama_pair_generator_command.cc
-  prior_pair_selection.cc
-  prior_pair_selector_command.cc
-  rotation_averager_command.cc
-  rotation_estimator_command.cc
-  rotation_model_evaluator_command.cc
-  rotation_model_trainer_command.cc
-  rotation_prior_estimator_command.cc
-  rotation_prior_io_commands.cc
-  sparse_models.cc
-  view_graph.cc
-  view_graph_analysis.cc
-  view_graph_analyzer_command.cc
-  view_graph_drawing.cc
-  weak_match_bridging.cc)
+  commands/attention_map_renderer_command.cc
+  commands/bridged_reconstructor_command.cc
+  commands/command_registry.cc
+  commands/command_support.cc
+  commands/model_bridger_command.cc
+  commands/option_registration.cc
+  commands/panorama_pair_generator_command.cc
+  commands/prior_pair_selector_command.cc
+  commands/rotation_averager_command.cc
+  commands/rotation_estimator_command.cc
+  commands/rotation_model_evaluator_command.cc
+  commands/rotation_model_trainer_command.cc
+  commands/rotation_prior_estimator_command.cc
+  commands/rotation_prior_io_commands.cc
+  commands/view_graph_analyzer_command.cc
+  pipeline/bridged_reconstruction.cc
+  pipeline/bridged_reconstruction_summary.cc
+  pipeline/stock_stages.cc
+  sfm/bridge_placement_state.cc
+  sfm/bridge_placement_strategies.cc
+  sfm/bridged_model_refinement.cc
+  sfm/model_bridging.cc
+  sfm/prior_pair_selection.cc
+  sfm/rotation_prior_estimation.cc
+  sfm/rotation_prior_io.cc
+  sfm/sparse_models.cc
+  sfm/view_graph.cc
+  sfm/view_graph_analysis.cc
+  sfm/view_graph_drawing.cc
+  sfm/weak_match_bridging.cc
+  sfm/workspace_rotation_averaging.cc)
 target_include_directories(colmapx_plugin PUBLIC ${PROJECT_SOURCE_DIR})
-target_compile_definitions(colmapx_plugin PRIVATE
-  COLMAPX_WEIGHTS_FOLDER="${PROJECT_SOURCE_DIR}/model/weights")
 target_link_libraries(colmapx_plugin PUBLIC colmapx_model colmapx_priors colmap_patched
                       nlohmann_json::nlohmann_json ${OpenCV_LIBS})
 

@@ -1,10 +1,12 @@
-# priors/ knows no LibTorch and no COLMAP.
+# priors/: rotation priors and the geometry on them (averaging, exchange formats, known-rotation
+# translation). Knows no LibTorch and no COLMAP.
 find_package(Ceres REQUIRED)
 add_library(colmapx_priors
   connected_components.cc
+  image_pair_list.cc
+  known_rotation_translation.cc
   prior_formats.cc
   rotation_averaging.cc
-  rotation_conventions.cc
   rotation_spanning_tree.cc)
 target_include_directories(colmapx_priors PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(colmapx_priors PUBLIC Eigen3::Eigen Ceres::ceres nlohmann_json::nlohmann_json)
+target_link_libraries(colmapx_priors PUBLIC colmapx_common Ceres::ceres nlohmann_json::nlohmann_json)

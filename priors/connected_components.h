@@ -1,14 +1,13 @@
 // Connected components of an undirected graph over image ids (union-find).
 #pragma once
 
-#include <cstdint>
 #include <unordered_map>
 #include <utility>
 #include <vector>
 
-namespace colmapx {
+#include "common/image_id.h"
 
-using ImageId = uint32_t;
+namespace colmapx {
 
 struct ConnectedComponents {
   // Largest first (ties: smallest first id); ids sorted inside each component.

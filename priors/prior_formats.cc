@@ -9,12 +9,12 @@
 
 #include <nlohmann/json.hpp>
 
-#include "priors/rotation_conventions.h"
+#include "common/rotation_conventions.h"
+#include "common/units.h"
 
 namespace colmapx {
 namespace {
 
-constexpr double kRadToDeg = 180.0 / M_PI;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kG2oTranslationInformation = 1e-6;  // rotation-only priors: almost no translation weight
 
@@ -124,7 +124,7 @@ PriorFiles WriteGlomap(const std::vector<NamedRotationPrior>& priors) {
   for (const NamedRotationPrior& prior : priors) {
     const QuaternionWxyz& q = prior.cam2_from_cam1;
     out << prior.image_name1 << " " << prior.image_name2 << " " << q(0) << " " << q(1) << " " << q(2) << " " << q(3)
-        << " 0 0 0 " << prior.sigma_rad * kRadToDeg << " " << (prior.source.empty() ? "-" : prior.source) << "\n";
+        << " 0 0 0 " << RadToDeg(prior.sigma_rad) << " " << (prior.source.empty() ? "-" : prior.source) << "\n";
   }
   return {{kGlomapFile, out.str()}};
 }
@@ -142,7 +142,7 @@ std::vector<NamedRotationPrior> ReadGlomap(const std::function<std::string(const
     if (!fields) Malformed(kGlomapFile, number, "expected NAME1 NAME2 QW QX QY QZ TX TY TZ");
     // Our two extra columns are optional: plain GLOMAP files have none.
     prior.sigma_rad = kNaN;
-    if (fields >> sigma_deg) prior.sigma_rad = std::stod(sigma_deg) / kRadToDeg;
+    if (fields >> sigma_deg) prior.sigma_rad = DegToRad(std::stod(sigma_deg));
     if (!(fields >> prior.source) || prior.source == "-") prior.source.clear();
     prior.score = kNaN;
     CheckFinite(prior, kGlomapFile, number);
@@ -251,7 +251,7 @@ PriorFiles WriteJson(const std::vector<NamedRotationPrior>& priors) {
     list.push_back({{"image1", prior.image_name1},
                     {"image2", prior.image_name2},
                     {"qvec", {q(0), q(1), q(2), q(3)}},
-                    {"sigma_deg", NullableNumber(prior.sigma_rad * kRadToDeg)},
+                    {"sigma_deg", NullableNumber(RadToDeg(prior.sigma_rad))},
                     {"source", prior.source},
                     {"score", NullableNumber(prior.score)}});
   }
@@ -278,7 +278,7 @@ std::vector<NamedRotationPrior> ReadJson(const std::function<std::string(const s
       const auto number = [&](const char* key) {
         return entry.contains(key) && !entry.at(key).is_null() ? entry.at(key).get<double>() : kNaN;
       };
-      prior.sigma_rad = number("sigma_deg") / kRadToDeg;
+      prior.sigma_rad = DegToRad(number("sigma_deg"));
       prior.score = number("score");
       prior.source = entry.value("source", "");
       CheckFinite(prior, kJsonFile, index);

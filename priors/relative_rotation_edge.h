@@ -16,7 +16,7 @@ const char* EdgeSourceName(EdgeSource source);
 struct RelativeRotationEdge {
   ImageId image_id1 = 0;
   ImageId image_id2 = 0;
-  // cam2_from_cam1 = R2 * R1^T (priors/rotation_conventions.h).
+  // cam2_from_cam1 = R2 * R1^T (common/rotation_conventions.h).
   Eigen::Matrix3d cam2_from_cam1 = Eigen::Matrix3d::Identity();
   // Standard deviation of the rotation error, radians: the edge's weight is 1 / sigma^2.
   double sigma_rad = 0.0;

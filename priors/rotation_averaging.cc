@@ -14,8 +14,11 @@
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCholesky>
 
+#include "common/option_checks.h"
+#include "common/threads.h"
 #include "priors/cost_functions.h"
-#include "priors/rotation_conventions.h"
+#include "common/rotation_conventions.h"
+#include "common/units.h"
 
 namespace colmapx {
 namespace {
@@ -153,11 +156,11 @@ void RefineWithCeres(const std::vector<RelativeRotationEdge>& edges, const std::
   const bool direct = static_cast<int>(rotations->size()) <= options.max_direct_solver_images;
   solver_options.linear_solver_type = direct ? ceres::SPARSE_NORMAL_CHOLESKY : ceres::CGNR;
   solver_options.max_num_iterations = options.ceres_max_num_iterations;
-  solver_options.num_threads = options.num_threads;
+  solver_options.num_threads = EffectiveNumThreads(options.num_threads);
   solver_options.logging_type = ceres::SILENT;
   ceres::Solver::Summary summary;
   {
-    // Ceres prints CHOLMOD's analysis at VLOG(2), which COLMAP's OptionManager turns on by default.
+    // Ceres prints CHOLMOD's analysis at VLOG(2), which COLMAP's command line turns on by default.
     const int verbosity = FLAGS_v;
     FLAGS_v = std::min(verbosity, 1);
     ceres::Solve(solver_options, &problem, &summary);
@@ -232,7 +235,7 @@ RotationAveragingResult AverageRotations(const std::vector<RelativeRotationEdge>
     std::vector<size_t> inliers;
     for (const size_t e : active) {
       const double threshold = std::max(options.max_edge_error_deg,
-                                        options.outlier_sigma_multiple * edges[e].sigma_rad * 180.0 / M_PI);
+                                        RadToDeg(options.outlier_sigma_multiple * edges[e].sigma_rad));
       if (EdgeResidualDeg(edges[e], result.cam_from_world) <= threshold) inliers.push_back(e);
     }
     const bool converged = inliers.size() == active.size();
@@ -306,13 +309,21 @@ Rotations ChordalL2Rotations(const std::vector<RelativeRotationEdge>& edges, int
   H.setFromTriplets(triplets.begin(), triplets.end());
   const Eigen::MatrixXd solution = SolveNormalEquations(H, rhs, max_direct_solver_images);
   for (const auto& [id, index] : free_index) {
-    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(solution.middleRows<3>(3 * index),
-                                                Eigen::ComputeFullU | Eigen::ComputeFullV);
-    Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
-    D(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1.0 : 1.0;
-    rotations[id] = svd.matrixU() * D * svd.matrixV().transpose();
+    rotations[id] = NearestRotation(solution.middleRows<3>(3 * index));
   }
   return rotations;
+}
+
+void RotationAveragingOptions::Check() const {
+  CheckOptionNonNegative("RotationAveraging.max_num_l1_iterations", max_num_l1_iterations);
+  CheckOptionNonNegative("RotationAveraging.max_num_robust_iterations", max_num_robust_iterations);
+  CheckOptionPositive("RotationAveraging.robust_scale_sigmas", robust_scale_sigmas);
+  CheckOptionPositive("RotationAveraging.step_convergence_rad", step_convergence_rad);
+  CheckOptionPositive("RotationAveraging.ceres_loss_scale_sigmas", ceres_loss_scale_sigmas);
+  CheckOptionNonNegative("RotationAveraging.ceres_max_num_iterations", ceres_max_num_iterations);
+  CheckOptionPositive("RotationAveraging.max_edge_error_deg", max_edge_error_deg);
+  CheckOptionPositive("RotationAveraging.outlier_sigma_multiple", outlier_sigma_multiple);
+  CheckOptionPositive("RotationAveraging.max_direct_solver_images", max_direct_solver_images);
 }
 
 }  // namespace colmapx

@@ -29,6 +29,9 @@ struct RotationAveragingOptions {
   int num_threads = 1;
   // Above this many images the linear systems are solved iteratively (CG; CGNR in Ceres).
   int max_direct_solver_images = 300;
+
+  // Throws std::invalid_argument naming the first bad value.
+  void Check() const;
 };
 
 struct RotationAveragingResult {

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Reproduces the shipped DenseCorrVol baseline (model/weights/densecorrvol_compact.pt) with the data and
-# budget of the shipped cascaded-attention weights (model/weights/compact.pt, session 2; their sidecar holds
+# budget of the shipped cascaded-attention weights (model/weights/compact.pt; their sidecar holds
 # both stages' commands): the pairs of the first 240 rendered scenes (scripts/data/README.md, "first
 # training set"), Large + Small pairs only, 1000 steps at lr 5e-4, then 1000 steps from 1e-4 decaying
 # linearly to half — 40k pair-steps each. Every stage checkpoints and resumes: re-run the same command

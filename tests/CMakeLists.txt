@@ -5,8 +5,8 @@ find_program(DEBIAN_COLMAP colmap PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 set(COLMAPX_SCENES ${CMAKE_BINARY_DIR}/scenes)
 
-add_library(colmapx_test_support STATIC ground_truth_priors.cc synthetic_crops.cc synthetic_view_graph.cc
-            test_support.cc)
+add_library(colmapx_test_support STATIC support/ground_truth_priors.cc support/synthetic_crops.cc
+            support/synthetic_view_graph.cc support/test_support.cc)
 target_link_libraries(colmapx_test_support PUBLIC colmapx_plugin GTest::gtest)
 target_compile_definitions(colmapx_test_support PUBLIC
   COLMAPX_BINARY="$<TARGET_FILE:colmap-extended>"
@@ -14,26 +14,43 @@ target_compile_definitions(colmapx_test_support PUBLIC
   COLMAPX_TEST_SCRATCH="${CMAKE_BINARY_DIR}/test_scratch"
   COLMAPX_SCENES="${COLMAPX_SCENES}")
 
-# Unit and component tests: seconds each, no rendered scenes.
+# Unit and component tests: seconds each, no rendered scenes. One file per module, mirroring the source tree.
 add_executable(fast_tests
-  attention_map_test.cc
-  cube_map_test.cc
-  dense_correlation_network_test.cc
-  linked_libraries_test.cc
-  memory_reuse_test.cc
-  panorama_crops_test.cc
-  prior_formats_test.cc
-  prior_pair_selector_test.cc
-  quaternion_loss_test.cc
-  rotation_averaging_test.cc
-  rotation_conventions_test.cc
-  rotation_model_io_test.cc
-  rotation_network_test.cc
-  rotation_prior_io_test.cc
-  rotation_priors_database_test.cc
-  rotation_training_test.cc
-  view_graph_analyzer_test.cc
-  weak_match_bridging_test.cc)
+  common/atomic_file_test.cc
+  common/name_order_test.cc
+  common/rotation_conventions_test.cc
+  model/attention_map_test.cc
+  model/cube_map_test.cc
+  model/dense_correlation_network_test.cc
+  model/image_io_test.cc
+  model/memory_reuse_test.cc
+  model/network_input_test.cc
+  model/pair_manifest_test.cc
+  model/panorama_crops_test.cc
+  model/panorama_pair_generation_test.cc
+  model/panorama_pairs_test.cc
+  model/quaternion_loss_test.cc
+  model/rotation_calibration_test.cc
+  model/rotation_estimator_test.cc
+  model/rotation_evaluation_test.cc
+  model/rotation_network_test.cc
+  model/rotation_training_test.cc
+  model/rotation_weights_test.cc
+  model/sift_rotation_baseline_test.cc
+  plugin/command_line_test.cc
+  plugin/linked_libraries_test.cc
+  plugin/option_checks_test.cc
+  plugin/prior_pair_selector_test.cc
+  plugin/rotation_prior_io_test.cc
+  plugin/rotation_priors_database_test.cc
+  plugin/sparse_models_test.cc
+  plugin/view_graph_analyzer_test.cc
+  plugin/view_graph_test.cc
+  plugin/weak_match_bridging_test.cc
+  priors/connected_components_test.cc
+  priors/known_rotation_translation_test.cc
+  priors/prior_formats_test.cc
+  priors/rotation_averaging_test.cc)
 target_link_libraries(fast_tests PRIVATE colmapx_test_support GTest::gtest_main)
 add_dependencies(fast_tests colmap-extended)
 # Added at configure time (not discovered) so that the list-valued LABELS survive.
@@ -50,41 +67,41 @@ foreach(scene room_turn tripod)
   set_tests_properties(render_${scene} PROPERTIES FIXTURES_SETUP rendered_scenes LABELS full TIMEOUT 1200)
 endforeach()
 
-add_executable(scene_tests scene_ground_truth_test.cc)
+add_executable(scene_tests scenes/scene_ground_truth_test.cc)
 target_link_libraries(scene_tests PRIVATE colmapx_test_support GTest::gtest_main)
 gtest_discover_tests(scene_tests PROPERTIES LABELS full FIXTURES_REQUIRED rendered_scenes DISCOVERY_TIMEOUT 60)
 
 # Stock reconstruction of room_turn; its workspace is the fixture of the tests that need a real database.
-add_executable(room_turn_reconstruction_tests room_turn_reconstruction_test.cc)
+add_executable(room_turn_reconstruction_tests scenes/room_turn_reconstruction_test.cc)
 target_link_libraries(room_turn_reconstruction_tests PRIVATE colmapx_test_support GTest::gtest_main)
 add_dependencies(room_turn_reconstruction_tests colmap-extended)
 gtest_discover_tests(room_turn_reconstruction_tests PROPERTIES LABELS full FIXTURES_REQUIRED rendered_scenes
                      FIXTURES_SETUP room_turn_workspace TIMEOUT 1800 DISCOVERY_TIMEOUT 60)
 
-add_executable(tripod_tests tripod_rotation_averaging_test.cc)
+add_executable(tripod_tests scenes/tripod_rotation_averaging_test.cc)
 target_link_libraries(tripod_tests PRIVATE colmapx_test_support GTest::gtest_main)
 add_dependencies(tripod_tests colmap-extended)
 gtest_discover_tests(tripod_tests PROPERTIES LABELS full FIXTURES_REQUIRED rendered_scenes TIMEOUT 1800
                      DISCOVERY_TIMEOUT 60)
 
 add_executable(room_turn_workspace_tests
-  bundle_adjuster_priors_test.cc
-  model_bridger_scene_test.cc
-  rotation_averager_scene_test.cc
-  rotation_prior_estimator_scene_test.cc)
+  scenes/bundle_adjuster_priors_test.cc
+  scenes/model_bridger_scene_test.cc
+  scenes/rotation_averager_scene_test.cc
+  scenes/rotation_prior_estimator_scene_test.cc)
 target_link_libraries(room_turn_workspace_tests PRIVATE colmapx_test_support GTest::gtest_main)
 add_dependencies(room_turn_workspace_tests colmap-extended)
 gtest_discover_tests(room_turn_workspace_tests PROPERTIES LABELS full FIXTURES_REQUIRED room_turn_workspace
                      TIMEOUT 600 DISCOVERY_TIMEOUT 60 ENVIRONMENT OMP_NUM_THREADS=1)
 
 # The end-to-end command with the shipped weights on both scenes.
-add_executable(bridged_reconstructor_tests bridged_reconstructor_test.cc)
+add_executable(bridged_reconstructor_tests scenes/bridged_reconstructor_test.cc)
 target_link_libraries(bridged_reconstructor_tests PRIVATE colmapx_test_support GTest::gtest_main)
 add_dependencies(bridged_reconstructor_tests colmap-extended)
 gtest_discover_tests(bridged_reconstructor_tests PROPERTIES LABELS full FIXTURES_REQUIRED rendered_scenes
                      TIMEOUT 1800 DISCOVERY_TIMEOUT 60 ENVIRONMENT OMP_NUM_THREADS=1)
 
-add_executable(model_training_tests rotation_overfit_test.cc)
+add_executable(model_training_tests model/rotation_overfit_test.cc)
 target_link_libraries(model_training_tests PRIVATE colmapx_test_support GTest::gtest_main)
 gtest_discover_tests(model_training_tests PROPERTIES LABELS full TIMEOUT 900 DISCOVERY_TIMEOUT 60
                      ENVIRONMENT OMP_NUM_THREADS=1)
@@ -94,10 +111,10 @@ add_test(NAME patch_series COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/patch_series
 set_tests_properties(patch_series PROPERTIES LABELS "fast;full")
 
 # Benchmarks print tables; they are run by scripts/bench_*.sh, not by CTest.
-add_executable(bench_rotation_averaging bench_rotation_averaging.cc)
+add_executable(bench_rotation_averaging bench/bench_rotation_averaging.cc)
 target_link_libraries(bench_rotation_averaging PRIVATE colmapx_test_support)
 
-add_executable(bench_rotation_network bench_rotation_network.cc)
+add_executable(bench_rotation_network bench/bench_rotation_network.cc)
 target_link_libraries(bench_rotation_network PRIVATE colmapx_model)
-add_executable(bench_python_comparison bench_python_comparison.cc)
+add_executable(bench_python_comparison bench/bench_python_comparison.cc)
 target_link_libraries(bench_python_comparison PRIVATE colmapx_model)

@@ -1,0 +1,25 @@
+// The relative rotation of two images of any size, as the rotation_estimator command reports it.
+#pragma once
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace colmapx {
+
+struct ImagePairRotationOptions {
+  std::string weights;        // empty: the shipped weights
+  double focal_length1 = 0.0;  // pixels; 0: unknown (the central square is taken as the network's FoV)
+  double focal_length2 = 0.0;
+  int num_threads = 2;  // LibTorch threads; <= 0: all
+
+  // Throws std::invalid_argument naming the first bad value.
+  void Check() const;
+};
+
+// cam2_from_cam1 (COLMAP camera axes) as quaternion, matrix and yaw/pitch/roll, its angle, sigma, the
+// forward/backward disagreement and the weights' id. Throws std::runtime_error naming a bad file.
+nlohmann::json EstimateImagePairRotation(const std::string& image_path1, const std::string& image_path2,
+                                         const ImagePairRotationOptions& options);
+
+}  // namespace colmapx

@@ -1,0 +1,189 @@
+#include "model/method_comparison.h"
+
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <sstream>
+#include <stdexcept>
+
+#include <torch/torch.h>
+
+#include "common/atomic_file.h"
+#include "common/file_digest.h"
+#include "common/option_checks.h"
+#include "common/threads.h"
+#include "model/image_io.h"
+#include "model/panorama_crops.h"
+#include "model/rotation_calibration.h"
+#include "model/rotation_estimator.h"
+#include "model/rotation_training.h"
+#include "model/rotation_weights.h"
+#include "model/shipped_weights.h"
+#include "model/sift_rotation_baseline.h"
+
+namespace colmapx {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A method's prediction for one pair; sigma and disagreement NaN where it has none.
+void AddPrediction(const PairRecord& pair, bool has_estimate, const QuaternionWxyz& prediction,
+                   MethodPredictions* method, double sigma_deg = std::nan(""),
+                   double disagreement_deg = std::nan("")) {
+  method->predictions.push_back(prediction);
+  method->sigma_deg.push_back(sigma_deg);
+  method->disagreement_deg.push_back(disagreement_deg);
+  method->evaluated.push_back(
+      {pair.overlap, has_estimate, has_estimate ? GeodesicErrorDeg(prediction, pair.cam2_from_cam1) : std::nan("")});
+}
+
+std::string PredictionsCsv(const std::vector<PairRecord>& pairs, const std::vector<MethodPredictions>& methods) {
+  std::ostringstream out;
+  out << "method,pair_id,overlap,has_estimate,qw,qx,qy,qz,error_deg,sigma_deg,swap_disagreement_deg\n"
+      << std::setprecision(8);
+  for (const MethodPredictions& m : methods) {
+    for (size_t k = 0; k < pairs.size(); ++k) {
+      const QuaternionWxyz& q = m.predictions[k];
+      out << m.name << "," << pairs[k].pair_id << "," << OverlapClassName(pairs[k].overlap) << ","
+          << m.evaluated[k].has_estimate << "," << q(0) << "," << q(1) << "," << q(2) << "," << q(3) << ","
+          << m.evaluated[k].error_deg << "," << m.sigma_deg[k] << "," << m.disagreement_deg[k] << "\n";
+    }
+  }
+  return out.str();
+}
+
+std::vector<MethodPredictions> PredictWithEveryMethod(const std::vector<PairRecord>& pairs,
+                                                      const MethodComparisonOptions& options) {
+  std::vector<MethodPredictions> methods;
+  if (options.network) methods.push_back(PredictWithNetwork(ResolveWeightsPath(options.weights), pairs));
+  std::stringstream names(options.comparison_methods);
+  for (std::string name; std::getline(names, name, ',');) {
+    if (name == "sift") {
+      methods.push_back(PredictWithSift(pairs, options.crop_fov_deg));
+    } else if (name == "densecorrvol") {
+      methods.push_back(
+          PredictWithDenseCorrVol(ResolveWeightsPath(options.densecorrvol_weights, "densecorrvol_compact.pt"), pairs));
+    } else if (name == "identity") {
+      methods.push_back(PredictIdentity(pairs));
+    } else {
+      throw std::invalid_argument("unknown comparison method '" + name + "' (available: sift, densecorrvol, identity)");
+    }
+  }
+  return methods;
+}
+
+// The reliability of the network's sigma, after fitting and recording the calibration when asked to.
+std::string SigmaCalibrationMarkdown(MethodPredictions& network, const std::string& manifest_path,
+                                     const MethodComparisonOptions& options) {
+  std::vector<double> errors;
+  for (const EvaluatedPair& pair : network.evaluated) errors.push_back(pair.error_deg);
+  const SigmaCalibration calibration =
+      options.calibrate ? FitSigmaCalibration(network.disagreement_deg, errors)
+                        : SigmaCalibration::FromJson(network.sidecar.value("sigma_calibration", nlohmann::json()));
+  std::string markdown;
+  if (options.calibrate) {
+    const std::string weights_path = ResolveWeightsPath(options.weights);
+    network.sidecar["sigma_calibration"] = calibration.ToJson();
+    network.sidecar["sigma_calibration"]["manifest_digest"] = FileDigest(manifest_path);
+    WriteRotationSidecar(weights_path, network.sidecar);
+    markdown = "\nσ calibration (fitted on these pairs, written to " + SidecarPath(weights_path) + "): scale " +
+               std::to_string(calibration.scale) + ", offset " + std::to_string(calibration.offset_deg) + "°\n\n";
+  } else {
+    markdown = std::string("\nReliability of σ (") + (calibration.calibrated ? "calibrated" : "uncalibrated") + "):\n\n";
+  }
+  return markdown + ReliabilityMarkdown(ReliabilityCurve(calibration, network.disagreement_deg, errors));
+}
+
+}  // namespace
+
+void MethodComparisonOptions::Check() const {
+  CheckOptionNonNegative("max_pairs", max_pairs);
+  if (!(crop_fov_deg > 0.0 && crop_fov_deg < 180.0)) ThrowInvalidOption("fov_deg", "in (0, 180)", crop_fov_deg);
+  if (calibrate && !network) throw std::invalid_argument("--calibrate needs the network (--network 1)");
+  if (!network && comparison_methods.empty()) {
+    throw std::invalid_argument("nothing to evaluate (--network 0 and no --baselines)");
+  }
+}
+
+MethodPredictions PredictWithNetwork(const std::string& weights_path, const std::vector<PairRecord>& pairs) {
+  RotationEstimator estimator(weights_path);
+  std::vector<std::pair<std::string, std::string>> keys;
+  for (const PairRecord& pair : pairs) {
+    estimator.AddImage(pair.image1_path, ReadColorImage(pair.image1_path));
+    estimator.AddImage(pair.image2_path, ReadColorImage(pair.image2_path));
+    keys.emplace_back(pair.image1_path, pair.image2_path);
+  }
+  MethodPredictions method{"network " + estimator.weights_id(), {}, {}, {}, {}, estimator.sidecar()};
+  const std::vector<RotationEstimate> estimates = estimator.EstimatePairs(keys);
+  for (size_t k = 0; k < pairs.size(); ++k) {
+    AddPrediction(pairs[k], true, estimates[k].cam2_from_cam1, &method, estimates[k].sigma_deg,
+                  estimates[k].swap_disagreement_deg);
+  }
+  return method;
+}
+
+MethodPredictions PredictWithSift(const std::vector<PairRecord>& pairs, double crop_fov_deg) {
+  MethodPredictions method{"SIFT+RANSAC", {}, {}, {}, {}, nullptr};
+  for (const PairRecord& pair : pairs) {
+    const cv::Mat image1 = ReadColorImage(pair.image1_path), image2 = ReadColorImage(pair.image2_path);
+    const SiftRotationEstimate estimate =
+        EstimateRotationWithSift(image1, image2, CropFocalLengthPx(image1.cols, crop_fov_deg));
+    AddPrediction(pair, estimate.has_estimate, estimate.cam2_from_cam1, &method);
+  }
+  return method;
+}
+
+MethodPredictions PredictWithDenseCorrVol(const std::string& weights_path, const std::vector<PairRecord>& pairs) {
+  LoadedDenseCorrVol loaded = LoadDenseCorrVolWeights(weights_path);
+  DenseCorrVolTrainee network(loaded.network);
+  const PairDataset data = PairDataset::FromPairs(pairs, loaded.network->config.backbone.image_size);
+  const torch::Tensor predicted = PredictPairs(network, data).to(torch::kDouble);
+  MethodPredictions method{
+      "DenseCorrVol " + loaded.sidecar.value("preset", "") + ":" + FileDigest(weights_path).substr(0, 8),
+      {}, {}, {}, {}, nullptr};
+  for (size_t k = 0; k < pairs.size(); ++k) {
+    const auto q = predicted[static_cast<int64_t>(k)];
+    AddPrediction(pairs[k], true,
+                  QuaternionWxyz(q[0].item<double>(), q[1].item<double>(), q[2].item<double>(), q[3].item<double>()),
+                  &method);
+  }
+  return method;
+}
+
+MethodPredictions PredictIdentity(const std::vector<PairRecord>& pairs) {
+  MethodPredictions method{"identity", {}, {}, {}, {}, nullptr};
+  for (const PairRecord& pair : pairs) AddPrediction(pair, true, QuaternionWxyz(1, 0, 0, 0), &method);
+  return method;
+}
+
+std::vector<PairRecord> EvenlySpacedPairs(const std::vector<PairRecord>& pairs, int max_pairs) {
+  if (max_pairs <= 0 || static_cast<int>(pairs.size()) <= max_pairs) return pairs;
+  std::vector<PairRecord> spread;
+  for (int k = 0; k < max_pairs; ++k) spread.push_back(pairs[pairs.size() * k / max_pairs]);
+  return spread;
+}
+
+std::string CompareRotationMethods(const std::string& manifest_path, const std::string& output_path,
+                                   const MethodComparisonOptions& options) {
+  torch::set_num_threads(EffectiveNumThreads(options.num_threads));
+  if (fs::exists(output_path) && !fs::is_directory(output_path)) throw std::runtime_error(output_path + ": not a folder");
+  const std::vector<PairRecord> all_pairs = ReadPairManifest(manifest_path);
+  if (all_pairs.empty()) throw std::runtime_error(manifest_path + ": no pairs");
+  const std::vector<PairRecord> pairs = EvenlySpacedPairs(all_pairs, options.max_pairs);
+  std::vector<MethodPredictions> methods = PredictWithEveryMethod(pairs, options);
+  std::vector<ErrorTableRow> rows;
+  for (const MethodPredictions& m : methods) {
+    const std::vector<ErrorTableRow> method_rows = SummarizeErrors(m.name, m.evaluated);
+    rows.insert(rows.end(), method_rows.begin(), method_rows.end());
+  }
+  std::string markdown =
+      "Pairs: " + manifest_path + " (" + std::to_string(pairs.size()) + ")\n\n" + ErrorTableMarkdown(rows);
+  if (options.network) markdown += SigmaCalibrationMarkdown(methods[0], manifest_path, options);
+  fs::create_directories(output_path);
+  WriteFileAtomically((fs::path(output_path) / "table.md").string(), markdown);
+  WriteFileAtomically((fs::path(output_path) / "table.csv").string(), ErrorTableCsv(rows));
+  WriteFileAtomically((fs::path(output_path) / "predictions.csv").string(), PredictionsCsv(pairs, methods));
+  return markdown;
+}
+
+}  // namespace colmapx

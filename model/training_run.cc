@@ -1,0 +1,167 @@
+#include "model/training_run.h"
+
+#include <algorithm>
+#include <iostream>
+#include <sstream>
+#include <stdexcept>
+
+#include <torch/torch.h>
+
+#include "common/file_digest.h"
+#include "common/option_checks.h"
+#include "common/threads.h"
+#include "model/parameter_transfer.h"
+#include "model/rotation_weights.h"
+
+namespace colmapx {
+namespace {
+
+std::vector<std::string> SplitCommas(const std::string& text) {
+  std::vector<std::string> parts;
+  std::stringstream stream(text);
+  for (std::string part; std::getline(stream, part, ',');) parts.push_back(part);
+  return parts;
+}
+
+std::string ManifestsDigest(const std::string& comma_separated_paths) {
+  std::string digest;
+  for (const std::string& path : SplitCommas(comma_separated_paths)) {
+    digest += (digest.empty() ? "" : ",") + FileDigest(path);
+  }
+  return digest;
+}
+
+// The backbone tensors of either kind of weights that match `backbone` by name and shape, copied into it;
+// throws std::invalid_argument when none match.
+TransferCount InitializeBackbone(const std::string& weights_path, ResUNetBackbone& backbone) {
+  const TransferCount count =
+      IsDenseCorrVolWeights(weights_path)
+          ? CopyMatchingTensors(*LoadDenseCorrVolWeights(weights_path).network->backbone, *backbone)
+          : CopyMatchingTensors(*LoadRotationWeights(weights_path).network->backbone, *backbone);
+  if (count.copied == 0) throw std::invalid_argument(weights_path + ": no backbone tensor matches this network's");
+  return count;
+}
+
+Trainee MakeCascadedAttentionTrainee(const TrainingRunOptions& options) {
+  RotationNetwork network(RotationNetworkConfig::FromSpec(options.preset));
+  nlohmann::json init_sidecar;
+  if (!options.init_weights.empty()) {
+    LoadedRotationNetwork initial = LoadRotationWeights(options.init_weights, network->config.preset);
+    CopyParametersAndBuffers(*initial.network, *network);
+    init_sidecar = initial.sidecar;
+  }
+  if (!options.init_backbone_weights.empty()) {
+    const TransferCount count = InitializeBackbone(options.init_backbone_weights, network->backbone);
+    std::cout << "[rotation_model_trainer] backbone from " << options.init_backbone_weights << ": " << count.copied
+              << " tensors copied, " << count.skipped << " left as initialized" << std::endl;
+  }
+  return {std::make_unique<CascadedAttentionTrainee>(network), network->config.image_size, init_sidecar};
+}
+
+Trainee MakeDenseCorrVolTrainee(const TrainingRunOptions& options) {
+  DenseCorrVolNetwork network(DenseCorrVolConfig::FromPreset(options.preset));
+  nlohmann::json init_sidecar;
+  if (!options.init_weights.empty()) {
+    LoadedDenseCorrVol initial = LoadDenseCorrVolWeights(options.init_weights);
+    CopyParametersAndBuffers(*initial.network, *network);
+    init_sidecar = initial.sidecar;
+  }
+  return {std::make_unique<DenseCorrVolTrainee>(network), network->config.backbone.image_size, init_sidecar};
+}
+
+// The history of the weights: the stages of init_weights, then this one.
+nlohmann::json TrainingStages(const nlohmann::json& init_sidecar, const std::string& command_line,
+                              const TrainingRunOptions& options) {
+  nlohmann::json stages = nlohmann::json::array();
+  if (!init_sidecar.is_null()) {
+    stages = init_sidecar.value("training_stages", nlohmann::json::array());
+    if (stages.empty()) {
+      stages.push_back({{"command", init_sidecar.value("training_command", "")},
+                        {"steps_used", init_sidecar.value("step", 0)}});
+    }
+  }
+  stages.push_back(
+      {{"command", command_line}, {"steps_used", options.training.steps}, {"overlap_classes", options.overlap_classes}});
+  return stages;
+}
+
+}  // namespace
+
+void TrainingRunOptions::Check() const {
+  if (architecture != "cascaded_attention" && architecture != "densecorrvol") {
+    throw std::invalid_argument("--architecture must be cascaded_attention or densecorrvol, not '" + architecture +
+                                "'");
+  }
+  if (architecture == "densecorrvol" && !init_backbone_weights.empty()) {
+    throw std::invalid_argument("--init_backbone_weights is for cascaded_attention");
+  }
+  if (architecture == "densecorrvol") {
+    DenseCorrVolConfig::FromPreset(preset).Check();
+  } else {
+    RotationNetworkConfig::FromSpec(preset).Check();
+  }
+  CheckOptionNonNegative("max_val_pairs", max_val_pairs);
+  KeepOverlapClasses({}, overlap_classes);  // throws for an unknown class name
+  training.Check();
+}
+
+std::vector<PairRecord> ReadPairManifests(const std::string& comma_separated_paths) {
+  std::vector<PairRecord> pairs;
+  for (const std::string& path : SplitCommas(comma_separated_paths)) {
+    const std::vector<PairRecord> more = ReadPairManifest(path);
+    pairs.insert(pairs.end(), more.begin(), more.end());
+  }
+  return pairs;
+}
+
+std::vector<PairRecord> KeepOverlapClasses(std::vector<PairRecord> pairs, const std::string& comma_separated_names) {
+  if (comma_separated_names.empty() || comma_separated_names == "all") return pairs;
+  std::vector<OverlapClass> keep;
+  for (const std::string& name : SplitCommas(comma_separated_names)) keep.push_back(OverlapClassFromName(name));
+  pairs.erase(std::remove_if(pairs.begin(), pairs.end(),
+                             [&](const PairRecord& p) {
+                               return std::find(keep.begin(), keep.end(), p.overlap) == keep.end();
+                             }),
+              pairs.end());
+  return pairs;
+}
+
+Trainee MakeTrainee(const TrainingRunOptions& options) {
+  options.Check();
+  return options.architecture == "densecorrvol" ? MakeDenseCorrVolTrainee(options)
+                                                 : MakeCascadedAttentionTrainee(options);
+}
+
+TrainingResult RunTrainingStage(const std::string& train_manifest, const std::string& output_path,
+                                const std::string& command_line, const TrainingRunOptions& options) {
+  torch::set_num_threads(EffectiveNumThreads(options.num_threads));
+  torch::manual_seed(options.seed);
+  TrainingOptions training = options.training;
+  training.seed = static_cast<uint64_t>(options.seed);
+  training.checkpoint_dir = options.checkpoint_path.empty() ? output_path + ".checkpoints" : options.checkpoint_path;
+  training.log = [](const std::string& line) { std::cout << "[rotation_model_trainer] " << line << std::endl; };
+  training.sidecar = {{"training_command", command_line},
+                      {"train_manifest_digest", ManifestsDigest(train_manifest)},
+                      {"overlap_classes", options.overlap_classes}};
+  Trainee trainee = MakeTrainee(options);
+  training.sidecar["training_stages"] = TrainingStages(trainee.init_sidecar, command_line, options);
+  const int size = trainee.image_size;
+  const PairDataset train =
+      PairDataset::FromPairs(KeepOverlapClasses(ReadPairManifests(train_manifest), options.overlap_classes), size);
+  const PairDataset val =
+      options.val_manifest.empty()
+          ? PairDataset()
+          : PairDataset::FromPairs(ReadPairManifests(options.val_manifest), size).Subset(options.max_val_pairs);
+  training.log(options.architecture + " preset " + options.preset + ", " + std::to_string(train.size()) +
+               " training pairs, " + std::to_string(val.size()) + " validation pairs, " +
+               std::to_string(training.steps) + " steps of " + std::to_string(training.batch_size));
+  const TrainingResult result = TrainNetwork(*trainee.network, train, val, training);
+  nlohmann::json sidecar = training.sidecar;
+  sidecar["step"] = result.steps_done;
+  sidecar["final_train_loss"] = result.last_train_loss;
+  trainee.network->Save(output_path, sidecar);
+  training.log("weights: " + output_path + " (+ .json)");
+  return result;
+}
+
+}  // namespace colmapx

@@ -1,0 +1,49 @@
+// The command-line options of every options struct, one Add...Options per struct, COLMAP-style
+// (--Section.option value). Defaults are the structs' own.
+#pragma once
+
+#include <string>
+
+// COLMAP's std::vector specializations for fixed-size Eigen types must come before any header that uses
+// such a vector (model/method_comparison.h does).
+#include "util/types.h"
+#include "util/option_manager.h"
+
+#include "model/attention_map_rendering.h"
+#include "model/image_pair_rotation.h"
+#include "model/method_comparison.h"
+#include "model/panorama_pair_generation.h"
+#include "model/training_run.h"
+#include "plugin/pipeline/bridged_reconstruction.h"
+#include "plugin/sfm/model_bridging.h"
+#include "plugin/sfm/prior_pair_selection.h"
+#include "plugin/sfm/rotation_prior_estimation.h"
+#include "plugin/sfm/rotation_prior_io.h"
+#include "plugin/sfm/view_graph.h"
+#include "plugin/sfm/view_graph_analysis.h"
+#include "priors/rotation_averaging.h"
+
+namespace colmapx {
+
+void AddViewGraphOptions(colmap::OptionManager& options, ViewGraphOptions* view_graph);
+void AddRotationAveragingOptions(colmap::OptionManager& options, RotationAveragingOptions* averaging);
+void AddPriorPairSelectionOptions(colmap::OptionManager& options, PriorPairSelectionOptions* selection);
+// Bridging.*, with the ViewGraph.* and RotationAveraging.* options of the averaging it runs.
+void AddModelBridgingOptions(colmap::OptionManager& options, ModelBridgingOptions* bridging);
+void AddViewGraphAnalysisOptions(colmap::OptionManager& options, ViewGraphAnalysisOptions* analysis);
+// --weights, and SECTION batch_size and num_threads.
+void AddRotationPriorEstimationOptions(colmap::OptionManager& options, RotationPriorEstimationOptions* estimation,
+                                       const std::string& section = "");
+void AddRotationPriorExportOptions(colmap::OptionManager& options, RotationPriorExportOptions* exporting);
+void AddRotationPriorImportOptions(colmap::OptionManager& options, RotationPriorImportOptions* importing);
+// Every section of bridged_reconstructor: COLMAP's stages' (ImageReader, SiftExtraction, SiftMatching,
+// ExhaustiveMatching, Mapper, BundleAdjustment; GPU SIFT off and one camera by default) and ours.
+void AddBridgedReconstructionOptions(colmap::OptionManager& options, BridgedReconstructionOptions* reconstruction);
+
+void AddImagePairRotationOptions(colmap::OptionManager& options, ImagePairRotationOptions* estimation);
+void AddAttentionMapOptions(colmap::OptionManager& options, AttentionMapOptions* attention);
+void AddMethodComparisonOptions(colmap::OptionManager& options, MethodComparisonOptions* comparison);
+void AddPanoramaPairOptions(colmap::OptionManager& options, PanoramaPairOptions* generation);
+void AddTrainingRunOptions(colmap::OptionManager& options, TrainingRunOptions* training);
+
+}  // namespace colmapx

@@ -1,0 +1,35 @@
+#include <iostream>
+
+#include "plugin/commands/command_registry.h"
+#include "plugin/commands/command_support.h"
+#include "plugin/commands/option_registration.h"
+
+namespace colmapx {
+
+int RunRotationPriorEstimator(int argc, char** argv) {
+  std::string database_path, image_path, pairs_path, input_path;
+  RotationPriorEstimationOptions estimation;
+  PriorPairSelectionOptions selection;
+  colmap::OptionManager options;
+  options.AddRequiredOption("database_path", &database_path);
+  options.AddRequiredOption("image_path", &image_path);
+  options.AddDefaultOption("pairs_path", &pairs_path, "NAME1 NAME2 per line; default: select pairs from the models");
+  options.AddDefaultOption("input_path", &input_path, "sparse models, for the pair selection");
+  AddRotationPriorEstimationOptions(options, &estimation);
+  AddPriorPairSelectionOptions(options, &selection);
+  options.Parse(argc, argv);
+  return RunCommandBody("rotation_prior_estimator", [&] {
+    estimation.Check();
+    selection.Check();
+    const RotationPriorEstimationSummary summary =
+        EstimateRotationPriors(database_path, image_path, input_path, pairs_path, selection, estimation);
+    if (summary.num_priors == 0) {
+      std::cout << "No pairs need a rotation prior; the database is unchanged." << std::endl;
+    } else {
+      std::cout << "Wrote " << summary.num_priors << " rotation priors (source " << summary.source << ") into "
+                << database_path << std::endl;
+    }
+  });
+}
+
+}  // namespace colmapx

@@ -1,0 +1,149 @@
+#include "plugin/pipeline/bridged_reconstruction.h"
+
+#include <chrono>
+#include <filesystem>
+#include <functional>
+#include <iostream>
+#include <stdexcept>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "common/atomic_file.h"
+#include "plugin/pipeline/bridged_reconstruction_summary.h"
+#include "plugin/pipeline/stock_stages.h"
+#include "plugin/sfm/bridged_model_refinement.h"
+#include "plugin/sfm/view_graph_drawing.h"
+
+namespace colmapx {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct WorkspacePaths {
+  std::string database, stock, bridged;
+  fs::path root;
+};
+
+// Runs one stage, timing it; `run` returns the stage's exit code (a throw is a failure of the whole job).
+void RunStage(const std::string& name, bool stock, const std::function<int()>& run, std::vector<StageTiming>* stages) {
+  std::cout << "[bridged_reconstructor] stage " << name << std::endl;
+  const auto start = std::chrono::steady_clock::now();
+  const int exit_code = run();
+  stages->push_back(
+      {name, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), exit_code, stock});
+}
+
+WorkspacePaths PrepareWorkspace(const std::string& image_path, const std::string& workspace_path) {
+  const fs::path root(workspace_path);
+  if (!fs::is_directory(image_path)) throw std::runtime_error(image_path + ": no such image folder");
+  if (fs::exists(root / "database.db")) {
+    throw std::runtime_error((root / "database.db").string() + ": exists; give a new workspace folder");
+  }
+  fs::create_directories(root / "sparse" / "stock");
+  return {(root / "database.db").string(), (root / "sparse" / "stock").string(),
+          (root / "sparse" / "bridged").string(), root};
+}
+
+// Feature extraction, exhaustive matching and mapping as stock COLMAP runs them.
+// COLMAP's option structs of the stock stages, with the shorthands applied.
+struct StockStageOptions {
+  colmap::ImageReaderOptions reader;
+  colmap::SiftExtractionOptions extraction;
+  colmap::SiftMatchingOptions matching;
+  colmap::ExhaustiveMatchingOptions exhaustive;
+  colmap::IncrementalMapperOptions mapper;
+};
+
+StockStageOptions ResolveStockStageOptions(const std::string& image_path, const WorkspacePaths& paths,
+                                           const colmap::OptionManager& stock_options,
+                                           const BridgedReconstructionOptions& options) {
+  StockStageOptions stock{*stock_options.image_reader, *stock_options.sift_extraction, *stock_options.sift_matching,
+                          *stock_options.exhaustive_matching, *stock_options.mapper};
+  stock.reader.database_path = paths.database;
+  stock.reader.image_path = image_path;
+  if (!options.camera_model.empty()) stock.reader.camera_model = options.camera_model;
+  if (!options.camera_params.empty()) stock.reader.camera_params = options.camera_params;
+  if (options.num_threads != 0) {
+    stock.extraction.num_threads = stock.matching.num_threads = stock.mapper.num_threads = options.num_threads;
+  }
+  return stock;
+}
+
+// Feature extraction, exhaustive matching and mapping as stock COLMAP runs them.
+void RunStockStages(const std::string& image_path, const WorkspacePaths& paths, const StockStageOptions& stock,
+                    std::vector<StageTiming>* stages) {
+  RunStage("feature_extractor", true, [&] {
+    ExtractFeatures(stock.reader, stock.extraction);
+    return EXIT_SUCCESS;
+  }, stages);
+  RunStage("exhaustive_matcher", true, [&] {
+    MatchExhaustively(paths.database, stock.exhaustive, stock.matching);
+    return EXIT_SUCCESS;
+  }, stages);
+  // A mapper without a model (e.g. a pure rotation) is what we are here for: go on.
+  RunStage("mapper", true, [&] {
+    return MapIncrementally(paths.database, image_path, paths.stock, stock.mapper) > 0 ? EXIT_SUCCESS : EXIT_FAILURE;
+  }, stages);
+}
+
+std::vector<std::string> DrawViewGraphs(const WorkspacePaths& paths, const BridgingResult& bridging,
+                                        const std::map<ImageId, int>& stock_model_of_image) {
+  std::map<ImageId, int> bridged_model_of_image;
+  for (const colmap::image_t id : bridging.reconstruction.RegImageIds()) bridged_model_of_image[id] = 0;
+  const std::string before = (paths.root / "view_graph_before.png").string();
+  const std::string after = (paths.root / "view_graph_after.png").string();
+  cv::imwrite(before, DrawViewGraph(bridging.graph, stock_model_of_image, "before: stock COLMAP mapper", false));
+  cv::imwrite(after,
+              DrawViewGraph(bridging.graph, bridged_model_of_image, "after: bridged with rotation priors", true));
+  return {before, after};
+}
+
+}  // namespace
+
+void BridgedReconstructionOptions::Check() const {
+  pair_selection.Check();
+  prior_estimation.Check();
+  bridging.Check();
+}
+
+BridgedReconstruction RunBridgedReconstruction(const std::string& image_path, const std::string& workspace_path,
+                                               const colmap::OptionManager& stock_options,
+                                               const BridgedReconstructionOptions& options) {
+  const WorkspacePaths paths = PrepareWorkspace(image_path, workspace_path);
+  const StockStageOptions stock = ResolveStockStageOptions(image_path, paths, stock_options, options);
+  std::vector<StageTiming> stages;
+  RunStockStages(image_path, paths, stock, &stages);
+
+  const std::map<ImageId, std::string> names = ReadDatabaseImageNames(paths.database);
+  const std::vector<SparseModel> stock_models = FindModelFolders(paths.stock).empty()
+                                                    ? std::vector<SparseModel>()
+                                                    : ReadModelsOfDatabase(paths.stock, names, paths.database);
+  RunStage("rotation_prior_estimator", false, [&] {
+    EstimateRotationPriors(paths.database, image_path, paths.stock, "", options.pair_selection,
+                           options.prior_estimation);
+    return EXIT_SUCCESS;
+  }, &stages);
+  BridgingResult bridging;
+  RunStage("model_bridger", false, [&] {
+    bridging = BridgeModelsIntoFolder(paths.database, image_path, paths.stock, paths.bridged, options.bridging,
+                                      stock.mapper, *stock_options.bundle_adjustment);
+    return EXIT_SUCCESS;
+  }, &stages);
+
+  BridgedReconstruction result;
+  const std::map<ImageId, int> stock_model_of_image = ModelOfImage(stock_models);
+  result.summary = BuildReconstructionSummary(image_path, names.size(), stock_models, bridging, paths.bridged, stages);
+  if (!options.ground_truth_path.empty()) {
+    result.summary["rotation_error"] =
+        RotationErrorsAgainst(bridging.reconstruction, options.ground_truth_path, stock_model_of_image);
+  }
+  const std::vector<std::string> pictures = DrawViewGraphs(paths, bridging, stock_model_of_image);
+  result.summary["pictures"] = pictures;
+  WriteFileAtomically((paths.root / "summary.json").string(), result.summary.dump(2) + "\n");
+  result.summary_markdown = SummaryMarkdown(result.summary);
+  WriteFileAtomically((paths.root / "summary.md").string(), result.summary_markdown);
+  result.outputs = {paths.bridged, (paths.root / "summary.md").string(), pictures[0], pictures[1]};
+  return result;
+}
+
+}  // namespace colmapx

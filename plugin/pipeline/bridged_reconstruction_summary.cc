@@ -1,0 +1,125 @@
+#include "plugin/pipeline/bridged_reconstruction_summary.h"
+
+#include <algorithm>
+#include <iomanip>
+#include <sstream>
+
+#include "common/rotation_conventions.h"
+
+namespace colmapx {
+namespace {
+
+nlohmann::json DescribeErrors(std::vector<double> errors) {
+  if (errors.empty()) return nullptr;
+  std::sort(errors.begin(), errors.end());
+  return {{"pairs", errors.size()}, {"median_deg", errors[errors.size() / 2]}, {"max_deg", errors.back()}};
+}
+
+}  // namespace
+
+std::map<ImageId, int> ModelOfImage(const std::vector<SparseModel>& models) {
+  std::map<ImageId, int> model_of_image;
+  for (size_t m = 0; m < models.size(); ++m) {
+    for (const ImageId id : models[m].registered_image_ids) model_of_image.emplace(id, static_cast<int>(m));
+  }
+  return model_of_image;
+}
+
+nlohmann::json RotationErrorsAgainst(const colmap::Reconstruction& reconstruction,
+                                     const std::string& ground_truth_path,
+                                     const std::map<ImageId, int>& stock_model_of_image) {
+  colmap::Reconstruction truth;
+  truth.Read(ground_truth_path);
+  struct Pose {
+    ImageId id;
+    Eigen::Matrix3d estimated, true_rotation;
+  };
+  std::vector<Pose> poses;
+  for (const colmap::image_t id : reconstruction.RegImageIds()) {
+    const colmap::Image& image = reconstruction.Image(id);
+    const colmap::Image* true_image = truth.FindImageWithName(image.Name());
+    if (true_image == nullptr) continue;
+    poses.push_back(
+        {id, RotationMatrixFromQuaternion(image.Qvec()), RotationMatrixFromQuaternion(true_image->Qvec())});
+  }
+  if (poses.size() < 2) return {{"error", "fewer than two images in common with " + ground_truth_path}};
+  std::vector<double> within, across;
+  for (size_t a = 0; a < poses.size(); ++a) {
+    for (size_t b = a + 1; b < poses.size(); ++b) {
+      const double error = GeodesicErrorDeg(RelativeRotation(poses[a].estimated, poses[b].estimated),
+                                            RelativeRotation(poses[a].true_rotation, poses[b].true_rotation));
+      const auto ma = stock_model_of_image.find(poses[a].id), mb = stock_model_of_image.find(poses[b].id);
+      const bool same_model =
+          ma != stock_model_of_image.end() && mb != stock_model_of_image.end() && ma->second == mb->second;
+      (same_model ? within : across).push_back(error);
+    }
+  }
+  return {{"images_compared", poses.size()},
+          {"within_stock_models", DescribeErrors(within)},
+          {"across_bridges", DescribeErrors(across)},
+          {"ground_truth", ground_truth_path}};
+}
+
+nlohmann::json BuildReconstructionSummary(const std::string& image_path, size_t num_images,
+                                          const std::vector<SparseModel>& stock_models,
+                                          const BridgingResult& bridging, const std::string& bridged_path,
+                                          const std::vector<StageTiming>& stages) {
+  nlohmann::json summary;
+  summary["image_path"] = image_path;
+  summary["num_images"] = num_images;
+  summary["stock"]["models"] = nlohmann::json::array();
+  summary["stock"]["model_sizes"] = nlohmann::json::array();
+  for (const SparseModel& model : stock_models) {
+    summary["stock"]["models"].push_back(model.path);
+    summary["stock"]["model_sizes"].push_back(model.registered_image_ids.size());
+  }
+  summary["stock"]["registered"] = ModelOfImage(stock_models).size();
+  summary["bridged"]["path"] = bridged_path;
+  summary["bridged"]["registered"] = bridging.reconstruction.NumRegImages();
+  summary["bridged"]["points"] = bridging.reconstruction.NumPoints3D();
+  int num_priors = 0;
+  for (const RelativeRotationEdge& edge : bridging.graph.edges) num_priors += edge.source == EdgeSource::kRotationPrior;
+  summary["num_rotation_priors"] = num_priors;
+  summary["bridges"] = BridgesToJson(bridging).value("placements", nlohmann::json::array());
+  for (const StageTiming& stage : stages) {
+    summary["stages"].push_back(
+        {{"name", stage.name}, {"seconds", stage.seconds}, {"exit_code", stage.exit_code}, {"stock", stage.stock}});
+  }
+  return summary;
+}
+
+std::string SummaryMarkdown(const nlohmann::json& summary) {
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(2);
+  out << "# bridged_reconstructor summary\n\n"
+      << "| | models | images registered (of " << summary["num_images"] << ") |\n|---|---:|---:|\n"
+      << "| stock COLMAP mapper | " << summary["stock"]["models"].size() << " (" << summary["stock"]["model_sizes"]
+      << ") | " << summary["stock"]["registered"] << " |\n"
+      << "| bridged | " << (summary["bridged"]["registered"].get<int>() > 0 ? 1 : 0) << " | "
+      << summary["bridged"]["registered"] << " |\n\n";
+  if (summary.contains("rotation_error")) {
+    const nlohmann::json& error = summary["rotation_error"];
+    out << "Relative-rotation error vs ground truth (image pairs):\n\n"
+        << "| pairs | count | median° | max° |\n|---|---:|---:|---:|\n";
+    for (const char* kind : {"within_stock_models", "across_bridges"}) {
+      if (!error.contains(kind) || error[kind].is_null()) continue;
+      out << "| " << kind << " | " << error[kind]["pairs"] << " | " << error[kind]["median_deg"].get<double>()
+          << " | " << error[kind]["max_deg"].get<double>() << " |\n";
+    }
+    out << "\n";
+  }
+  out << "Rotation priors written: " << summary["num_rotation_priors"]
+      << "\n\n| bridge placement | images | confidence | what |\n|---|---:|---:|---|\n";
+  for (const auto& placement : summary["bridges"]) {
+    out << "| " << placement.value("method", "") << " | " << placement.value("num_images", 0) << " | "
+        << placement.value("confidence", 0.0) << " | " << placement.value("what", "") << " |\n";
+  }
+  out << "\n| stage | kind | seconds | exit |\n|---|---|---:|---:|\n";
+  for (const auto& stage : summary["stages"]) {
+    out << "| " << stage["name"].get<std::string>() << " | " << (stage["stock"].get<bool>() ? "stock" : "ours")
+        << " | " << stage["seconds"].get<double>() << " | " << stage["exit_code"] << " |\n";
+  }
+  return out.str();
+}
+
+}  // namespace colmapx

@@ -1,0 +1,88 @@
+#include "plugin/sfm/bridged_model_refinement.h"
+
+#include <filesystem>
+#include <iostream>
+#include <stdexcept>
+
+#include "common/atomic_file.h"
+#include "common/rotation_conventions.h"
+#include "exe/sfm.h"
+
+namespace colmapx {
+namespace {
+
+namespace fs = std::filesystem;
+
+void BundleAdjustWithPriors(const BridgingResult& result, const colmap::BundleAdjustmentOptions& options,
+                            colmap::Reconstruction* reconstruction) {
+  const std::vector<colmap::image_t>& ids = reconstruction->RegImageIds();
+  colmap::BundleAdjustmentConfig config;
+  for (const colmap::image_t id : ids) config.AddImage(id);
+  config.SetConstantPose(ids[0]);
+  config.SetConstantTvec(ids[1], {0});
+  int num_priors = 0;
+  for (size_t e = 0; e < result.graph.edges.size(); ++e) {
+    const RelativeRotationEdge& edge = result.graph.edges[e];
+    if (edge.source != EdgeSource::kRotationPrior || !result.rotations.edge_is_inlier[e]) continue;
+    colmap::RelativeRotationPrior prior;
+    prior.image_id1 = edge.image_id1;
+    prior.image_id2 = edge.image_id2;
+    prior.qvec = QuaternionFromRotationMatrix(edge.cam2_from_cam1);
+    prior.sigma = edge.sigma_rad;
+    config.AddRotationPrior(prior);
+    ++num_priors;
+  }
+  std::cout << "Bundle adjustment with " << num_priors << " rotation priors" << std::endl;
+  reconstruction->FilterObservationsWithNegativeDepth();
+  colmap::BundleAdjuster adjuster(options, config);
+  if (!adjuster.Solve(reconstruction)) throw std::runtime_error("bundle adjustment of the bridged model failed");
+}
+
+// Triangulation and bundle adjustment of the bridged cameras, written into `folder`.
+void TriangulateAndAdjust(const std::string& database_path, const std::string& image_path, const std::string& folder,
+                          const ModelBridgingOptions& options, const colmap::IncrementalMapperOptions& mapper_options,
+                          const colmap::BundleAdjustmentOptions& bundle_adjustment_options, BridgingResult* result) {
+  if (result->all_co_located || result->reconstruction.NumRegImages() < 2) {
+    result->reconstruction.Write(folder);  // no baseline: nothing to triangulate
+    return;
+  }
+  if (colmap::RunPointTriangulatorImpl(result->reconstruction, database_path, image_path, folder, mapper_options,
+                                       /*clear_points=*/false) != EXIT_SUCCESS) {
+    throw std::runtime_error("triangulation of the bridged model failed");
+  }
+  if (options.bundle_adjust && result->reconstruction.NumPoints3D() > 0) {
+    BundleAdjustWithPriors(*result, bundle_adjustment_options, &result->reconstruction);
+    result->reconstruction.Write(folder);
+  }
+}
+
+}  // namespace
+
+BridgingResult BridgeModelsIntoFolder(const std::string& database_path, const std::string& image_path,
+                                      const std::string& models_path, const std::string& output_path,
+                                      const ModelBridgingOptions& options,
+                                      const colmap::IncrementalMapperOptions& mapper_options,
+                                      const colmap::BundleAdjustmentOptions& bundle_adjustment_options) {
+  if (fs::exists(output_path) && !fs::is_directory(output_path)) {
+    throw std::runtime_error(output_path + ": exists and is not a folder");
+  }
+  BridgingResult result = BridgeModels(database_path, models_path, options);
+  if (result.reconstruction.NumRegImages() == 0) throw std::runtime_error(models_path + ": nothing to bridge");
+  PrintPlacements(result, std::cout);
+  const std::string staging = TemporaryPathBeside(output_path);
+  fs::remove_all(staging);
+  try {
+    fs::create_directories(staging);
+    TriangulateAndAdjust(database_path, image_path, staging, options, mapper_options, bundle_adjustment_options,
+                         &result);
+    WriteFileAtomically((fs::path(staging) / "bridges.json").string(), BridgesToJson(result).dump(2) + "\n");
+    fs::remove_all(output_path);
+    fs::rename(staging, output_path);
+  } catch (...) {
+    fs::remove_all(staging);
+    throw;
+  }
+  return result;
+}
+
+}  // namespace colmapx

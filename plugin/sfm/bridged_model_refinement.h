@@ -1,0 +1,22 @@
+// Model bridging as a whole (the model_bridger command's job): the bridged cameras (model_bridging.h),
+// COLMAP's triangulator over them, and a bundle adjustment with the rotation priors that survived
+// averaging — across a bridge the models share no points, and the priors are what holds its rotation.
+#pragma once
+
+#include <string>
+
+#include "controllers/incremental_mapper.h"
+#include "optim/bundle_adjustment.h"
+#include "plugin/sfm/model_bridging.h"
+
+namespace colmapx {
+
+// Writes the bridged model and bridges.json into `output_path` (staged beside it, then renamed over it).
+// Throws std::runtime_error naming the problem; the output is then untouched.
+BridgingResult BridgeModelsIntoFolder(const std::string& database_path, const std::string& image_path,
+                                      const std::string& models_path, const std::string& output_path,
+                                      const ModelBridgingOptions& options,
+                                      const colmap::IncrementalMapperOptions& mapper_options,
+                                      const colmap::BundleAdjustmentOptions& bundle_adjustment_options);
+
+}  // namespace colmapx

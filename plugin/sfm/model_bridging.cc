@@ -1,0 +1,178 @@
+#include "plugin/sfm/model_bridging.h"
+
+#include <algorithm>
+#include <iomanip>
+#include <limits>
+#include <stdexcept>
+
+#include "base/database.h"
+#include "common/option_checks.h"
+#include "common/rotation_conventions.h"
+#include "common/units.h"
+#include "feature/utils.h"
+#include "plugin/sfm/bridge_placement_strategies.h"
+
+namespace colmapx {
+namespace {
+
+void ListUnbridged(const BridgePlacementState& state, BridgingResult* result) {
+  for (const SparseModel& model : state.models()) {
+    if (!state.IsPlaced(model)) result->unbridged.push_back(model.path);
+  }
+  for (const auto& [id, name] : result->graph.image_names) {
+    bool in_model = false;
+    for (const SparseModel& model : state.models()) {
+      in_model |= std::binary_search(model.registered_image_ids.begin(), model.registered_image_ids.end(), id);
+    }
+    if (!state.IsPlaced(id) && !in_model) result->unbridged.push_back(name);
+  }
+}
+
+// Intrinsics as refined by the models where they have them (largest model first), else the database's.
+colmap::Camera BestCamera(colmap::camera_t camera_id, const std::vector<SparseModel>& models,
+                          const colmap::Database& database) {
+  for (const SparseModel& model : models) {
+    if (model.reconstruction.ExistsCamera(camera_id)) return model.reconstruction.Camera(camera_id);
+  }
+  return database.ReadCamera(camera_id);
+}
+
+// The placed cameras, with the database's keypoints, as a reconstruction without points.
+void BuildReconstruction(const std::string& database_path, const BridgePlacementState& state,
+                         BridgingResult* result) {
+  const colmap::Database database(database_path);
+  colmap::Reconstruction& reconstruction = result->reconstruction;
+  std::vector<ImageId> ids;
+  for (const auto& [id, pose] : state.placed()) ids.push_back(id);
+  std::sort(ids.begin(), ids.end());
+  for (const ImageId id : ids) {
+    colmap::Image image = database.ReadImage(id);
+    if (!reconstruction.ExistsCamera(image.CameraId())) {
+      reconstruction.AddCamera(BestCamera(image.CameraId(), state.models(), database));
+    }
+    image.SetPoints2D(colmap::FeatureKeypointsToPointsVector(database.ReadKeypoints(id)));
+    const PlacedPose& pose = state.placed().at(id);
+    image.SetQvec(QuaternionFromRotationMatrix(pose.cam_from_world));
+    image.SetTvec(-pose.cam_from_world * pose.center);
+    reconstruction.AddImage(image);
+    reconstruction.RegisterImage(id);
+  }
+  double spread = 0.0;
+  for (const auto& [id, pose] : state.placed()) {
+    spread = std::max(spread, (pose.center - state.placed().begin()->second.center).norm());
+  }
+  result->all_co_located = spread < 1e-9;
+}
+
+}  // namespace
+
+void ModelBridgingOptions::Check() const {
+  view_graph.Check();
+  rotation_averaging.Check();
+  CheckOptionInRange("Bridging.min_pose_priors_per_model", min_pose_priors_per_model, 2,
+                     std::numeric_limits<int>::max());
+  weak_matches.Check();
+}
+
+const char* PlacementMethodName(PlacementMethod method) {
+  switch (method) {
+    case PlacementMethod::kReference: return "reference";
+    case PlacementMethod::kPosePriors: return "pose_priors";
+    case PlacementMethod::kWeakMatches: return "weak_matches";
+    case PlacementMethod::kCoLocatedBridge: return "co_located_bridge";
+    case PlacementMethod::kRotationOnly: return "rotation_only";
+  }
+  return "?";
+}
+
+BridgingResult BridgeModels(const std::string& database_path, const std::string& models_path,
+                            const ModelBridgingOptions& options) {
+  std::vector<SparseModel> models =
+      ReadModelsOfDatabase(models_path, ReadDatabaseImageNames(database_path), database_path);
+  std::stable_sort(models.begin(), models.end(), [](const SparseModel& a, const SparseModel& b) {
+    return a.registered_image_ids.size() > b.registered_image_ids.size();
+  });
+  BridgingResult result;
+  result.graph = BuildViewGraph(database_path, models, options.view_graph);
+  if (result.graph.edges.empty()) {
+    throw std::runtime_error(database_path + ": the view graph has no edges (no verified pairs, models or priors)");
+  }
+  result.rotations = AverageRotations(result.graph.edges, options.rotation_averaging,
+                                      result.graph.reference_cam_from_world);
+  BridgePlacementState state(std::move(models), &result);
+  if (state.models().empty()) {
+    PlaceRotationOnly(&state);
+  } else {
+    if (!(options.use_pose_priors && PlaceByPosePriors(database_path, options.min_pose_priors_per_model, &state))) {
+      PlaceRemainingModels(database_path, options, &state);
+    }
+    PlaceUnregisteredImages(&state);
+  }
+  ListUnbridged(state, &result);
+  BuildReconstruction(database_path, state, &result);
+  return result;
+}
+
+nlohmann::json BridgesToJson(const BridgingResult& result) {
+  nlohmann::json placements = nlohmann::json::array();
+  for (const BridgePlacement& placement : result.placements) {
+    nlohmann::json entry = {{"what", placement.subject},
+                            {"num_images", placement.image_ids.size()},
+                            {"method", PlacementMethodName(placement.method)},
+                            {"confidence", placement.confidence},
+                            {"scale", placement.scale}};
+    if (placement.bridge_edge >= 0) {
+      const RelativeRotationEdge& edge = result.graph.edges[placement.bridge_edge];
+      entry["bridge"] = {{"image1", result.graph.image_names.at(edge.image_id1)},
+                         {"image2", result.graph.image_names.at(edge.image_id2)},
+                         {"source", EdgeSourceName(edge.source)},
+                         {"sigma_deg", RadToDeg(edge.sigma_rad)},
+                         {"residual_deg", result.rotations.edge_residual_deg[placement.bridge_edge]}};
+    }
+    if (placement.method == PlacementMethod::kWeakMatches) {
+      const WeakMatchBridge& weak = placement.weak_match;
+      entry["weak_matches"] = {{"image1", result.graph.image_names.at(weak.candidate_image)},
+                               {"image2", result.graph.image_names.at(weak.anchor_image)},
+                               {"matches", weak.num_matches},
+                               {"inliers", weak.num_inliers},
+                               {"inliers_with_placed_points", weak.num_anchor_points},
+                               {"inliers_with_own_points", weak.num_candidate_points}};
+      if (weak.num_anchor_points == 0 || weak.num_candidate_points == 0) {
+        entry["approximation"] = "one side of the matches has no 3-D points: scale from the ratio of median scene depths";
+      }
+    }
+    if (placement.method == PlacementMethod::kCoLocatedBridge) {
+      entry["approximation"] = placement.image_ids.size() == 1
+                                   ? "the image assumed to share its bridge neighbour's centre"
+                                   : "bridge cameras assumed to share a centre; scale from the ratio of median "
+                                     "scene depths";
+    } else if (placement.method == PlacementMethod::kRotationOnly) {
+      entry["approximation"] = "all cameras assumed to share one centre (pure rotation)";
+    }
+    placements.push_back(entry);
+  }
+  return {{"num_images", result.reconstruction.NumRegImages()},
+          {"placements", placements},
+          {"unbridged", result.unbridged},
+          {"rotation_only", result.all_co_located}};
+}
+
+void PrintPlacements(const BridgingResult& result, std::ostream& out) {
+  out << "Bridged model: " << result.reconstruction.NumRegImages() << " images\n";
+  out << "  placement          | images | confidence |  scale | what\n";
+  for (const BridgePlacement& placement : result.placements) {
+    out << "  " << std::left << std::setw(18) << PlacementMethodName(placement.method) << std::right << " | "
+        << std::setw(6) << placement.image_ids.size() << " | " << std::setw(10) << std::fixed << std::setprecision(2)
+        << placement.confidence << " | " << std::setw(6) << std::setprecision(3) << placement.scale << " | "
+        << placement.subject;
+    if (placement.bridge_edge >= 0) {
+      const RelativeRotationEdge& edge = result.graph.edges[placement.bridge_edge];
+      out << " (bridge " << result.graph.image_names.at(edge.image_id1) << " -- "
+          << result.graph.image_names.at(edge.image_id2) << ", " << EdgeSourceName(edge.source) << ")";
+    }
+    out << "\n";
+  }
+  for (const std::string& what : result.unbridged) out << "  not bridged: " << what << "\n";
+}
+
+}  // namespace colmapx

@@ -1,0 +1,99 @@
+#include "plugin/sfm/rotation_prior_estimation.h"
+
+#include <filesystem>
+#include <iostream>
+#include <stdexcept>
+
+#include <torch/torch.h>
+
+#include "base/database.h"
+#include "common/file_checks.h"
+#include "common/option_checks.h"
+#include "common/threads.h"
+#include "common/units.h"
+#include "model/image_io.h"
+#include "model/network_input.h"
+#include "model/rotation_estimator.h"
+#include "model/shipped_weights.h"
+#include "plugin/sfm/sparse_models.h"
+#include "priors/image_pair_list.h"
+
+namespace colmapx {
+namespace {
+
+namespace fs = std::filesystem;
+
+using NamedPairs = std::vector<std::pair<std::string, std::string>>;
+
+NamedPairs PairsToEstimate(const std::string& database_path, const std::string& models_path,
+                           const std::string& pairs_path, const PriorPairSelectionOptions& selection) {
+  if (!pairs_path.empty()) return ReadImagePairList(pairs_path);
+  const std::map<ImageId, std::string> names = ReadDatabaseImageNames(database_path);
+  NamedPairs named_pairs;
+  for (const PriorPairCandidate& c :
+       SelectPriorPairs(database_path, ReadModelsOfDatabase(models_path, names, database_path), selection)) {
+    named_pairs.emplace_back(names.at(c.image_id1), names.at(c.image_id2));
+  }
+  return named_pairs;
+}
+
+// Embeds every image of the pairs (cropped to the network's field of view with its camera's focal length)
+// and returns the pairs' image ids; throws before anything is written when a name is unknown.
+std::vector<std::pair<colmap::image_t, colmap::image_t>> EmbedImagesOfPairs(const NamedPairs& named_pairs,
+                                                                             const colmap::Database& database,
+                                                                             const std::string& database_path,
+                                                                             const std::string& image_path,
+                                                                             const std::string& names_source,
+                                                                             RotationEstimator* estimator) {
+  std::vector<std::pair<colmap::image_t, colmap::image_t>> ids;
+  for (const auto& [name1, name2] : named_pairs) {
+    for (const std::string& name : {name1, name2}) {
+      if (!database.ExistsImageWithName(name)) {
+        throw std::runtime_error(names_source + ": image " + name + " is not in " + database_path);
+      }
+      if (estimator->HasImage(name)) continue;
+      const colmap::Image image = database.ReadImageWithName(name);
+      const colmap::Camera camera = database.ReadCamera(image.CameraId());
+      const cv::Mat pixels = ReadColorImage((fs::path(image_path) / name).string());
+      estimator->AddImage(name, NetworkCropOfImage(pixels, estimator->image_size(), estimator->fov_deg(),
+                                                   camera.MeanFocalLength() * pixels.cols / camera.Width()));
+    }
+    ids.emplace_back(database.ReadImageWithName(name1).ImageId(), database.ReadImageWithName(name2).ImageId());
+    if (ids.back().first == ids.back().second) throw std::runtime_error("a pair joins " + name1 + " to itself");
+  }
+  return ids;
+}
+
+}  // namespace
+
+void RotationPriorEstimationOptions::Check() const { CheckOptionPositive("batch_size", batch_size); }
+
+RotationPriorEstimationSummary EstimateRotationPriors(const std::string& database_path, const std::string& image_path,
+                              const std::string& models_path, const std::string& pairs_path,
+                              const PriorPairSelectionOptions& selection,
+                              const RotationPriorEstimationOptions& options) {
+  torch::set_num_threads(EffectiveNumThreads(options.num_threads));
+  RequireExistingDatabase(database_path);
+  const NamedPairs named_pairs = PairsToEstimate(database_path, models_path, pairs_path, selection);
+  if (named_pairs.empty()) return {};
+  RotationEstimator estimator(ResolveWeightsPath(options.weights));
+  colmap::Database database(database_path);
+  const auto ids = EmbedImagesOfPairs(named_pairs, database, database_path, image_path,
+                                      pairs_path.empty() ? database_path : pairs_path, &estimator);
+  std::cout << "Embedded " << estimator.num_embeddings_computed() << " images for " << named_pairs.size() << " pairs"
+            << std::endl;
+  const std::vector<RotationEstimate> estimates = estimator.EstimatePairs(named_pairs, options.batch_size);
+  const RotationPriorEstimationSummary summary{estimates.size(), "rotation_network:" + estimator.weights_id()};
+  colmap::DatabaseTransaction transaction(&database);
+  for (size_t k = 0; k < estimates.size(); ++k) {
+    colmap::RotationPrior prior;
+    prior.qvec = estimates[k].cam2_from_cam1;
+    prior.sigma = DegToRad(estimates[k].sigma_deg);
+    prior.score = estimates[k].swap_disagreement_deg;
+    prior.source = summary.source;
+    database.WriteRotationPrior(ids[k].first, ids[k].second, prior);
+  }
+  return summary;
+}
+
+}  // namespace colmapx

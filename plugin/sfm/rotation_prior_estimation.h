@@ -1,0 +1,34 @@
+// Rotation priors from the network for image pairs of a COLMAP database: a pair list (prior_pair_selector's),
+// or the selection computed from the sparse models. Every estimate goes into the rotation_priors table in
+// one transaction, with the weights' id as source; each image is embedded once. Running it again with the
+// same weights writes the same rows with the same values.
+#pragma once
+
+#include <string>
+
+#include "plugin/sfm/prior_pair_selection.h"
+
+namespace colmapx {
+
+struct RotationPriorEstimationOptions {
+  std::string weights;   // empty: the shipped weights
+  int batch_size = 32;   // pairs per forward pass
+  int num_threads = 2;   // LibTorch threads; <= 0: all
+
+  // Throws std::invalid_argument naming the first bad value.
+  void Check() const;
+};
+
+struct RotationPriorEstimationSummary {
+  size_t num_priors = 0;  // 0 when no pair needs a prior: the database is then unchanged
+  std::string source;     // "rotation_network:PRESET:DIGEST"
+};
+
+// `pairs_path` empty: the pairs SelectPriorPairs picks from the models under `models_path`. Validates every
+// name and reads every image before the database is written. Throws std::runtime_error naming the bad file.
+RotationPriorEstimationSummary EstimateRotationPriors(const std::string& database_path, const std::string& image_path,
+                              const std::string& models_path, const std::string& pairs_path,
+                              const PriorPairSelectionOptions& selection,
+                              const RotationPriorEstimationOptions& options);
+
+}  // namespace colmapx

@@ -1,0 +1,110 @@
+#include "plugin/sfm/rotation_prior_io.h"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "base/database.h"
+#include "common/atomic_file.h"
+#include "common/file_checks.h"
+#include "common/option_checks.h"
+#include "common/units.h"
+#include "plugin/sfm/view_graph.h"
+#include "priors/prior_formats.h"
+
+namespace colmapx {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::vector<NamedRotationPrior> ReadDatabasePriors(const colmap::Database& database) {
+  std::vector<colmap::image_pair_t> pair_ids;
+  std::vector<colmap::RotationPrior> priors;
+  database.ReadAllRotationPriors(&pair_ids, &priors);
+  std::vector<NamedRotationPrior> named;
+  for (size_t k = 0; k < pair_ids.size(); ++k) {
+    colmap::image_t id1, id2;
+    colmap::Database::PairIdToImagePair(pair_ids[k], &id1, &id2);
+    NamedRotationPrior prior;
+    prior.image_name1 = database.ReadImage(id1).Name();
+    prior.image_name2 = database.ReadImage(id2).Name();
+    prior.cam2_from_cam1 = priors[k].qvec;
+    prior.sigma_rad = IsotropicSigmaRad(priors[k]);
+    prior.source = priors[k].source;
+    prior.score = priors[k].score;
+    named.push_back(prior);
+  }
+  return named;
+}
+
+std::string ReadWholeFile(const fs::path& path) {
+  std::ifstream file(path);
+  if (!file) throw std::runtime_error(path.string() + ": cannot read");
+  std::ostringstream contents;
+  contents << file.rdbuf();
+  return contents.str();
+}
+
+}  // namespace
+
+void RotationPriorExportOptions::Check() const {
+  PriorFormatFromName(format);
+  CheckOptionPositive("default_sigma_deg", default_sigma_deg);
+}
+
+void RotationPriorImportOptions::Check() const { PriorFormatFromName(format); }
+
+ExportedRotationPriors ExportRotationPriors(const std::string& database_path, const std::string& output_path,
+                                            const RotationPriorExportOptions& options) {
+  const PriorFormat format = PriorFormatFromName(options.format);
+  RequireExistingDatabase(database_path);
+  if (fs::exists(output_path) && !fs::is_directory(output_path)) {
+    throw std::runtime_error(output_path + ": exists and is not a folder");
+  }
+  const std::vector<NamedRotationPrior> priors = ReadDatabasePriors(colmap::Database(database_path));
+  const PriorFiles files = WritePriorFiles(format, priors, DegToRad(options.default_sigma_deg));
+  fs::create_directories(output_path);
+  ExportedRotationPriors exported{priors.size(), {}};
+  for (const auto& [name, contents] : files) {
+    exported.files.push_back((fs::path(output_path) / name).string());
+    WriteFileAtomically(exported.files.back(), contents);
+  }
+  return exported;
+}
+
+size_t ImportRotationPriors(const std::string& database_path, const std::string& input_path,
+                            const RotationPriorImportOptions& options) {
+  const PriorFormat format = PriorFormatFromName(options.format);
+  RequireExistingDatabase(database_path);
+  const std::vector<NamedRotationPrior> priors =
+      ReadPriorFiles(format, [&](const std::string& name) { return ReadWholeFile(fs::path(input_path) / name); });
+  colmap::Database database(database_path);
+  std::vector<std::pair<colmap::image_t, colmap::image_t>> ids;
+  for (const NamedRotationPrior& prior : priors) {
+    for (const std::string* name : {&prior.image_name1, &prior.image_name2}) {
+      if (!database.ExistsImageWithName(*name)) {
+        throw std::runtime_error(input_path + ": image " + *name + " is not in " + database_path);
+      }
+    }
+    ids.emplace_back(database.ReadImageWithName(prior.image_name1).ImageId(),
+                     database.ReadImageWithName(prior.image_name2).ImageId());
+    if (ids.back().first == ids.back().second) {
+      throw std::runtime_error(input_path + ": a prior joins " + prior.image_name1 + " to itself");
+    }
+  }
+  colmap::DatabaseTransaction transaction(&database);
+  for (size_t k = 0; k < priors.size(); ++k) {
+    colmap::RotationPrior prior;
+    prior.qvec = priors[k].cam2_from_cam1.normalized();
+    prior.sigma = priors[k].sigma_rad;
+    prior.score = priors[k].score;
+    prior.source = !priors[k].source.empty() ? priors[k].source
+                   : !options.source.empty() ? options.source
+                                             : "imported:" + options.format;
+    database.WriteRotationPrior(ids[k].first, ids[k].second, prior);
+  }
+  return priors.size();
+}
+
+}  // namespace colmapx

@@ -1,0 +1,56 @@
+// Atomic writes: the target holds the old or the whole new contents, and no temporary is left behind.
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include <gtest/gtest.h>
+
+#include "common/atomic_file.h"
+#include "tests/support/test_support.h"
+
+namespace colmapx {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Contents(const fs::path& path) {
+  std::ifstream stream(path);
+  std::ostringstream contents;
+  contents << stream.rdbuf();
+  return contents.str();
+}
+
+TEST(AtomicFile, ReplacesTheTargetAndLeavesNoTemporary) {
+  const fs::path folder = testing::ScratchFolder("atomic_file");
+  const std::string path = (folder / "table.csv").string();
+  WriteFileAtomically(path, "old\n");
+  WriteFileAtomically(path, "new\n");
+  EXPECT_EQ(Contents(path), "new\n");
+  EXPECT_EQ(testing::EntriesStartingWith(folder, "table.csv."), std::vector<std::string>());
+}
+
+TEST(AtomicFile, AFailingWriterKeepsTheOldContents) {
+  const fs::path folder = testing::ScratchFolder("atomic_file_failure");
+  const std::string path = (folder / "weights.pt").string();
+  WriteFileAtomically(path, "old\n");
+  EXPECT_THROW(WriteThroughTemporary(path,
+                                     [](const std::string& temporary) {
+                                       std::ofstream(temporary) << "half";
+                                       throw std::runtime_error("disk full");
+                                     }),
+               std::runtime_error);
+  EXPECT_EQ(Contents(path), "old\n");
+  EXPECT_EQ(testing::EntriesStartingWith(folder, "weights.pt."), std::vector<std::string>());
+  testing::ExpectErrorMentions([&] { WriteFileAtomically((folder / "no_folder" / "x.txt").string(), "x"); },
+                               {"x.txt", "cannot write"});
+}
+
+TEST(AtomicFile, TemporaryKeepsTheExtensionForFormatPickingWriters) {
+  const std::string temporary = TemporaryPathBeside("/data/crop.png");
+  EXPECT_EQ(fs::path(temporary).parent_path(), fs::path("/data"));
+  EXPECT_EQ(fs::path(temporary).extension(), ".png");
+  EXPECT_EQ(fs::path(temporary).filename().string().rfind("crop.png.partial-", 0), 0u);
+}
+
+}  // namespace
+}  // namespace colmapx

@@ -1,0 +1,165 @@
+// The cascaded-attention network's structure: shapes, the backbone's size against Cai et al.'s, the
+// token layout, the cross-attention encoder against its masked form, unit outputs, and that training
+// reaches every parameter (the released code never gave its transformers to the optimizer).
+#include "model/rotation_network.h"
+
+#include <gtest/gtest.h>
+
+#include "model/quaternion_loss.h"
+#include "tests/support/synthetic_crops.h"
+
+namespace colmapx {
+namespace {
+
+using testing::CountParameters;
+
+TEST(RotationNetwork, BackboneMatchesCaiEtAl) {
+  torch::manual_seed(0);
+  ResUNetBackbone backbone(RotationNetworkConfig::Paper());
+  // Cai et al.'s ResUNet with 128 output channels: 13.79 M parameters (their published count).
+  EXPECT_NEAR(CountParameters(*backbone) / 1e6, 13.79, 0.01);
+  backbone->eval();
+  const torch::Tensor features = backbone(torch::randn({1, 3, 128, 128}));
+  EXPECT_EQ(features.sizes(), torch::IntArrayRef({1, 128, 32, 32}));
+  EXPECT_GE(features.min().item<double>(), -1.0);  // ELU output
+}
+
+TEST(RotationNetwork, CompactPresetHasCoarserTokens) {
+  const RotationNetworkConfig compact = RotationNetworkConfig::Compact();
+  EXPECT_EQ(compact.TokensPerImage(), 64);
+  ResUNetBackbone backbone(compact);
+  backbone->eval();
+  EXPECT_EQ(backbone(torch::randn({1, 3, 128, 128})).sizes(), torch::IntArrayRef({1, 96, 8, 8}));
+  RotationNetworkConfig bad = compact;
+  bad.upsampling_stages = 3;
+  EXPECT_THROW(bad.Check(), std::invalid_argument);
+}
+
+TEST(RotationNetwork, TokensAreRowMajorPositions) {
+  // Channel c of position (r, w) holds 1000 c + 10 r + w; token k must be (r, w) = (k / W, k % W).
+  const int64_t C = 3, H = 4, W = 5;
+  torch::Tensor features = torch::empty({1, C, H, W});
+  for (int64_t c = 0; c < C; ++c)
+    for (int64_t r = 0; r < H; ++r)
+      for (int64_t w = 0; w < W; ++w) features[0][c][r][w] = 1000 * c + 10 * r + w;
+  const torch::Tensor tokens = FeatureMapToTokens(features);
+  ASSERT_EQ(tokens.sizes(), torch::IntArrayRef({H * W, 1, C}));
+  for (int64_t k = 0; k < H * W; ++k)
+    for (int64_t c = 0; c < C; ++c) EXPECT_EQ(tokens[k][0][c].item<float>(), 1000 * c + 10 * (k / W) + k % W);
+}
+
+TEST(RotationNetwork, CrossAttentionEncoderEqualsTheMaskedForm) {
+  torch::manual_seed(1);
+  CrossImageEncoder encoder(2, 32, 4, 64, 0.1);
+  encoder->eval();  // dropout off
+  const int n = 50;
+  const torch::Tensor tokens1 = torch::randn({n, 3, 32}), tokens2 = torch::randn({n, 3, 32});
+  const auto [out1, out2] = encoder(tokens1, tokens2);
+  const torch::Tensor masked = encoder->ForwardMasked(torch::cat({tokens1, tokens2}, 0), n);
+  EXPECT_LT((torch::cat({out1, out2}, 0) - masked).abs().max().item<double>(), 1e-5);
+  // Without the mask the result differs: the mask is what makes the two forms one.
+  const torch::Tensor unmasked = encoder->layers[0]->as<CrossImageEncoderLayer>()->ForwardMasked(
+      torch::cat({tokens1, tokens2}, 0), torch::zeros({2 * n, 2 * n}));
+  const auto [first1, first2] = encoder->layers[0]->as<CrossImageEncoderLayer>()->forward(tokens1, tokens2);
+  EXPECT_GT((torch::cat({first1, first2}, 0) - unmasked).abs().max().item<double>(), 1e-3);
+}
+
+TEST(RotationNetwork, EncoderMaskZeroesWithinImageAttention) {
+  torch::manual_seed(2);
+  CrossImageEncoderLayer layer(32, 4, 64, 0.0);
+  layer->eval();
+  const int n = 6;
+  const torch::Tensor tokens = torch::randn({2 * n, 1, 32});
+  const auto [attended, weights] =
+      layer->attention->forward(tokens, tokens, tokens, torch::Tensor(), /*need_weights=*/true, CrossImageAttentionMask(n));
+  ASSERT_EQ(weights.sizes(), torch::IntArrayRef({1, 2 * n, 2 * n}));
+  for (int i = 0; i < 2 * n; ++i) {
+    for (int j = 0; j < 2 * n; ++j) {
+      const bool same_image = (i < n) == (j < n);
+      if (same_image) {
+        EXPECT_EQ(weights[0][i][j].item<float>(), 0.0f) << i << "," << j;
+      } else {
+        EXPECT_GT(weights[0][i][j].item<float>(), 0.0f) << i << "," << j;
+      }
+    }
+  }
+}
+
+TEST(RotationNetwork, EncoderAttentionWeightsAreTheCrossBlocksOfTheMaskedAttention) {
+  torch::manual_seed(4);
+  CrossImageEncoder encoder(2, 32, 4, 64, 0.1);
+  encoder->eval();
+  const int n = 9;
+  const torch::Tensor tokens1 = torch::randn({n, 2, 32}), tokens2 = torch::randn({n, 2, 32});
+  const auto per_layer = encoder->AttentionWeights(tokens1, tokens2);
+  ASSERT_EQ(per_layer.size(), 2u);
+  // Layer 0 against the plain masked 2N x 2N attention over the concatenated tokens.
+  const torch::Tensor full = std::get<1>(encoder->layers[0]->as<CrossImageEncoderLayer>()->attention->forward(
+      torch::cat({tokens1, tokens2}, 0), torch::cat({tokens1, tokens2}, 0), torch::cat({tokens1, tokens2}, 0),
+      torch::Tensor(), /*need_weights=*/true, CrossImageAttentionMask(n)));
+  const auto& [one_to_two, two_to_one] = per_layer[0];
+  ASSERT_EQ(one_to_two.sizes(), torch::IntArrayRef({2, n, n}));
+  EXPECT_LT((one_to_two - full.slice(1, 0, n).slice(2, n, 2 * n)).abs().max().item<double>(), 1e-6);
+  EXPECT_LT((two_to_one - full.slice(1, n, 2 * n).slice(2, 0, n)).abs().max().item<double>(), 1e-6);
+  // Layer 1 sees the first layer's output: rows are distributions, and differ from layer 0's.
+  EXPECT_LT((per_layer[1].first.sum(2) - 1.0).abs().max().item<double>(), 1e-5);
+  EXPECT_GT((per_layer[1].first - one_to_two).abs().max().item<double>(), 1e-4);
+}
+
+TEST(RotationNetwork, ImageIdentityEmbeddingMakesTheOrderOfThePairMatter) {
+  torch::manual_seed(3);
+  RotationNetwork network(RotationNetworkConfig::Compact());
+  network->eval();
+  torch::NoGradGuard no_grad;
+  const torch::Tensor a = torch::randn({2, 3, 128, 128}), b = torch::randn({2, 3, 128, 128});
+  const torch::Tensor c = torch::randn({2, 3, 128, 128});
+  // Relative to how much the output changes with the input at all (little, untrained):
+  const auto swap_effect = [&] {
+    return (network(a, b) - network(b, a)).abs().max().item<double>() /
+           (network(a, b) - network(a, c)).abs().max().item<double>();
+  };
+  EXPECT_GT(swap_effect(), 0.1);
+  // Without it the network is exactly symmetric (as the released code is): it could not tell R from R^-1.
+  network->image_identity.zero_();
+  EXPECT_LT(swap_effect(), 1e-3);
+}
+
+TEST(RotationNetwork, PaperPresetPredictsUnitQuaternions) {
+  torch::manual_seed(2);
+  RotationNetwork network(RotationNetworkConfig::Paper());
+  network->eval();
+  torch::NoGradGuard no_grad;
+  const torch::Tensor q = network(torch::randn({2, 3, 128, 128}), torch::randn({2, 3, 128, 128}));
+  ASSERT_EQ(q.sizes(), torch::IntArrayRef({2, 4}));
+  EXPECT_LT((q.norm(2, 1) - 1.0).abs().max().item<double>(), 1e-5);
+  // Negative components are representable (the released code's ReLU on the output made them impossible).
+  EXPECT_LT(q.min().item<double>(), 0.0);
+}
+
+TEST(RotationNetwork, OneTrainingStepReachesEveryParameter) {
+  torch::manual_seed(3);
+  RotationNetwork network(RotationNetworkConfig::Compact());
+  network->train();
+  std::vector<torch::Tensor> before;
+  for (const auto& parameter : network->parameters()) before.push_back(parameter.detach().clone());
+  torch::optim::Adam optimizer(network->parameters(),
+                               torch::optim::AdamOptions(5e-4).betas({0.9, 0.999}).eps(1e-10));
+  const torch::Tensor target = torch::nn::functional::normalize(
+      torch::randn({3, 4}), torch::nn::functional::NormalizeFuncOptions().dim(1));
+  const torch::Tensor loss =
+      SignInvariantQuaternionLoss(network(torch::randn({3, 3, 128, 128}), torch::randn({3, 3, 128, 128})), target);
+  optimizer.zero_grad();
+  loss.backward();
+  optimizer.step();
+  const auto named = network->named_parameters();
+  size_t k = 0;
+  for (const auto& item : named) {
+    EXPECT_GT((item.value().detach() - before[k]).abs().max().item<double>(), 0.0) << item.key() << " did not train";
+    ++k;
+  }
+  EXPECT_GT(k, 100u);
+  EXPECT_THROW(RotationNetworkConfig::FromPreset("huge"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace colmapx

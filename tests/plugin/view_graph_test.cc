@@ -1,0 +1,84 @@
+// BuildViewGraph on a real database: which verified pairs become edges and with what rotation and sigma,
+// one star of edges per model, and priors with their stored or default sigma.
+#include <gtest/gtest.h>
+
+#include "base/database.h"
+#include "common/rotation_conventions.h"
+#include "common/units.h"
+#include "plugin/sfm/view_graph.h"
+#include "tests/support/test_support.h"
+
+namespace colmapx {
+namespace {
+
+const RelativeRotationEdge* FindEdge(const ViewGraph& graph, ImageId a, ImageId b, EdgeSource source) {
+  for (const RelativeRotationEdge& edge : graph.edges) {
+    if (edge.image_id1 == a && edge.image_id2 == b && edge.source == source) return &edge;
+  }
+  return nullptr;
+}
+
+TEST(ViewGraph, EdgesFromVerifiedPairsModelsAndPriors) {
+  const std::filesystem::path folder = testing::ScratchFolder("view_graph");
+  const std::string database_path = (folder / "database.db").string();
+  testing::MakeDatabaseWithImages(database_path, {"a.png", "b.png", "c.png", "d.png", "e.png"});
+  const QuaternionWxyz turn = QuaternionFromRotationMatrix(RelativeRotationFromYawPitchRoll(30.0, 5.0, 0.0));
+  {
+    colmap::Database database(database_path);
+    const auto add_pair = [&](colmap::image_t a, colmap::image_t b, int inliers, int config) {
+      colmap::TwoViewGeometry geometry;
+      geometry.config = config;
+      geometry.qvec = turn;  // a stored relative pose: no decomposition needed
+      geometry.tvec = Eigen::Vector3d(1, 0, 0);
+      for (int k = 0; k < inliers; ++k) geometry.inlier_matches.emplace_back(k, k);
+      database.WriteTwoViewGeometry(a, b, geometry);
+    };
+    add_pair(1, 2, 400, colmap::TwoViewGeometry::CALIBRATED);
+    add_pair(2, 3, 10, colmap::TwoViewGeometry::CALIBRATED);     // below min_num_inliers
+    add_pair(3, 4, 200, colmap::TwoViewGeometry::UNCALIBRATED);  // no metric rotation
+    colmap::RotationPrior with_sigma, without_sigma;
+    with_sigma.qvec = turn;
+    with_sigma.sigma = DegToRad(3.0);
+    without_sigma.qvec = QuaternionWxyz(1, 0, 0, 0);
+    database.WriteRotationPrior(4, 5, with_sigma);
+    database.WriteRotationPrior(1, 5, without_sigma);
+  }
+  testing::WriteTextModelWithoutPoints(folder / "sparse", {{1, "a.png"}, {2, "b.png"}, {3, "c.png"}});
+  const std::vector<SparseModel> models =
+      ReadModelsOfDatabase((folder / "sparse").string(), ReadDatabaseImageNames(database_path), database_path);
+
+  ViewGraphOptions options;
+  const ViewGraph graph = BuildViewGraph(database_path, models, options);
+  EXPECT_EQ(graph.image_names.size(), 5u);
+  EXPECT_EQ(graph.edges.size(), 1u + 2u + 2u);  // one verified pair, a star of 2 in the model, 2 priors
+
+  const RelativeRotationEdge* verified = FindEdge(graph, 1, 2, EdgeSource::kTwoViewGeometry);
+  ASSERT_NE(verified, nullptr);
+  EXPECT_LT(GeodesicErrorDeg(verified->cam2_from_cam1, RotationMatrixFromQuaternion(turn)), 1e-9);
+  EXPECT_EQ(verified->num_inliers, 400);
+  EXPECT_DOUBLE_EQ(verified->sigma_rad, DegToRad(options.two_view_sigma_deg_at_100_inliers * 0.5));
+  EXPECT_EQ(FindEdge(graph, 2, 3, EdgeSource::kTwoViewGeometry), nullptr);
+  EXPECT_EQ(FindEdge(graph, 3, 4, EdgeSource::kTwoViewGeometry), nullptr);
+
+  for (const ImageId other : {2u, 3u}) {
+    const RelativeRotationEdge* inside = FindEdge(graph, 1, other, EdgeSource::kModel);
+    ASSERT_NE(inside, nullptr) << other;
+    EXPECT_DOUBLE_EQ(inside->sigma_rad, DegToRad(options.model_sigma_deg));
+  }
+  const RelativeRotationEdge* prior = FindEdge(graph, 4, 5, EdgeSource::kRotationPrior);
+  ASSERT_NE(prior, nullptr);
+  EXPECT_DOUBLE_EQ(prior->sigma_rad, DegToRad(3.0));
+  const RelativeRotationEdge* default_sigma = FindEdge(graph, 1, 5, EdgeSource::kRotationPrior);
+  ASSERT_NE(default_sigma, nullptr);
+  EXPECT_DOUBLE_EQ(default_sigma->sigma_rad, DegToRad(options.default_prior_sigma_deg));
+
+  options.use_rotation_priors = false;
+  options.use_models = false;
+  options.min_num_inliers = 5;
+  const ViewGraph verified_only = BuildViewGraph(database_path, models, options);
+  EXPECT_EQ(verified_only.edges.size(), 2u);  // 1-2 and now 2-3
+  EXPECT_NE(FindEdge(verified_only, 2, 3, EdgeSource::kTwoViewGeometry), nullptr);
+}
+
+}  // namespace
+}  // namespace colmapx

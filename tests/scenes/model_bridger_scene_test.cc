@@ -1,0 +1,123 @@
+// model_bridger through colmap-extended on room_turn: the two stock models, joined by test-only priors
+// (ground truth + 5 deg noise) between the last frames of group A and the first of group B, become one
+// triangulated model with every image, which the stock Debian colmap reads.
+#include <fstream>
+#include <regex>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "base/reconstruction.h"
+#include "base/similarity_transform.h"
+#include "common/rotation_conventions.h"
+#include "tests/support/room_turn_workspace_fixture.h"
+
+namespace colmapx {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::RunCommand;
+
+class RoomTurnBridging : public testing::RoomTurnWorkspaceTest {
+ protected:
+  testing::CommandResult Bridge(const fs::path& models) {
+    return RunCommand(testing::ColmapExtended() + " model_bridger --database_path " + database_ + " --image_path " +
+                      (scene_ / "images").string() + " --input_path " + models.string() + " --output_path " +
+                      (folder_ / "bridged").string());
+  }
+};
+
+TEST_F(RoomTurnBridging, TwoModelsBecomeOneWithEveryImage) {
+  WriteBridgePriors();
+  const auto run = Bridge(SparseModels());
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+
+  colmap::Reconstruction bridged;
+  bridged.Read((folder_ / "bridged").string());
+  ASSERT_EQ(bridged.NumRegImages(), ground_truth_.NumImages());
+  EXPECT_GT(bridged.NumPoints3D(), 5000u);
+
+  // Rotations: every pair against the ground truth (the bridge carries the averaged priors' error).
+  double worst_rotation = 0.0;
+  std::vector<Eigen::Vector3d> centers, true_centers;
+  for (const colmap::image_t id : bridged.RegImageIds()) {
+    const colmap::Image& image = bridged.Image(id);
+    const colmap::Image* truth = ground_truth_.FindImageWithName(image.Name());
+    centers.push_back(image.ProjectionCenter());
+    true_centers.push_back(truth->ProjectionCenter());
+    for (const colmap::image_t other_id : bridged.RegImageIds()) {
+      const colmap::Image& other = bridged.Image(other_id);
+      worst_rotation = std::max(
+          worst_rotation,
+          GeodesicErrorDeg(RelativeRotation(image.RotationMatrix(), other.RotationMatrix()),
+                           RelativeRotation(truth->RotationMatrix(),
+                                            ground_truth_.FindImageWithName(other.Name())->RotationMatrix())));
+    }
+  }
+  colmap::SimilarityTransform3 to_truth;
+  ASSERT_TRUE(to_truth.Estimate(centers, true_centers));
+  double sum_squared = 0.0, worst_center = 0.0;
+  for (size_t k = 0; k < centers.size(); ++k) {
+    Eigen::Vector3d aligned = centers[k];
+    to_truth.TransformPoint(&aligned);
+    const double error = (aligned - true_centers[k]).norm();
+    sum_squared += error * error;
+    worst_center = std::max(worst_center, error);
+  }
+  const double rms = std::sqrt(sum_squared / centers.size());
+  std::cout << "bridged room_turn: worst relative rotation " << worst_rotation << " deg, camera centres RMS " << rms
+            << " m, worst " << worst_center << " m after a similarity alignment\n";
+  // Rotation: as for rotation_averager (nine 5-deg priors: 7 deg bounds the 99.9% quantile).
+  EXPECT_LT(worst_rotation, 7.0);
+  // Centres: the co-located bridge is exact here (B starts where A ends), so the errors come from B's
+  // scale (the ratio of median scene depths, a few percent off between the groups' views) and the bridge
+  // rotation error over B's 2.4 m path (2.5 deg: 0.1 m at its end). Measured: 0.018 m RMS, 0.036 m worst.
+  EXPECT_LT(rms, 0.15);
+
+  const nlohmann::json bridges = nlohmann::json::parse(std::ifstream(folder_ / "bridged" / "bridges.json"));
+  ASSERT_EQ(bridges["placements"].size(), 2u);
+  EXPECT_EQ(bridges["placements"][0]["method"], "reference");
+  EXPECT_EQ(bridges["placements"][1]["method"], "co_located_bridge");
+  EXPECT_EQ(bridges["placements"][1]["bridge"]["image1"], "012_A.png");
+  EXPECT_EQ(bridges["placements"][1]["bridge"]["image2"], "013_B.png");
+  EXPECT_TRUE(bridges["unbridged"].empty());
+
+  const auto analyzed = RunCommand(testing::DebianColmap() + " model_analyzer --path " + (folder_ / "bridged").string());
+  ASSERT_EQ(analyzed.exit_code, 0) << analyzed.output;
+  EXPECT_NE(analyzed.output.find("Registered images: 26"), std::string::npos) << analyzed.output;
+}
+
+TEST_F(RoomTurnBridging, WithoutPriorsTheSecondModelStaysUnbridged) {
+  const auto run = Bridge(SparseModels());
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const nlohmann::json bridges = nlohmann::json::parse(std::ifstream(folder_ / "bridged" / "bridges.json"));
+  EXPECT_EQ(bridges["placements"].size(), 1u);
+  EXPECT_EQ(bridges["unbridged"].size(), 1u);
+}
+
+TEST_F(RoomTurnBridging, PriorPairsStartAtTheTurn) {
+  const fs::path pairs = folder_ / "pairs.txt";
+  const auto run = RunCommand(testing::ColmapExtended() + " prior_pair_selector --database_path " + database_ +
+                              " --input_path " + SparseModels().string() +
+                              " --output_path " + pairs.string());
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const std::vector<std::string> lines = testing::ReadDataLines(pairs);
+  ASSERT_EQ(lines.size(), 10u);  // max_pairs_per_component_pair between the two models
+  EXPECT_EQ(lines.front(), "012_A.png 013_B.png");  // the last frame before the turn and the first after
+  for (const std::string& pair : lines) {  // every pair joins the two models
+    EXPECT_NE(pair.find("_A.png"), std::string::npos) << pair;
+    EXPECT_NE(pair.find("_B.png"), std::string::npos) << pair;
+  }
+}
+
+TEST_F(RoomTurnBridging, ModelOfAnotherDatabaseFailsAndWritesNothing) {
+  testing::WriteTextModelWithoutPoints(folder_ / "foreign" / "0", {{1, "not_in_this_database.png"}});
+  const auto run = Bridge(folder_ / "foreign");
+  EXPECT_NE(run.exit_code, 0);
+  EXPECT_NE(run.output.find("belongs to another database"), std::string::npos) << run.output;
+  EXPECT_FALSE(fs::exists(folder_ / "bridged"));
+  EXPECT_FALSE(fs::exists(folder_ / "bridged.tmp"));
+}
+
+}  // namespace
+}  // namespace colmapx

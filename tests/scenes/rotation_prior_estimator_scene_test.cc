@@ -1,0 +1,73 @@
+// rotation_prior_estimator through colmap-extended on the room_turn workspace with the real network: it
+// writes one prior per selected pair with the weights' id as source, re-running leaves the table the same,
+// and a pair list naming an unknown image fails without writing anything.
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "base/database.h"
+#include "model/rotation_weights.h"
+#include "tests/support/room_turn_workspace_fixture.h"
+
+namespace colmapx {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::RunCommand;
+
+class RoomTurnPriorEstimation : public testing::RoomTurnWorkspaceTest {
+ protected:
+  // An untrained compact network: the real inference path, independent of the shipped weights.
+  std::string Weights() {
+    const std::string path = (folder_ / "compact.pt").string();
+    if (!fs::exists(path)) {
+      torch::manual_seed(8);
+      RotationNetwork network(RotationNetworkConfig::Compact());
+      SaveRotationWeights(network, path, {{"training_command", "untrained, for tests"}});
+    }
+    return path;
+  }
+  testing::CommandResult Estimate(const std::string& extra) {
+    return RunCommand(testing::ColmapExtended() + " rotation_prior_estimator --database_path " + database_ +
+                      " --image_path " + (scene_ / "images").string() + " --weights " + Weights() + " " + extra);
+  }
+  std::vector<colmap::RotationPrior> Priors() {
+    colmap::Database database(database_);
+    std::vector<colmap::image_pair_t> ids;
+    std::vector<colmap::RotationPrior> priors;
+    database.ReadAllRotationPriors(&ids, &priors);
+    return priors;
+  }
+};
+
+TEST_F(RoomTurnPriorEstimation, WritesOnePriorPerSelectedPairAndIsIdempotent) {
+  const auto run = Estimate("--input_path " + SparseModels().string());
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const std::vector<colmap::RotationPrior> first = Priors();
+  ASSERT_GE(first.size(), 5u);
+  const std::string digest = FileDigest(Weights());
+  for (const colmap::RotationPrior& prior : first) {
+    EXPECT_EQ(prior.source, "rotation_network:compact:" + digest);
+    EXPECT_NEAR(prior.qvec.norm(), 1.0, 1e-9);
+    EXPECT_GT(prior.sigma, 0.0);
+  }
+  ASSERT_EQ(Estimate("--input_path " + SparseModels().string()).exit_code, 0);
+  const std::vector<colmap::RotationPrior> second = Priors();
+  ASSERT_EQ(second.size(), first.size());
+  for (size_t k = 0; k < first.size(); ++k) {
+    EXPECT_TRUE(first[k].qvec.isApprox(second[k].qvec, 1e-6));
+    EXPECT_NEAR(first[k].sigma, second[k].sigma, 1e-9);
+  }
+}
+
+TEST_F(RoomTurnPriorEstimation, UnknownImageInThePairListWritesNothing) {
+  const std::string pairs = (folder_ / "pairs.txt").string();
+  std::ofstream(pairs) << "010_A.png 013_B.png\n010_A.png no_such_image.png\n";
+  const auto run = Estimate("--pairs_path " + pairs);
+  EXPECT_NE(run.exit_code, 0);
+  EXPECT_NE(run.output.find("no_such_image.png is not in"), std::string::npos) << run.output;
+  EXPECT_TRUE(Priors().empty());
+}
+
+}  // namespace
+}  // namespace colmapx
