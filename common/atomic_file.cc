@@ -15,8 +15,9 @@ std::string TemporaryPathBeside(const std::string& path) {
   const fs::path target(path);
   const std::string suffix = ".partial-" + std::to_string(::getpid());
   return target.has_extension() && !fs::is_directory(target)
-             ? (target.parent_path() / (target.stem().string() + target.extension().string() + suffix +
-                                        target.extension().string())).string()
+             ? (target.parent_path() /
+                (target.stem().string() + target.extension().string() + suffix + target.extension().string()))
+                   .string()
              : path + suffix;
 }
 

@@ -20,9 +20,7 @@ Eigen::Quaterniond ToEigen(const QuaternionWxyz& q) {
   return Eigen::Quaterniond(q(0) / norm, q(1) / norm, q(2) / norm, q(3) / norm);
 }
 
-QuaternionWxyz FromEigen(const Eigen::Quaterniond& q) {
-  return QuaternionWxyz(q.w(), q.x(), q.y(), q.z());
-}
+QuaternionWxyz FromEigen(const Eigen::Quaterniond& q) { return QuaternionWxyz(q.w(), q.x(), q.y(), q.z()); }
 
 }  // namespace
 
@@ -33,9 +31,7 @@ Eigen::Matrix3d NearestRotation(const Eigen::Matrix3d& M) {
   return svd.matrixU() * D * svd.matrixV().transpose();
 }
 
-Eigen::Matrix3d RotationMatrixFromQuaternion(const QuaternionWxyz& q) {
-  return ToEigen(q).toRotationMatrix();
-}
+Eigen::Matrix3d RotationMatrixFromQuaternion(const QuaternionWxyz& q) { return ToEigen(q).toRotationMatrix(); }
 
 QuaternionWxyz QuaternionFromRotationMatrix(const Eigen::Matrix3d& R) {
   return CanonicalQuaternion(FromEigen(Eigen::Quaterniond(R)));
@@ -49,9 +45,7 @@ QuaternionWxyz CanonicalQuaternion(const QuaternionWxyz& q) {
   return unit;
 }
 
-QuaternionWxyz InverseQuaternion(const QuaternionWxyz& q) {
-  return FromEigen(ToEigen(q).conjugate());
-}
+QuaternionWxyz InverseQuaternion(const QuaternionWxyz& q) { return FromEigen(ToEigen(q).conjugate()); }
 
 QuaternionWxyz ComposeQuaternions(const QuaternionWxyz& q_a, const QuaternionWxyz& q_b) {
   return FromEigen(ToEigen(q_a) * ToEigen(q_b));
@@ -79,19 +73,15 @@ Eigen::Vector3d CameraCenter(const Eigen::Matrix3d& cam_from_world_rotation,
   return -cam_from_world_rotation.transpose() * cam_from_world_translation;
 }
 
-Eigen::Matrix3d RelativeRotation(const Eigen::Matrix3d& cam1_from_world,
-                                 const Eigen::Matrix3d& cam2_from_world) {
+Eigen::Matrix3d RelativeRotation(const Eigen::Matrix3d& cam1_from_world, const Eigen::Matrix3d& cam2_from_world) {
   return cam2_from_world * cam1_from_world.transpose();
 }
 
-QuaternionWxyz RelativeRotation(const QuaternionWxyz& cam1_from_world,
-                                const QuaternionWxyz& cam2_from_world) {
+QuaternionWxyz RelativeRotation(const QuaternionWxyz& cam1_from_world, const QuaternionWxyz& cam2_from_world) {
   return CanonicalQuaternion(FromEigen(ToEigen(cam2_from_world) * ToEigen(cam1_from_world).conjugate()));
 }
 
-double RotationAngleDeg(const Eigen::Matrix3d& R) {
-  return GeodesicErrorDeg(R, Eigen::Matrix3d::Identity());
-}
+double RotationAngleDeg(const Eigen::Matrix3d& R) { return GeodesicErrorDeg(R, Eigen::Matrix3d::Identity()); }
 
 double GeodesicErrorDeg(const Eigen::Matrix3d& R_pred, const Eigen::Matrix3d& R_gt) {
   const double cosine = ((R_pred.transpose() * R_gt).trace() - 1.0) / 2.0;
@@ -120,9 +110,12 @@ OverlapClass OverlapClassFromAngleDeg(double relative_rotation_angle_deg) {
 
 const char* OverlapClassName(OverlapClass overlap_class) {
   switch (overlap_class) {
-    case OverlapClass::kLarge: return "Large";
-    case OverlapClass::kSmall: return "Small";
-    case OverlapClass::kNone: return "None";
+    case OverlapClass::kLarge:
+      return "Large";
+    case OverlapClass::kSmall:
+      return "Small";
+    case OverlapClass::kNone:
+      return "None";
   }
   return "?";
 }
@@ -162,10 +155,10 @@ Eigen::Matrix3d PanoramaCropCamFromWorld(double yaw_rad, double pitch_rad) {
 // cam1_from_cam2 = Ry(yaw) * Rx(pitch) * Rz(roll) in COLMAP axes: Ry(yaw) turns z towards +x (right),
 // Rx(pitch) turns z towards -y (up, y points down).
 Eigen::Matrix3d RelativeRotationFromYawPitchRoll(double yaw_deg, double pitch_deg, double roll_deg) {
-  const Eigen::Matrix3d cam1_from_cam2 =
-      (Eigen::AngleAxisd(DegToRad(yaw_deg), Eigen::Vector3d::UnitY()) *
-       Eigen::AngleAxisd(DegToRad(pitch_deg), Eigen::Vector3d::UnitX()) *
-       Eigen::AngleAxisd(DegToRad(roll_deg), Eigen::Vector3d::UnitZ())).toRotationMatrix();
+  const Eigen::Matrix3d cam1_from_cam2 = (Eigen::AngleAxisd(DegToRad(yaw_deg), Eigen::Vector3d::UnitY()) *
+                                          Eigen::AngleAxisd(DegToRad(pitch_deg), Eigen::Vector3d::UnitX()) *
+                                          Eigen::AngleAxisd(DegToRad(roll_deg), Eigen::Vector3d::UnitZ()))
+                                             .toRotationMatrix();
   return cam1_from_cam2.transpose();
 }
 

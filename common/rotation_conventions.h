@@ -44,10 +44,8 @@ Eigen::Matrix3d NearestRotation(const Eigen::Matrix3d& M);
 Eigen::Vector3d CameraCenter(const Eigen::Matrix3d& cam_from_world_rotation,
                              const Eigen::Vector3d& cam_from_world_translation);
 // R2 * R1^T: cam2_from_cam1 for world->camera rotations R1, R2.
-Eigen::Matrix3d RelativeRotation(const Eigen::Matrix3d& cam1_from_world,
-                                 const Eigen::Matrix3d& cam2_from_world);
-QuaternionWxyz RelativeRotation(const QuaternionWxyz& cam1_from_world,
-                                const QuaternionWxyz& cam2_from_world);
+Eigen::Matrix3d RelativeRotation(const Eigen::Matrix3d& cam1_from_world, const Eigen::Matrix3d& cam2_from_world);
+QuaternionWxyz RelativeRotation(const QuaternionWxyz& cam1_from_world, const QuaternionWxyz& cam2_from_world);
 
 // --- comparison and error --------------------------------------------------------------------------------
 // Rotation angle of R in degrees, in [0, 180].

@@ -45,8 +45,8 @@ AttentionMapSummary RenderAttentionMapOfPair(const std::string& image_path1, con
     if (options.query_x >= original1.cols || options.query_y >= original1.rows) {
       throw std::invalid_argument("--query_x/--query_y outside " + image_path1);
     }
-    const cv::Point2d in_crop = NetworkCropPixel(original1.size(), size, fov_deg, options.focal_length1,
-                                                 options.query_x, options.query_y);
+    const cv::Point2d in_crop =
+        NetworkCropPixel(original1.size(), size, fov_deg, options.focal_length1, options.query_x, options.query_y);
     picture.query_token = TokenUnderPixel(in_crop.x, in_crop.y, size, config.FeatureSize());
   }
   summary.query_token = picture.query_token;

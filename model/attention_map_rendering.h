@@ -12,7 +12,7 @@ struct AttentionMapOptions {
   std::string weights;         // empty: the shipped weights
   double focal_length1 = 0.0;  // pixels; 0: unknown
   double focal_length2 = 0.0;
-  int layer = -1;              // encoder layer, 0 first; -1: the last
+  int layer = -1;  // encoder layer, 0 first; -1: the last
   // Pixel of image 1 (as given) whose token's attention over image 2 is shown; query_x < 0: none (each
   // panel then shows the attention its tokens receive).
   double query_x = -1.0;
@@ -24,7 +24,7 @@ struct AttentionMapOptions {
 };
 
 struct AttentionMapSummary {
-  int layer = 0;         // the layer drawn
+  int layer = 0;  // the layer drawn
   int num_layers = 0;
   int query_token = -1;  // -1: no query
 };

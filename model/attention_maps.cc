@@ -38,13 +38,16 @@ int TokenUnderPixel(double column, double row, int size, int grid) {
 
 cv::Mat RenderAttentionPicture(const cv::Mat& image1, const cv::Mat& image2, const torch::Tensor& one_to_two,
                                const torch::Tensor& two_to_one, const AttentionPicture& picture) {
-  if (one_to_two.dim() != 2 || one_to_two.size(0) != one_to_two.size(1) || !one_to_two.sizes().equals(two_to_one.sizes())) {
+  if (one_to_two.dim() != 2 || one_to_two.size(0) != one_to_two.size(1) ||
+      !one_to_two.sizes().equals(two_to_one.sizes())) {
     throw std::invalid_argument("attention weights must be two N x N matrices");
   }
   const int64_t tokens = one_to_two.size(0);
   const int grid = static_cast<int>(std::lround(std::sqrt(static_cast<double>(tokens))));
-  if (grid * grid != tokens) throw std::invalid_argument("attention over " + std::to_string(tokens) + " tokens is not a square grid");
-  if (picture.query_token >= tokens) throw std::invalid_argument("query token " + std::to_string(picture.query_token) + " of " + std::to_string(tokens));
+  if (grid * grid != tokens)
+    throw std::invalid_argument("attention over " + std::to_string(tokens) + " tokens is not a square grid");
+  if (picture.query_token >= tokens)
+    throw std::invalid_argument("query token " + std::to_string(picture.query_token) + " of " + std::to_string(tokens));
   torch::Tensor heat1, heat2;
   if (picture.query_token < 0) {
     heat1 = two_to_one.sum(0);  // attention image 1's tokens receive from image 2's queries

@@ -2,8 +2,8 @@
 // side with a heat map over each.
 #pragma once
 
-#include <opencv2/core.hpp>
 #include <torch/torch.h>
+#include <opencv2/core.hpp>
 
 namespace colmapx {
 

@@ -6,7 +6,8 @@ namespace colmapx {
 
 CrossImageEncoderLayerImpl::CrossImageEncoderLayerImpl(int model_dim, int num_heads, int ffn_dim, double dropout) {
   attention = register_module(
-      "attention", torch::nn::MultiheadAttention(torch::nn::MultiheadAttentionOptions(model_dim, num_heads).dropout(dropout)));
+      "attention",
+      torch::nn::MultiheadAttention(torch::nn::MultiheadAttentionOptions(model_dim, num_heads).dropout(dropout)));
   linear1 = register_module("linear1", torch::nn::Linear(model_dim, ffn_dim));
   linear2 = register_module("linear2", torch::nn::Linear(ffn_dim, model_dim));
   norm1 = register_module("norm1", torch::nn::LayerNorm(torch::nn::LayerNormOptions({model_dim})));
@@ -23,8 +24,10 @@ torch::Tensor CrossImageEncoderLayerImpl::AfterAttention(const torch::Tensor& to
 
 std::pair<torch::Tensor, torch::Tensor> CrossImageEncoderLayerImpl::forward(const torch::Tensor& tokens1,
                                                                             const torch::Tensor& tokens2) {
-  const torch::Tensor attended1 = std::get<0>(attention->forward(tokens1, tokens2, tokens2, torch::Tensor(), /*need_weights=*/false));
-  const torch::Tensor attended2 = std::get<0>(attention->forward(tokens2, tokens1, tokens1, torch::Tensor(), /*need_weights=*/false));
+  const torch::Tensor attended1 =
+      std::get<0>(attention->forward(tokens1, tokens2, tokens2, torch::Tensor(), /*need_weights=*/false));
+  const torch::Tensor attended2 =
+      std::get<0>(attention->forward(tokens2, tokens1, tokens1, torch::Tensor(), /*need_weights=*/false));
   return {AfterAttention(tokens1, attended1), AfterAttention(tokens2, attended2)};
 }
 

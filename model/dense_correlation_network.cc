@@ -17,9 +17,7 @@ int FlattenedHeadSize(int volume_size, const DenseCorrVolConfig& config) {
   return 4 * config.head_planes[1] * size * size;
 }
 
-torch::Tensor PoolIfLarge(const torch::Tensor& x) {
-  return x.size(-1) >= 2 ? torch::avg_pool2d(x, 2) : x;
-}
+torch::Tensor PoolIfLarge(const torch::Tensor& x) { return x.size(-1) >= 2 ? torch::avg_pool2d(x, 2) : x; }
 
 }  // namespace
 
@@ -47,8 +45,11 @@ DenseCorrVolConfig DenseCorrVolConfig::FromPreset(const std::string& name) {
 }
 
 nlohmann::json DenseCorrVolConfig::ToJson() const {
-  return {{"preset", preset}, {"backbone", backbone.ToJson()}, {"head_planes", head_planes},
-          {"head_hidden_dim", head_hidden_dim}, {"angle_bins", angle_bins}};
+  return {{"preset", preset},
+          {"backbone", backbone.ToJson()},
+          {"head_planes", head_planes},
+          {"head_hidden_dim", head_hidden_dim},
+          {"angle_bins", angle_bins}};
 }
 
 DenseCorrVolConfig DenseCorrVolConfig::FromJson(const nlohmann::json& json) {

@@ -9,8 +9,8 @@
 #include <array>
 #include <string>
 
-#include <nlohmann/json.hpp>
 #include <torch/torch.h>
+#include <nlohmann/json.hpp>
 
 #include "model/resunet_backbone.h"
 #include "model/rotation_network_config.h"
@@ -19,7 +19,7 @@ namespace colmapx {
 
 struct DenseCorrVolConfig {
   std::string preset = "paper";
-  RotationNetworkConfig backbone;        // only the ResUNet fields and image_size are used
+  RotationNetworkConfig backbone;              // only the ResUNet fields and image_size are used
   std::array<int, 2> head_planes = {128, 64};  // the two bottlenecks of each head (outputs 4x)
   int head_hidden_dim = 512;
   int angle_bins = 360;

@@ -37,7 +37,8 @@ cv::Mat ReadColorImage(const std::string& path, int min_size) {
     throw std::runtime_error(path + ": " + std::to_string(8 * image.elemSize1()) +
                              "-bit image; the rotation network reads 8-bit colour images");
   }
-  if (image.channels() == 1) throw std::runtime_error(path + ": grayscale image; the rotation network needs colour (RGB)");
+  if (image.channels() == 1)
+    throw std::runtime_error(path + ": grayscale image; the rotation network needs colour (RGB)");
   if (image.cols < min_size || image.rows < min_size) {
     throw std::runtime_error(path + ": image is " + std::to_string(image.cols) + "x" + std::to_string(image.rows) +
                              " pixels, smaller than " + std::to_string(min_size) + "x" + std::to_string(min_size));

@@ -8,7 +8,7 @@
 namespace colmapx {
 
 struct ImagePairRotationOptions {
-  std::string weights;        // empty: the shipped weights
+  std::string weights;         // empty: the shipped weights
   double focal_length1 = 0.0;  // pixels; 0: unknown (the central square is taken as the network's FoV)
   double focal_length2 = 0.0;
   int num_threads = 2;  // LibTorch threads; <= 0: all

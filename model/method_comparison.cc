@@ -28,8 +28,7 @@ namespace fs = std::filesystem;
 
 // A method's prediction for one pair; sigma and disagreement NaN where it has none.
 void AddPrediction(const PairRecord& pair, bool has_estimate, const QuaternionWxyz& prediction,
-                   MethodPredictions* method, double sigma_deg = std::nan(""),
-                   double disagreement_deg = std::nan("")) {
+                   MethodPredictions* method, double sigma_deg = std::nan(""), double disagreement_deg = std::nan("")) {
   method->predictions.push_back(prediction);
   method->sigma_deg.push_back(sigma_deg);
   method->disagreement_deg.push_back(disagreement_deg);
@@ -89,7 +88,8 @@ std::string SigmaCalibrationMarkdown(MethodPredictions& network, const std::stri
     markdown = "\nσ calibration (fitted on these pairs, written to " + SidecarPath(weights_path) + "): scale " +
                std::to_string(calibration.scale) + ", offset " + std::to_string(calibration.offset_deg) + "°\n\n";
   } else {
-    markdown = std::string("\nReliability of σ (") + (calibration.calibrated ? "calibrated" : "uncalibrated") + "):\n\n";
+    markdown =
+        std::string("\nReliability of σ (") + (calibration.calibrated ? "calibrated" : "uncalibrated") + "):\n\n";
   }
   return markdown + ReliabilityMarkdown(ReliabilityCurve(calibration, network.disagreement_deg, errors));
 }
@@ -140,7 +140,11 @@ MethodPredictions PredictWithDenseCorrVol(const std::string& weights_path, const
   const torch::Tensor predicted = PredictPairs(network, data).to(torch::kDouble);
   MethodPredictions method{
       "DenseCorrVol " + loaded.sidecar.value("preset", "") + ":" + FileDigest(weights_path).substr(0, 8),
-      {}, {}, {}, {}, nullptr};
+      {},
+      {},
+      {},
+      {},
+      nullptr};
   for (size_t k = 0; k < pairs.size(); ++k) {
     const auto q = predicted[static_cast<int64_t>(k)];
     AddPrediction(pairs[k], true,
@@ -166,7 +170,8 @@ std::vector<PairRecord> EvenlySpacedPairs(const std::vector<PairRecord>& pairs, 
 std::string CompareRotationMethods(const std::string& manifest_path, const std::string& output_path,
                                    const MethodComparisonOptions& options) {
   torch::set_num_threads(EffectiveNumThreads(options.num_threads));
-  if (fs::exists(output_path) && !fs::is_directory(output_path)) throw std::runtime_error(output_path + ": not a folder");
+  if (fs::exists(output_path) && !fs::is_directory(output_path))
+    throw std::runtime_error(output_path + ": not a folder");
   const std::vector<PairRecord> all_pairs = ReadPairManifest(manifest_path);
   if (all_pairs.empty()) throw std::runtime_error(manifest_path + ": no pairs");
   const std::vector<PairRecord> pairs = EvenlySpacedPairs(all_pairs, options.max_pairs);

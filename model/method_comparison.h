@@ -22,8 +22,8 @@ struct MethodComparisonOptions {
   bool network = true;  // false: comparison methods only
   // Comma-separated comparison methods: sift, densecorrvol, identity.
   std::string comparison_methods;
-  std::string densecorrvol_weights;  // empty: the shipped DenseCorrVol weights
-  int max_pairs = 0;                 // evenly spaced over the manifest; 0: all
+  std::string densecorrvol_weights;      // empty: the shipped DenseCorrVol weights
+  int max_pairs = 0;                     // evenly spaced over the manifest; 0: all
   double crop_fov_deg = kNetworkFovDeg;  // field of view of the manifest's crops (for SIFT's focal length)
   bool calibrate = false;
   int num_threads = 2;  // LibTorch threads; <= 0: all

@@ -1,8 +1,8 @@
 // Images -> the rotation network's input: RGB, [0, 1], ImageNet mean/std normalization.
 #pragma once
 
-#include <opencv2/core.hpp>
 #include <torch/torch.h>
+#include <opencv2/core.hpp>
 
 namespace colmapx {
 

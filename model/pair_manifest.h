@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "model/panorama_crops.h"
 #include "common/rotation_conventions.h"
+#include "model/panorama_crops.h"
 
 namespace colmapx {
 

@@ -32,8 +32,7 @@ Eigen::Vector3d PanoramaDirectionOfPixel(double column, double row, int panorama
 Eigen::Vector3d CropPixelDirection(const CropView& view, double column, double row, int size, double fov_deg) {
   const double focal = CropFocalLengthPx(size, fov_deg);
   const Eigen::Vector3d in_camera((column + 0.5 - 0.5 * size) / focal, (row + 0.5 - 0.5 * size) / focal, 1.0);
-  const Eigen::Matrix3d cam_from_world =
-      PanoramaCropCamFromWorld(DegToRad(view.yaw_deg), DegToRad(view.pitch_deg));
+  const Eigen::Matrix3d cam_from_world = PanoramaCropCamFromWorld(DegToRad(view.yaw_deg), DegToRad(view.pitch_deg));
   return (cam_from_world.transpose() * in_camera).normalized();
 }
 

@@ -68,10 +68,10 @@ void SortPairs(std::vector<PairRecord>* pairs) {
 
 std::string SettingsLine(const std::string& input_path, size_t num_sources, const PanoramaPairOptions& options) {
   std::ostringstream settings;
-  settings << "panorama_pair_generator input=" << fs::path(input_path).filename().string()
-           << " split=" << options.split << " seed=" << options.seed << " image_size=" << options.image_size
-           << " fov_deg=" << options.fov_deg << " max_pitch_deg=" << options.max_pitch_deg
-           << " translation=" << options.translation << " panoramas=" << num_sources;
+  settings << "panorama_pair_generator input=" << fs::path(input_path).filename().string() << " split=" << options.split
+           << " seed=" << options.seed << " image_size=" << options.image_size << " fov_deg=" << options.fov_deg
+           << " max_pitch_deg=" << options.max_pitch_deg << " translation=" << options.translation
+           << " panoramas=" << num_sources;
   return settings.str();
 }
 
@@ -95,9 +95,9 @@ PanoramaPairSummary GeneratePanoramaPairs(const std::string& input_path, const s
   if (fs::exists(output_path) && !fs::exists(fs::path(output_path) / "pairs.csv")) {
     throw std::runtime_error(output_path + ": exists and is not a pair folder (no pairs.csv); not overwriting it");
   }
-  const std::vector<PanoramaSource> sources = PanoramaPairSources(
-      fs::is_directory(input_path) ? ReadPanoramaFolder(input_path) : ReadPanoramaCsv(input_path), options.split,
-      options.translation);
+  const std::vector<PanoramaSource> sources =
+      PanoramaPairSources(fs::is_directory(input_path) ? ReadPanoramaFolder(input_path) : ReadPanoramaCsv(input_path),
+                          options.split, options.translation);
   if (sources.empty()) {
     throw std::runtime_error(input_path + ": no panoramas" + (options.translation ? " with a second viewpoint" : "") +
                              " in split '" + options.split + "'");
@@ -107,7 +107,8 @@ PanoramaPairSummary GeneratePanoramaPairs(const std::string& input_path, const s
   fs::remove_all(staging);
   try {
     fs::create_directories(fs::path(staging) / "images");
-    for (size_t s = 0; s < sources.size(); ++s) CropPairsOfSource(sources[s], s, sources.size(), options, staging, &pairs);
+    for (size_t s = 0; s < sources.size(); ++s)
+      CropPairsOfSource(sources[s], s, sources.size(), options, staging, &pairs);
     SortPairs(&pairs);
     WriteFileAtomically((fs::path(staging) / "pairs.csv").string(),
                         PairManifestText(pairs, {SettingsLine(input_path, sources.size(), options)}));

@@ -16,10 +16,10 @@ struct PanoramaPairOptions {
   int num_large = 100;  // pairs per overlap class, spread over the panoramas
   int num_small = 100;
   int num_none = 100;
-  int image_size = 128;                // crop side, pixels
-  double fov_deg = kNetworkFovDeg;     // crop field of view, degrees
-  double max_pitch_deg = -1.0;         // < 0: DefaultMaxPitchDeg of each panorama's kind
-  bool translation = false;            // pairs of two viewpoints of a scene (the -T variant)
+  int image_size = 128;             // crop side, pixels
+  double fov_deg = kNetworkFovDeg;  // crop field of view, degrees
+  double max_pitch_deg = -1.0;      // < 0: DefaultMaxPitchDeg of each panorama's kind
+  bool translation = false;         // pairs of two viewpoints of a scene (the -T variant)
   int seed = 1;
 
   // Throws std::invalid_argument naming the first bad value.

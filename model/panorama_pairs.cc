@@ -4,7 +4,6 @@
 namespace colmapx {
 namespace {
 
-
 uint64_t Fnv1a(const std::string& text, uint64_t hash = 1469598103934665603ull) {
   for (const unsigned char c : text) hash = (hash ^ c) * 1099511628211ull;
   return hash;

@@ -5,8 +5,8 @@
 #include <string>
 #include <utility>
 
-#include "model/panorama_crops.h"
 #include "common/rotation_conventions.h"
+#include "model/panorama_crops.h"
 
 namespace colmapx {
 

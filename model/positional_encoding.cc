@@ -16,8 +16,6 @@ torch::Tensor LearnedPositionalEncoding2dImpl::forward() {
   return encoding.unsqueeze(1);
 }
 
-torch::Tensor FeatureMapToTokens(const torch::Tensor& features) {
-  return features.flatten(2).permute({2, 0, 1});
-}
+torch::Tensor FeatureMapToTokens(const torch::Tensor& features) { return features.flatten(2).permute({2, 0, 1}); }
 
 }  // namespace colmapx

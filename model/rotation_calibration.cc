@@ -37,7 +37,8 @@ SigmaCalibration SigmaCalibration::FromJson(const nlohmann::json& json) {
   return calibration;
 }
 
-SigmaCalibration FitSigmaCalibration(const std::vector<double>& disagreement_deg, const std::vector<double>& error_deg) {
+SigmaCalibration FitSigmaCalibration(const std::vector<double>& disagreement_deg,
+                                     const std::vector<double>& error_deg) {
   if (disagreement_deg.size() != error_deg.size() || disagreement_deg.size() < 8) {
     throw std::invalid_argument("sigma calibration needs at least 8 validation pairs");
   }

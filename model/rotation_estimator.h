@@ -14,17 +14,17 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
+#include "common/rotation_conventions.h"
 #include "model/dense_correlation_network.h"
 #include "model/rotation_calibration.h"
 #include "model/rotation_network.h"
-#include "common/rotation_conventions.h"
 
 namespace colmapx {
 
 struct RotationEstimate {
   QuaternionWxyz cam2_from_cam1 = QuaternionWxyz(1, 0, 0, 0);  // COLMAP camera axes, w >= 0
-  double sigma_deg = 0.0;                                       // per-axis standard deviation
-  double swap_disagreement_deg = 0.0;                           // angle between f(I1, I2) and f(I2, I1)^-1
+  double sigma_deg = 0.0;                                      // per-axis standard deviation
+  double swap_disagreement_deg = 0.0;                          // angle between f(I1, I2) and f(I2, I1)^-1
 };
 
 class RotationEstimator {
@@ -57,11 +57,11 @@ class RotationEstimator {
   // (B, 4) cam2_from_cam1 quaternions of embeddings batched along embedding_batch_dim_.
   torch::Tensor PairQuaternions(const torch::Tensor& embeddings1, const torch::Tensor& embeddings2);
 
-  RotationNetwork network_{nullptr};             // cascaded-attention weights, or
-  DenseCorrVolNetwork densecorrvol_{nullptr};    // DenseCorrVol weights
+  RotationNetwork network_{nullptr};           // cascaded-attention weights, or
+  DenseCorrVolNetwork densecorrvol_{nullptr};  // DenseCorrVol weights
   int image_size_ = 0;
   double fov_deg_ = 0.0;
-  int64_t embedding_batch_dim_ = 1;              // tokens are (N, B, D); DenseCorrVol features (B, C, F, F)
+  int64_t embedding_batch_dim_ = 1;  // tokens are (N, B, D); DenseCorrVol features (B, C, F, F)
   nlohmann::json sidecar_;
   std::string weights_id_;
   SigmaCalibration calibration_;

@@ -9,7 +9,8 @@
 namespace colmapx {
 namespace {
 
-ErrorTableRow Summarize(const std::string& method, const std::string& overlap, const std::vector<EvaluatedPair>& pairs) {
+ErrorTableRow Summarize(const std::string& method, const std::string& overlap,
+                        const std::vector<EvaluatedPair>& pairs) {
   ErrorTableRow row;
   row.method = method;
   row.overlap = overlap;

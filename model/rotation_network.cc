@@ -16,11 +16,10 @@ torch::nn::TransformerDecoder Decoder(const RotationNetworkConfig& config, int n
 RotationNetworkImpl::RotationNetworkImpl(const RotationNetworkConfig& network_config) : config(network_config) {
   config.Check();
   backbone = register_module("backbone", ResUNetBackbone(config));
-  projection = register_module("projection", torch::nn::Conv2d(torch::nn::Conv2dOptions(
-                                                 config.feature_channels, config.model_dim, 1)));
+  projection = register_module(
+      "projection", torch::nn::Conv2d(torch::nn::Conv2dOptions(config.feature_channels, config.model_dim, 1)));
   positional_encoding = register_module(
-      "positional_encoding",
-      LearnedPositionalEncoding2d(config.FeatureSize(), config.FeatureSize(), config.model_dim));
+      "positional_encoding", LearnedPositionalEncoding2d(config.FeatureSize(), config.FeatureSize(), config.model_dim));
   decoder0 = register_module("decoder0", Decoder(config, config.decoder0_layers));
   image_identity = register_parameter("image_identity", torch::randn({2, 1, 1, config.model_dim}));
   encoder = register_module("encoder", CrossImageEncoder(config.encoder_layers, config.model_dim, config.num_heads,
@@ -38,7 +37,7 @@ torch::Tensor RotationNetworkImpl::Embed(const torch::Tensor& images) {
 }
 
 std::pair<torch::Tensor, torch::Tensor> RotationNetworkImpl::DecodeAgainstEachOther(const torch::Tensor& tokens1,
-                                                                                   const torch::Tensor& tokens2) {
+                                                                                    const torch::Tensor& tokens2) {
   // Decoder-0, one set of weights for both directions: each image's tokens query the other's.
   // Then which image each token came from: every later stage treats the tokens as a set, so without this
   // the output would be the same for (I1, I2) and (I2, I1) and could not tell R from R^-1.
@@ -67,8 +66,8 @@ torch::Tensor RotationNetworkImpl::forward(const torch::Tensor& images1, const t
   return PairHead(Embed(images1), Embed(images2));
 }
 
-std::vector<std::pair<torch::Tensor, torch::Tensor>> RotationNetworkImpl::EncoderAttention(const torch::Tensor& images1,
-                                                                                          const torch::Tensor& images2) {
+std::vector<std::pair<torch::Tensor, torch::Tensor>> RotationNetworkImpl::EncoderAttention(
+    const torch::Tensor& images1, const torch::Tensor& images2) {
   const auto [decoded1, decoded2] = DecodeAgainstEachOther(Embed(images1), Embed(images2));
   return encoder->AttentionWeights(decoded1, decoded2);
 }

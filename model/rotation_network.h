@@ -1,9 +1,9 @@
 // The cascaded-attention relative-rotation network (Dekel, Keller, Cadik, "Estimating Extreme 3D Image
 // Rotations using Cascaded Attention", CVPR 2024):
 //   Siamese ResUNet -> 1x1 projection + learned 2-D positional encoding -> Decoder-0 (weight-shared; each
-//   image's tokens query the other's) -> + a learned image-identity embedding -> concatenated tokens through the cross-image Transformer encoder
-//   (within-image attention masked) -> Decoder-1 (tokens refined by a learned quaternion query) and
-//   Decoder-2 (the query refined by the tokens) -> 2-layer MLP -> 4 -> normalize.
+//   image's tokens query the other's) -> + a learned image-identity embedding -> concatenated tokens through the
+//   cross-image Transformer encoder (within-image attention masked) -> Decoder-1 (tokens refined by a learned
+//   quaternion query) and Decoder-2 (the query refined by the tokens) -> 2-layer MLP -> 4 -> normalize.
 // The output is cam2_from_cam1 = R2 R1^T in COLMAP camera axes as a unit quaternion (w, x, y, z); its
 // sign is arbitrary (the loss and every comparison are sign-invariant). Modules are sequence-first
 // (tokens, batch, dim), as LibTorch 1.13's Transformer layers.
@@ -29,7 +29,8 @@ struct RotationNetworkImpl : torch::nn::Module {
   torch::Tensor PairHead(const torch::Tensor& tokens1, const torch::Tensor& tokens2, bool masked_encoder = false);
   torch::Tensor forward(const torch::Tensor& images1, const torch::Tensor& images2);
   // Decoder-0 in both directions plus the image identities: the tokens the encoder reads, (N, B, D) each.
-  std::pair<torch::Tensor, torch::Tensor> DecodeAgainstEachOther(const torch::Tensor& tokens1, const torch::Tensor& tokens2);
+  std::pair<torch::Tensor, torch::Tensor> DecodeAgainstEachOther(const torch::Tensor& tokens1,
+                                                                 const torch::Tensor& tokens2);
   // The cross-image encoder's attention weights per layer for a pair (CrossImageEncoderImpl::AttentionWeights).
   std::vector<std::pair<torch::Tensor, torch::Tensor>> EncoderAttention(const torch::Tensor& images1,
                                                                         const torch::Tensor& images2);

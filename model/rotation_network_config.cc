@@ -90,8 +90,8 @@ RotationNetworkConfig RotationNetworkConfig::FromJson(const nlohmann::json& json
     try {
       json.at(name).get_to(value);
     } catch (const nlohmann::json::exception&) {
-      throw std::invalid_argument(std::string("rotation network config: field '") + name + "' has the wrong type: " +
-                                  json.at(name).dump());
+      throw std::invalid_argument(std::string("rotation network config: field '") + name +
+                                  "' has the wrong type: " + json.at(name).dump());
     }
   });
   if (known != json.size()) {
@@ -122,7 +122,8 @@ RotationNetworkConfig RotationNetworkConfig::FromSpec(const std::string& spec) {
   }
   for (const std::string& field : fields) {
     const size_t equals = field.find('=');
-    if (equals == std::string::npos) throw std::invalid_argument("rotation network spec: expected field=value, got '" + field + "'");
+    if (equals == std::string::npos)
+      throw std::invalid_argument("rotation network spec: expected field=value, got '" + field + "'");
     const std::string value = field.substr(equals + 1);
     try {
       overrides[field.substr(0, equals)] = nlohmann::json::parse(value);

@@ -31,7 +31,7 @@ struct RotationNetworkConfig {
   int decoder_ffn_dim = 512;
   int encoder_layers = 2;  // cross-image Transformer encoder (within-image attention masked)
   int encoder_ffn_dim = 768;
-  int cascade_layers = 4;  // Decoder-1 (tokens refined by the query) and Decoder-2 (query refined by tokens)
+  int cascade_layers = 4;     // Decoder-1 (tokens refined by the query) and Decoder-2 (query refined by tokens)
   int head_hidden_dim = 128;  // 2-layer MLP -> 4 -> normalize
 
   int FeatureSize() const { return image_size * (1 << upsampling_stages) / 16; }  // tokens per side

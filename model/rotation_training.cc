@@ -7,12 +7,12 @@
 
 #include "common/atomic_file.h"
 #include "common/option_checks.h"
+#include "common/rotation_conventions.h"
+#include "common/statistics.h"
 #include "model/image_io.h"
 #include "model/network_input.h"
 #include "model/quaternion_loss.h"
 #include "model/rotation_weights.h"
-#include "common/statistics.h"
-#include "common/rotation_conventions.h"
 
 namespace colmapx {
 namespace {
@@ -39,8 +39,8 @@ void SaveCheckpoint(TrainableNetwork& network, torch::optim::Adam& optimizer, co
 }
 
 // The validation loss is the quaternion loss of the predictions for every network, so runs compare.
-std::string ValidationSummary(TrainableNetwork& network, const PairDataset& val, std::ofstream& log_csv,
-                              int64_t step, double train_loss) {
+std::string ValidationSummary(TrainableNetwork& network, const PairDataset& val, std::ofstream& log_csv, int64_t step,
+                              double train_loss) {
   const torch::Tensor predicted = PredictPairs(network, val);
   const double val_loss = SignInvariantQuaternionLoss(predicted, val.cam2_from_cam1).item<double>();
   const std::vector<double> errors = GeodesicErrorsDeg(predicted, val.cam2_from_cam1);
@@ -71,11 +71,13 @@ PairDataset PairDataset::FromPairs(const std::vector<PairRecord>& pairs, int ima
   data.views_deg = torch::empty({n, 4}, torch::kFloat32);
   for (int64_t k = 0; k < n; ++k) {
     const PairRecord& pair = pairs[k];
-    for (const auto& [path, target] : {std::pair{pair.image1_path, data.images1}, std::pair{pair.image2_path, data.images2}}) {
+    for (const auto& [path, target] :
+         {std::pair{pair.image1_path, data.images1}, std::pair{pair.image2_path, data.images2}}) {
       const cv::Mat image = ReadColorImage(path);
       if (image.cols != image_size || image.rows != image_size) {
         throw std::runtime_error(path + ": crop is " + std::to_string(image.cols) + "x" + std::to_string(image.rows) +
-                                 ", the network takes " + std::to_string(image_size) + "x" + std::to_string(image_size));
+                                 ", the network takes " + std::to_string(image_size) + "x" +
+                                 std::to_string(image_size));
       }
       target[k].copy_(RgbTensorFromImage(image));
     }
@@ -108,7 +110,7 @@ torch::Tensor PredictPairs(TrainableNetwork& network, const PairDataset& data, i
   for (int64_t start = 0; start < data.size(); start += batch_size) {
     const int64_t end = std::min(data.size(), start + batch_size);
     outputs.push_back(network.Predict(NormalizeForNetwork(data.images1.slice(0, start, end)),
-                                    NormalizeForNetwork(data.images2.slice(0, start, end))));
+                                      NormalizeForNetwork(data.images2.slice(0, start, end))));
   }
   network.Module().train(was_training);
   return outputs.empty() ? torch::empty({0, 4}) : torch::cat(outputs, 0);
@@ -118,8 +120,10 @@ std::vector<double> GeodesicErrorsDeg(const torch::Tensor& predicted, const torc
   const torch::Tensor p = predicted.to(torch::kDouble).contiguous(), g = ground_truth.to(torch::kDouble).contiguous();
   std::vector<double> errors;
   for (int64_t k = 0; k < p.size(0); ++k) {
-    const QuaternionWxyz qp(p[k][0].item<double>(), p[k][1].item<double>(), p[k][2].item<double>(), p[k][3].item<double>());
-    const QuaternionWxyz qg(g[k][0].item<double>(), g[k][1].item<double>(), g[k][2].item<double>(), g[k][3].item<double>());
+    const QuaternionWxyz qp(p[k][0].item<double>(), p[k][1].item<double>(), p[k][2].item<double>(),
+                            p[k][3].item<double>());
+    const QuaternionWxyz qg(g[k][0].item<double>(), g[k][1].item<double>(), g[k][2].item<double>(),
+                            g[k][3].item<double>());
     errors.push_back(GeodesicErrorDeg(qp, qg));
   }
   return errors;
@@ -155,7 +159,9 @@ struct TrainingBatch {
 class BatchSampler {
  public:
   BatchSampler(const PairDataset& train, const TrainingOptions& options)
-      : train_(train), options_(options), batch_(std::min<int64_t>(options.batch_size, train.size())),
+      : train_(train),
+        options_(options),
+        batch_(std::min<int64_t>(options.batch_size, train.size())),
         batches_per_epoch_(train.size() / batch_) {}
 
   int64_t batch_size() const { return batch_; }
@@ -175,8 +181,8 @@ class BatchSampler {
     torch::Generator generator = at::detail::createCPUGenerator(options_.seed * 7919 + step);
     const torch::Tensor swap = torch::rand({batch_}, generator) < 0.5;
     const torch::Tensor swap_images = swap.view({batch_, 1, 1, 1});
-    std::tie(b.images1, b.images2) =
-        std::make_tuple(torch::where(swap_images, b.images2, b.images1), torch::where(swap_images, b.images1, b.images2));
+    std::tie(b.images1, b.images2) = std::make_tuple(torch::where(swap_images, b.images2, b.images1),
+                                                     torch::where(swap_images, b.images1, b.images2));
     b.target = torch::where(swap.view({batch_, 1}), InvertQuaternions(b.target), b.target);
     b.views = torch::where(swap.view({batch_, 1}), b.views.index_select(1, torch::tensor({2, 3, 0, 1})), b.views);
     return b;
@@ -202,12 +208,11 @@ void SetLearningRate(torch::optim::Adam& optimizer, const TrainingOptions& optio
 }  // namespace
 
 TrainingResult TrainNetwork(TrainableNetwork& network, const PairDataset& train, const PairDataset& val,
-                              const TrainingOptions& options) {
+                            const TrainingOptions& options) {
   options.Check();
   if (train.size() == 0) throw std::invalid_argument("no training pairs");
-  torch::optim::Adam optimizer(network.Module().parameters(), torch::optim::AdamOptions(options.learning_rate)
-                                                          .betas({0.9, 0.999})
-                                                          .eps(1e-10));
+  torch::optim::Adam optimizer(network.Module().parameters(),
+                               torch::optim::AdamOptions(options.learning_rate).betas({0.9, 0.999}).eps(1e-10));
   TrainingResult result;
   std::ofstream log_csv;
   result.first_step = ResumeFromCheckpoint(network, optimizer, options, &log_csv);
@@ -241,7 +246,8 @@ TrainingResult TrainNetwork(TrainableNetwork& network, const PairDataset& train,
     }
     if (val.size() > 0 && ((step + 1) % options.validate_every == 0 || last)) {
       std::ofstream no_log;
-      options.log(ValidationSummary(network, val, log_csv.is_open() ? log_csv : no_log, step + 1, result.last_train_loss));
+      options.log(
+          ValidationSummary(network, val, log_csv.is_open() ? log_csv : no_log, step + 1, result.last_train_loss));
     }
     if (!options.checkpoint_dir.empty() && ((step + 1) % options.checkpoint_every == 0 || last)) {
       SaveCheckpoint(network, optimizer, options.checkpoint_dir, step + 1, options.sidecar);

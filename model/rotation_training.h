@@ -110,7 +110,7 @@ class DenseCorrVolTrainee : public NetworkTrainee<DenseCorrVolNetwork> {
 // same batches as an uninterrupted one. Swap augmentation exchanges the images, inverts the ground truth
 // and exchanges the views.
 TrainingResult TrainNetwork(TrainableNetwork& network, const PairDataset& train, const PairDataset& val,
-                              const TrainingOptions& options);
+                            const TrainingOptions& options);
 TrainingResult TrainRotationNetwork(RotationNetwork& network, const PairDataset& train, const PairDataset& val,
                                     const TrainingOptions& options);
 

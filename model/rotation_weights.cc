@@ -27,8 +27,12 @@ void WriteRotationSidecar(const std::string& weights_path, const nlohmann::json&
 namespace {
 
 nlohmann::json InputNormalization(int image_size) {
-  return {{"color", "RGB"}, {"range", "[0, 1]"}, {"mean", {0.485, 0.456, 0.406}},
-          {"std", {0.229, 0.224, 0.225}}, {"fov_deg", kNetworkFovDeg}, {"size", image_size}};
+  return {{"color", "RGB"},
+          {"range", "[0, 1]"},
+          {"mean", {0.485, 0.456, 0.406}},
+          {"std", {0.229, 0.224, 0.225}},
+          {"fov_deg", kNetworkFovDeg},
+          {"size", image_size}};
 }
 
 template <typename Holder>
@@ -46,7 +50,8 @@ void SaveModuleWithSidecar(Holder& network, const std::string& weights_path, con
 // The sidecar of `weights_path`, checked to be of `format` (described as `what` in errors).
 nlohmann::json ReadSidecar(const std::string& weights_path, const std::string& format, const std::string& what) {
   const std::string sidecar_path = SidecarPath(weights_path);
-  if (!std::filesystem::is_regular_file(weights_path)) throw std::runtime_error(weights_path + ": no such weights file");
+  if (!std::filesystem::is_regular_file(weights_path))
+    throw std::runtime_error(weights_path + ": no such weights file");
   std::ifstream stream(sidecar_path);
   if (!stream) throw std::runtime_error(sidecar_path + ": missing sidecar of the weights (preset and sizes)");
   nlohmann::json sidecar;
@@ -64,9 +69,9 @@ void LoadModuleOrThrow(Holder& network, const std::string& weights_path, const s
   try {
     torch::load(network, weights_path);
   } catch (const c10::Error& error) {
-    throw std::runtime_error(weights_path + ": cannot load into a '" + preset +
-                             "' network (truncated file, or weights of another configuration): " +
-                             error.what_without_backtrace());
+    throw std::runtime_error(
+        weights_path + ": cannot load into a '" + preset +
+        "' network (truncated file, or weights of another configuration): " + error.what_without_backtrace());
   }
   network->eval();
 }
@@ -123,7 +128,6 @@ bool IsDenseCorrVolWeights(const std::string& weights_path) {
   const nlohmann::json sidecar = nlohmann::json::parse(stream, nullptr, /*allow_exceptions=*/false);
   return sidecar.is_object() && sidecar.value("format", "") == kDenseCorrVolFormat;
 }
-
 
 double NetworkFovDeg(const nlohmann::json& sidecar) {
   const nlohmann::json input = sidecar.value("input", nlohmann::json::object());

@@ -43,8 +43,8 @@ SiftRotationEstimate EstimateRotationWithSift(const cv::Mat& bgr1, const cv::Mat
   cv::Mat homography_mask, essential_mask;
   const cv::Mat H = cv::findHomography(points1, points2, cv::RANSAC, options.max_reprojection_px, homography_mask);
   const int homography_inliers = H.empty() ? 0 : cv::countNonZero(homography_mask);
-  const cv::Mat E = cv::findEssentialMat(points1, points2, K, cv::RANSAC, 0.999, options.max_reprojection_px / 2,
-                                         essential_mask);
+  const cv::Mat E =
+      cv::findEssentialMat(points1, points2, K, cv::RANSAC, 0.999, options.max_reprojection_px / 2, essential_mask);
   int essential_inliers = 0;
   cv::Mat R_essential, t;
   if (E.rows == 3 && E.cols == 3) {

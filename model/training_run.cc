@@ -76,12 +76,13 @@ nlohmann::json TrainingStages(const nlohmann::json& init_sidecar, const std::str
   if (!init_sidecar.is_null()) {
     stages = init_sidecar.value("training_stages", nlohmann::json::array());
     if (stages.empty()) {
-      stages.push_back({{"command", init_sidecar.value("training_command", "")},
-                        {"steps_used", init_sidecar.value("step", 0)}});
+      stages.push_back(
+          {{"command", init_sidecar.value("training_command", "")}, {"steps_used", init_sidecar.value("step", 0)}});
     }
   }
-  stages.push_back(
-      {{"command", command_line}, {"steps_used", options.training.steps}, {"overlap_classes", options.overlap_classes}});
+  stages.push_back({{"command", command_line},
+                    {"steps_used", options.training.steps},
+                    {"overlap_classes", options.overlap_classes}});
   return stages;
 }
 
@@ -118,18 +119,17 @@ std::vector<PairRecord> KeepOverlapClasses(std::vector<PairRecord> pairs, const 
   if (comma_separated_names.empty() || comma_separated_names == "all") return pairs;
   std::vector<OverlapClass> keep;
   for (const std::string& name : SplitCommas(comma_separated_names)) keep.push_back(OverlapClassFromName(name));
-  pairs.erase(std::remove_if(pairs.begin(), pairs.end(),
-                             [&](const PairRecord& p) {
-                               return std::find(keep.begin(), keep.end(), p.overlap) == keep.end();
-                             }),
-              pairs.end());
+  pairs.erase(
+      std::remove_if(pairs.begin(), pairs.end(),
+                     [&](const PairRecord& p) { return std::find(keep.begin(), keep.end(), p.overlap) == keep.end(); }),
+      pairs.end());
   return pairs;
 }
 
 Trainee MakeTrainee(const TrainingRunOptions& options) {
   options.Check();
   return options.architecture == "densecorrvol" ? MakeDenseCorrVolTrainee(options)
-                                                 : MakeCascadedAttentionTrainee(options);
+                                                : MakeCascadedAttentionTrainee(options);
 }
 
 TrainingResult RunTrainingStage(const std::string& train_manifest, const std::string& output_path,

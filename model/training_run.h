@@ -18,8 +18,8 @@ struct TrainingRunOptions {
   std::string architecture = "cascaded_attention";  // or "densecorrvol"
   // "paper" or "compact"; cascaded_attention also takes overrides, e.g. "compact:model_dim=64".
   std::string preset = "compact";
-  std::string val_manifest;     // pairs.csv, or several separated by commas; empty: no validation
-  std::string checkpoint_path;  // empty: OUTPUT_PATH.checkpoints
+  std::string val_manifest;             // pairs.csv, or several separated by commas; empty: no validation
+  std::string checkpoint_path;          // empty: OUTPUT_PATH.checkpoints
   std::string overlap_classes = "all";  // or a comma-separated subset, e.g. "Large,Small"
   std::string init_weights;             // start from these weights (same architecture)
   // Start the backbone from these weights' (either architecture) where tensor names and shapes match.

@@ -13,7 +13,8 @@ namespace colmapx {
 namespace {
 
 // Depths along the rays (lambda_i, lambda_j) with lambda_j x_j - lambda_i R x_i = t, least squares.
-Eigen::Vector2d RayLengths(const Eigen::Vector3d& rotated_ray_i, const Eigen::Vector3d& ray_j, const Eigen::Vector3d& t) {
+Eigen::Vector2d RayLengths(const Eigen::Vector3d& rotated_ray_i, const Eigen::Vector3d& ray_j,
+                           const Eigen::Vector3d& t) {
   Eigen::Matrix<double, 3, 2> M;
   M.col(0) = -rotated_ray_i;
   M.col(1) = ray_j;
@@ -32,9 +33,9 @@ std::vector<int> Inliers(const std::vector<Eigen::Vector3d>& normals, const Eige
 }  // namespace
 
 KnownRotationTranslation EstimateKnownRotationTranslation(const Eigen::Matrix3d& cam_from_world_i,
-                                                    const Eigen::Matrix3d& cam_from_world_j,
-                                                    const std::vector<RayPair>& pairs,
-                                                    const KnownRotationTranslationOptions& options) {
+                                                          const Eigen::Matrix3d& cam_from_world_j,
+                                                          const std::vector<RayPair>& pairs,
+                                                          const KnownRotationTranslationOptions& options) {
   KnownRotationTranslation result;
   if (pairs.size() < 2) return result;
   const Eigen::Matrix3d R = cam_from_world_j * cam_from_world_i.transpose();

@@ -39,8 +39,8 @@ struct KnownRotationTranslation {
 
 // cam_from_world_i, cam_from_world_j: the two cameras' world->camera rotations.
 KnownRotationTranslation EstimateKnownRotationTranslation(const Eigen::Matrix3d& cam_from_world_i,
-                                                    const Eigen::Matrix3d& cam_from_world_j,
-                                                    const std::vector<RayPair>& pairs,
-                                                    const KnownRotationTranslationOptions& options);
+                                                          const Eigen::Matrix3d& cam_from_world_j,
+                                                          const std::vector<RayPair>& pairs,
+                                                          const KnownRotationTranslationOptions& options);
 
 }  // namespace colmapx

@@ -182,8 +182,7 @@ std::vector<NamedRotationPrior> ReadOneDsfm(const std::function<std::string(cons
     NamedRotationPrior prior;
     prior.image_name1 = NameAt(names, i, kOneDsfmList, number);
     prior.image_name2 = NameAt(names, j, kOneDsfmList, number);
-    prior.cam2_from_cam1 =
-        QuaternionFromRotationMatrix((kBundlerFromColmap * R_ij * kBundlerFromColmap).transpose());
+    prior.cam2_from_cam1 = QuaternionFromRotationMatrix((kBundlerFromColmap * R_ij * kBundlerFromColmap).transpose());
     prior.sigma_rad = kNaN;
     prior.score = kNaN;
     priors.push_back(prior);
@@ -202,10 +201,11 @@ PriorFiles WriteG2o(const std::vector<NamedRotationPrior>& priors, double defaul
     const QuaternionWxyz q = InverseQuaternion(prior.cam2_from_cam1);
     const double sigma = std::isnan(prior.sigma_rad) ? default_sigma_rad : prior.sigma_rad;
     const double rotation_information = 4.0 / (sigma * sigma);
-    out << "EDGE_SE3:QUAT " << index_of.at(prior.image_name1) << " " << index_of.at(prior.image_name2)
-        << " 0 0 0 " << q(1) << " " << q(2) << " " << q(3) << " " << q(0);
+    out << "EDGE_SE3:QUAT " << index_of.at(prior.image_name1) << " " << index_of.at(prior.image_name2) << " 0 0 0 "
+        << q(1) << " " << q(2) << " " << q(3) << " " << q(0);
     for (int r = 0; r < 6; ++r)
-      for (int c = r; c < 6; ++c) out << " " << (r != c ? 0.0 : r < 3 ? kG2oTranslationInformation : rotation_information);
+      for (int c = r; c < 6; ++c)
+        out << " " << (r != c ? 0.0 : r < 3 ? kG2oTranslationInformation : rotation_information);
     out << "\n";
   }
   return {{kG2oFile, out.str()}, {kG2oNames, NamesFile(names)}};
@@ -242,7 +242,9 @@ std::vector<NamedRotationPrior> ReadG2o(const std::function<std::string(const st
   return priors;
 }
 
-nlohmann::json NullableNumber(double value) { return std::isnan(value) ? nlohmann::json(nullptr) : nlohmann::json(value); }
+nlohmann::json NullableNumber(double value) {
+  return std::isnan(value) ? nlohmann::json(nullptr) : nlohmann::json(value);
+}
 
 PriorFiles WriteJson(const std::vector<NamedRotationPrior>& priors) {
   nlohmann::json list = nlohmann::json::array();
@@ -310,10 +312,14 @@ PriorFiles WritePriorFiles(PriorFormat format, const std::vector<NamedRotationPr
     }
   }
   switch (format) {
-    case PriorFormat::kGlomap: return WriteGlomap(priors);
-    case PriorFormat::kOneDsfm: return WriteOneDsfm(priors);
-    case PriorFormat::kG2o: return WriteG2o(priors, default_sigma_rad);
-    case PriorFormat::kJson: return WriteJson(priors);
+    case PriorFormat::kGlomap:
+      return WriteGlomap(priors);
+    case PriorFormat::kOneDsfm:
+      return WriteOneDsfm(priors);
+    case PriorFormat::kG2o:
+      return WriteG2o(priors, default_sigma_rad);
+    case PriorFormat::kJson:
+      return WriteJson(priors);
   }
   return {};
 }
@@ -321,10 +327,14 @@ PriorFiles WritePriorFiles(PriorFormat format, const std::vector<NamedRotationPr
 std::vector<NamedRotationPrior> ReadPriorFiles(PriorFormat format,
                                                const std::function<std::string(const std::string&)>& read_file) {
   switch (format) {
-    case PriorFormat::kGlomap: return ReadGlomap(read_file);
-    case PriorFormat::kOneDsfm: return ReadOneDsfm(read_file);
-    case PriorFormat::kG2o: return ReadG2o(read_file);
-    case PriorFormat::kJson: return ReadJson(read_file);
+    case PriorFormat::kGlomap:
+      return ReadGlomap(read_file);
+    case PriorFormat::kOneDsfm:
+      return ReadOneDsfm(read_file);
+    case PriorFormat::kG2o:
+      return ReadG2o(read_file);
+    case PriorFormat::kJson:
+      return ReadJson(read_file);
   }
   return {};
 }

@@ -26,7 +26,7 @@ struct NamedRotationPrior {
   std::string image_name1;
   std::string image_name2;
   Eigen::Vector4d cam2_from_cam1 = Eigen::Vector4d(1, 0, 0, 0);  // Hamilton w, x, y, z
-  double sigma_rad = 0.0;  // NaN when unknown
+  double sigma_rad = 0.0;                                        // NaN when unknown
   std::string source;
   double score = 0.0;  // NaN when unknown
 };
@@ -41,8 +41,7 @@ using PriorFiles = std::map<std::string, std::string>;
 
 // Throws std::invalid_argument for a name with whitespace (no format can hold it) or a prior whose sigma
 // a format needs but is unknown (g2o: NaN sigma -> `default_sigma_rad`).
-PriorFiles WritePriorFiles(PriorFormat format, const std::vector<NamedRotationPrior>& priors,
-                           double default_sigma_rad);
+PriorFiles WritePriorFiles(PriorFormat format, const std::vector<NamedRotationPrior>& priors, double default_sigma_rad);
 
 // Reads what WritePriorFiles wrote (and files of the same format from other tools). `read_file` returns a
 // file's contents by name and throws std::runtime_error naming the path when it is missing. Throws

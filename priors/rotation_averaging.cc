@@ -8,17 +8,17 @@
 #include <stdexcept>
 #include <string>
 
-#include <Eigen/Geometry>
 #include <glog/logging.h>
-#include <Eigen/SVD>
+#include <Eigen/Geometry>
 #include <Eigen/IterativeLinearSolvers>
+#include <Eigen/SVD>
 #include <Eigen/SparseCholesky>
 
 #include "common/option_checks.h"
-#include "common/threads.h"
-#include "priors/cost_functions.h"
 #include "common/rotation_conventions.h"
+#include "common/threads.h"
 #include "common/units.h"
+#include "priors/cost_functions.h"
 
 namespace colmapx {
 namespace {
@@ -32,8 +32,7 @@ void ValidateEdges(const std::vector<RelativeRotationEdge>& edges) {
                              std::to_string(edge.image_id2) + ")";
     if (edge.image_id1 == edge.image_id2) throw std::invalid_argument(name + " joins an image to itself");
     const Eigen::Matrix3d& R = edge.cam2_from_cam1;
-    if (!R.allFinite() || (R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > 1e-6 ||
-        R.determinant() < 0.0) {
+    if (!R.allFinite() || (R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > 1e-6 || R.determinant() < 0.0) {
       throw std::invalid_argument(name + ": measurement is not a rotation");
     }
     if (!(std::isfinite(edge.sigma_rad) && edge.sigma_rad > 0.0)) {
@@ -61,8 +60,8 @@ Eigen::MatrixXd SolveNormalEquations(const Eigen::SparseMatrix<double>& H, const
 
 // The error rotation of an edge, M = R_j R_i^T R_ij^T, as an angle-axis vector.
 Eigen::Vector3d EdgeError(const RelativeRotationEdge& edge, const Rotations& rotations) {
-  const Eigen::Matrix3d M = rotations.at(edge.image_id2) * rotations.at(edge.image_id1).transpose() *
-                            edge.cam2_from_cam1.transpose();
+  const Eigen::Matrix3d M =
+      rotations.at(edge.image_id2) * rotations.at(edge.image_id1).transpose() * edge.cam2_from_cam1.transpose();
   return AngleAxisFromRotationMatrix(M);
 }
 
@@ -115,8 +114,8 @@ double LinearizedStep(const std::vector<RelativeRotationEdge>& edges, const std:
 // Iteratively reweighted least squares with weight(normalized residual) * 1 / sigma^2.
 void ReweightedStage(const std::vector<RelativeRotationEdge>& edges, const std::vector<size_t>& active,
                      const std::unordered_map<ImageId, int>& free_index, int max_iterations,
-                     const RotationAveragingOptions& options,
-                     const std::function<double(double)>& weight_of_normalized, Rotations* rotations) {
+                     const RotationAveragingOptions& options, const std::function<double(double)>& weight_of_normalized,
+                     Rotations* rotations) {
   std::vector<double> weights(active.size());
   for (int iteration = 0; iteration < max_iterations; ++iteration) {
     for (size_t k = 0; k < active.size(); ++k) {
@@ -188,11 +187,13 @@ Rotations SolvePass(const std::vector<RelativeRotationEdge>& edges, const std::v
       free_index.emplace(id, static_cast<int>(free_index.size()));
     }
   }
-  ReweightedStage(edges, active, free_index, options.max_num_l1_iterations, options,
-                  [](double r) { return 1.0 / std::max(r, 1e-2); }, &rotations);
+  ReweightedStage(
+      edges, active, free_index, options.max_num_l1_iterations, options,
+      [](double r) { return 1.0 / std::max(r, 1e-2); }, &rotations);
   const double c2 = options.robust_scale_sigmas * options.robust_scale_sigmas;
-  ReweightedStage(edges, active, free_index, options.max_num_robust_iterations, options,
-                  [c2](double r) { return std::pow(c2 / (c2 + r * r), 2); }, &rotations);
+  ReweightedStage(
+      edges, active, free_index, options.max_num_robust_iterations, options,
+      [c2](double r) { return std::pow(c2 / (c2 + r * r), 2); }, &rotations);
   if (options.refine_with_ceres) RefineWithCeres(edges, active, *gauges, options, &rotations);
   return rotations;
 }
@@ -201,17 +202,19 @@ Rotations SolvePass(const std::vector<RelativeRotationEdge>& edges, const std::v
 
 const char* EdgeSourceName(EdgeSource source) {
   switch (source) {
-    case EdgeSource::kTwoViewGeometry: return "two_view_geometry";
-    case EdgeSource::kModel: return "model";
-    case EdgeSource::kRotationPrior: return "rotation_prior";
+    case EdgeSource::kTwoViewGeometry:
+      return "two_view_geometry";
+    case EdgeSource::kModel:
+      return "model";
+    case EdgeSource::kRotationPrior:
+      return "rotation_prior";
   }
   return "?";
 }
 
 double EdgeResidualDeg(const RelativeRotationEdge& edge, const Rotations& cam_from_world) {
-  return GeodesicErrorDeg(
-      RelativeRotation(cam_from_world.at(edge.image_id1), cam_from_world.at(edge.image_id2)),
-      edge.cam2_from_cam1);
+  return GeodesicErrorDeg(RelativeRotation(cam_from_world.at(edge.image_id1), cam_from_world.at(edge.image_id2)),
+                          edge.cam2_from_cam1);
 }
 
 RotationAveragingResult AverageRotations(const std::vector<RelativeRotationEdge>& edges,
@@ -230,12 +233,12 @@ RotationAveragingResult AverageRotations(const std::vector<RelativeRotationEdge>
   std::iota(active.begin(), active.end(), 0);
   RotationAveragingResult result;
   for (int pass = 0; pass < 2; ++pass) {
-    result.cam_from_world = SolvePass(edges, active, images, options, initial_cam_from_world,
-                                      &result.components, &result.gauge_image_ids);
+    result.cam_from_world =
+        SolvePass(edges, active, images, options, initial_cam_from_world, &result.components, &result.gauge_image_ids);
     std::vector<size_t> inliers;
     for (const size_t e : active) {
-      const double threshold = std::max(options.max_edge_error_deg,
-                                        RadToDeg(options.outlier_sigma_multiple * edges[e].sigma_rad));
+      const double threshold =
+          std::max(options.max_edge_error_deg, RadToDeg(options.outlier_sigma_multiple * edges[e].sigma_rad));
       if (EdgeResidualDeg(edges[e], result.cam_from_world) <= threshold) inliers.push_back(e);
     }
     const bool converged = inliers.size() == active.size();

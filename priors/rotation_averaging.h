@@ -17,14 +17,14 @@
 namespace colmapx {
 
 struct RotationAveragingOptions {
-  int max_num_l1_iterations = 10;       // IRLS iterations of the L1 stage
-  int max_num_robust_iterations = 30;   // IRLS iterations of the Geman-McClure stage
-  double robust_scale_sigmas = 3.0;     // Geman-McClure scale, in units of each edge's sigma
-  double step_convergence_rad = 1e-6;   // a stage stops when the mean rotation update is below this
+  int max_num_l1_iterations = 10;      // IRLS iterations of the L1 stage
+  int max_num_robust_iterations = 30;  // IRLS iterations of the Geman-McClure stage
+  double robust_scale_sigmas = 3.0;    // Geman-McClure scale, in units of each edge's sigma
+  double step_convergence_rad = 1e-6;  // a stage stops when the mean rotation update is below this
   bool refine_with_ceres = true;
   double ceres_loss_scale_sigmas = 3.0;  // Cauchy scale, in units of each edge's sigma
   int ceres_max_num_iterations = 100;
-  double max_edge_error_deg = 5.0;       // an edge is an outlier above max(this, multiple * sigma)
+  double max_edge_error_deg = 5.0;  // an edge is an outlier above max(this, multiple * sigma)
   double outlier_sigma_multiple = 4.0;
   int num_threads = 1;
   // Above this many images the linear systems are solved iteratively (CG; CGNR in Ceres).
@@ -56,13 +56,12 @@ RotationAveragingResult AverageRotations(
 // cam_from_world from a maximum spanning tree of each component (used by AverageRotations).
 std::unordered_map<ImageId, Eigen::Matrix3d> InitializeRotationsFromSpanningTree(
     const std::vector<RelativeRotationEdge>& edges, const ConnectedComponents& components,
-    const std::unordered_map<ImageId, Eigen::Matrix3d>& initial_cam_from_world,
-    std::vector<ImageId>* gauge_image_ids);
+    const std::unordered_map<ImageId, Eigen::Matrix3d>& initial_cam_from_world, std::vector<ImageId>* gauge_image_ids);
 
 // The classic chordal L2 solution (relaxation over 3x3 matrices, rows weighted by 1 / sigma, projected to
 // SO(3)); no robustness. A baseline for benchmarks and tests.
 std::unordered_map<ImageId, Eigen::Matrix3d> ChordalL2Rotations(const std::vector<RelativeRotationEdge>& edges,
-                                                               int max_direct_solver_images = 300);
+                                                                int max_direct_solver_images = 300);
 
 // Residual angle of one edge for the given rotations, degrees.
 double EdgeResidualDeg(const RelativeRotationEdge& edge,

@@ -8,8 +8,7 @@ namespace colmapx {
 
 std::unordered_map<ImageId, Eigen::Matrix3d> InitializeRotationsFromSpanningTree(
     const std::vector<RelativeRotationEdge>& edges, const ConnectedComponents& components,
-    const std::unordered_map<ImageId, Eigen::Matrix3d>& initial_cam_from_world,
-    std::vector<ImageId>* gauge_image_ids) {
+    const std::unordered_map<ImageId, Eigen::Matrix3d>& initial_cam_from_world, std::vector<ImageId>* gauge_image_ids) {
   // Kruskal on the most certain edges first: a maximum spanning tree for the weight 1 / sigma^2.
   std::vector<size_t> order(edges.size());
   std::iota(order.begin(), order.end(), 0);
@@ -42,8 +41,8 @@ std::unordered_map<ImageId, Eigen::Matrix3d> InitializeRotationsFromSpanningTree
   for (const std::vector<ImageId>& members : components.components) {
     // The gauge: the first image with a given rotation, else the image with the most edges.
     ImageId root = members.front();
-    const auto given = std::find_if(members.begin(), members.end(),
-                                    [&](ImageId id) { return initial_cam_from_world.count(id) > 0; });
+    const auto given =
+        std::find_if(members.begin(), members.end(), [&](ImageId id) { return initial_cam_from_world.count(id) > 0; });
     if (given != members.end()) {
       root = *given;
     } else {

@@ -8,7 +8,8 @@ namespace colmapx {
 void AddViewGraphOptions(colmap::OptionManager& options, ViewGraphOptions* view_graph) {
   options.AddDefaultOption("ViewGraph.min_num_inliers", &view_graph->min_num_inliers,
                            "verified pairs with fewer inlier matches are left out");
-  options.AddDefaultOption("ViewGraph.two_view_sigma_deg_at_100_inliers", &view_graph->two_view_sigma_deg_at_100_inliers,
+  options.AddDefaultOption("ViewGraph.two_view_sigma_deg_at_100_inliers",
+                           &view_graph->two_view_sigma_deg_at_100_inliers,
                            "sigma of a two-view rotation at 100 inliers, degrees (grows as 1 / sqrt(inliers))");
   options.AddDefaultOption("ViewGraph.min_two_view_sigma_deg", &view_graph->min_two_view_sigma_deg, "degrees");
   options.AddDefaultOption("ViewGraph.model_sigma_deg", &view_graph->model_sigma_deg,
@@ -45,8 +46,7 @@ void AddPriorPairSelectionOptions(colmap::OptionManager& options, PriorPairSelec
   options.AddDefaultOption("PriorPairs.name_order_window", &selection->name_order_window,
                            "candidates at most this many positions apart in name order");
   options.AddDefaultOption("PriorPairs.max_pairs_per_component_pair", &selection->max_pairs_per_component_pair);
-  options.AddDefaultOption("PriorPairs.max_pairs_per_unregistered_image",
-                           &selection->max_pairs_per_unregistered_image);
+  options.AddDefaultOption("PriorPairs.max_pairs_per_unregistered_image", &selection->max_pairs_per_unregistered_image);
   options.AddDefaultOption("PriorPairs.max_pairs", &selection->max_pairs);
 }
 
@@ -153,8 +153,7 @@ void AddPanoramaPairOptions(colmap::OptionManager& options, PanoramaPairOptions*
   options.AddDefaultOption("image_size", &generation->image_size, "crop side, pixels");
   options.AddDefaultOption("fov_deg", &generation->fov_deg, "crop field of view, degrees");
   options.AddDefaultOption("max_pitch_deg", &generation->max_pitch_deg, "-1: 30 for indoor kinds, else 45");
-  options.AddDefaultOption("translation", &generation->translation,
-                           "pairs of two viewpoints of a scene (-T variant)");
+  options.AddDefaultOption("translation", &generation->translation, "pairs of two viewpoints of a scene (-T variant)");
   options.AddDefaultOption("seed", &generation->seed);
 }
 
@@ -164,7 +163,8 @@ void AddTrainingRunOptions(colmap::OptionManager& options, TrainingRunOptions* t
                            "paper or compact (cascaded_attention: with overrides, compact:model_dim=64)");
   options.AddDefaultOption("val_manifest", &training->val_manifest, "pairs.csv, or several separated by commas");
   options.AddDefaultOption("checkpoint_path", &training->checkpoint_path, "default: OUTPUT_PATH.checkpoints");
-  options.AddDefaultOption("init_weights", &training->init_weights, "start from these weights (e.g. a Large/Small stage)");
+  options.AddDefaultOption("init_weights", &training->init_weights,
+                           "start from these weights (e.g. a Large/Small stage)");
   options.AddDefaultOption("init_backbone_weights", &training->init_backbone_weights,
                            "start the backbone from these weights' (e.g. DenseCorrVol's) where names and shapes match");
   options.AddDefaultOption("overlap_classes", &training->overlap_classes, "all, or e.g. Large,Small");

@@ -6,8 +6,8 @@
 
 // COLMAP's std::vector specializations for fixed-size Eigen types must come before any header that uses
 // such a vector (model/method_comparison.h does).
-#include "util/types.h"
 #include "util/option_manager.h"
+#include "util/types.h"
 
 #include "model/attention_map_rendering.h"
 #include "model/image_pair_rotation.h"

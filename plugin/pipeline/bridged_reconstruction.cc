@@ -40,8 +40,8 @@ WorkspacePaths PrepareWorkspace(const std::string& image_path, const std::string
     throw std::runtime_error((root / "database.db").string() + ": exists; give a new workspace folder");
   }
   fs::create_directories(root / "sparse" / "stock");
-  return {(root / "database.db").string(), (root / "sparse" / "stock").string(),
-          (root / "sparse" / "bridged").string(), root};
+  return {(root / "database.db").string(), (root / "sparse" / "stock").string(), (root / "sparse" / "bridged").string(),
+          root};
 }
 
 // Feature extraction, exhaustive matching and mapping as stock COLMAP runs them.
@@ -72,18 +72,28 @@ StockStageOptions ResolveStockStageOptions(const std::string& image_path, const 
 // Feature extraction, exhaustive matching and mapping as stock COLMAP runs them.
 void RunStockStages(const std::string& image_path, const WorkspacePaths& paths, const StockStageOptions& stock,
                     std::vector<StageTiming>* stages) {
-  RunStage("feature_extractor", true, [&] {
-    ExtractFeatures(stock.reader, stock.extraction);
-    return EXIT_SUCCESS;
-  }, stages);
-  RunStage("exhaustive_matcher", true, [&] {
-    MatchExhaustively(paths.database, stock.exhaustive, stock.matching);
-    return EXIT_SUCCESS;
-  }, stages);
+  RunStage(
+      "feature_extractor", true,
+      [&] {
+        ExtractFeatures(stock.reader, stock.extraction);
+        return EXIT_SUCCESS;
+      },
+      stages);
+  RunStage(
+      "exhaustive_matcher", true,
+      [&] {
+        MatchExhaustively(paths.database, stock.exhaustive, stock.matching);
+        return EXIT_SUCCESS;
+      },
+      stages);
   // A mapper without a model (e.g. a pure rotation) is what we are here for: go on.
-  RunStage("mapper", true, [&] {
-    return MapIncrementally(paths.database, image_path, paths.stock, stock.mapper) > 0 ? EXIT_SUCCESS : EXIT_FAILURE;
-  }, stages);
+  RunStage(
+      "mapper", true,
+      [&] {
+        return MapIncrementally(paths.database, image_path, paths.stock, stock.mapper) > 0 ? EXIT_SUCCESS
+                                                                                           : EXIT_FAILURE;
+      },
+      stages);
 }
 
 std::vector<std::string> DrawViewGraphs(const WorkspacePaths& paths, const BridgingResult& bridging,
@@ -118,17 +128,23 @@ BridgedReconstruction RunBridgedReconstruction(const std::string& image_path, co
   const std::vector<SparseModel> stock_models = FindModelFolders(paths.stock).empty()
                                                     ? std::vector<SparseModel>()
                                                     : ReadModelsOfDatabase(paths.stock, names, paths.database);
-  RunStage("rotation_prior_estimator", false, [&] {
-    EstimateRotationPriors(paths.database, image_path, paths.stock, "", options.pair_selection,
-                           options.prior_estimation);
-    return EXIT_SUCCESS;
-  }, &stages);
+  RunStage(
+      "rotation_prior_estimator", false,
+      [&] {
+        EstimateRotationPriors(paths.database, image_path, paths.stock, "", options.pair_selection,
+                               options.prior_estimation);
+        return EXIT_SUCCESS;
+      },
+      &stages);
   BridgingResult bridging;
-  RunStage("model_bridger", false, [&] {
-    bridging = BridgeModelsIntoFolder(paths.database, image_path, paths.stock, paths.bridged, options.bridging,
-                                      stock.mapper, *stock_options.bundle_adjustment);
-    return EXIT_SUCCESS;
-  }, &stages);
+  RunStage(
+      "model_bridger", false,
+      [&] {
+        bridging = BridgeModelsIntoFolder(paths.database, image_path, paths.stock, paths.bridged, options.bridging,
+                                          stock.mapper, *stock_options.bundle_adjustment);
+        return EXIT_SUCCESS;
+      },
+      &stages);
 
   BridgedReconstruction result;
   const std::map<ImageId, int> stock_model_of_image = ModelOfImage(stock_models);

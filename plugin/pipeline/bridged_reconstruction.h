@@ -10,10 +10,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "util/option_manager.h"
 #include "plugin/sfm/model_bridging.h"
 #include "plugin/sfm/prior_pair_selection.h"
 #include "plugin/sfm/rotation_prior_estimation.h"
+#include "util/option_manager.h"
 
 namespace colmapx {
 
@@ -22,7 +22,7 @@ struct BridgedReconstructionOptions {
   // ImageReader.camera_params and the stock stages' num_threads.
   std::string camera_model;
   std::string camera_params;
-  int num_threads = 0;  // 0: each stage's own; -1: all
+  int num_threads = 0;            // 0: each stage's own; -1: all
   std::string ground_truth_path;  // a sparse model to report rotation errors against; empty: none
   PriorPairSelectionOptions pair_selection;
   RotationPriorEstimationOptions prior_estimation;

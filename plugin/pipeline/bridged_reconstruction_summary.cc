@@ -25,8 +25,7 @@ std::map<ImageId, int> ModelOfImage(const std::vector<SparseModel>& models) {
   return model_of_image;
 }
 
-nlohmann::json RotationErrorsAgainst(const colmap::Reconstruction& reconstruction,
-                                     const std::string& ground_truth_path,
+nlohmann::json RotationErrorsAgainst(const colmap::Reconstruction& reconstruction, const std::string& ground_truth_path,
                                      const std::map<ImageId, int>& stock_model_of_image) {
   colmap::Reconstruction truth;
   truth.Read(ground_truth_path);
@@ -39,8 +38,7 @@ nlohmann::json RotationErrorsAgainst(const colmap::Reconstruction& reconstructio
     const colmap::Image& image = reconstruction.Image(id);
     const colmap::Image* true_image = truth.FindImageWithName(image.Name());
     if (true_image == nullptr) continue;
-    poses.push_back(
-        {id, RotationMatrixFromQuaternion(image.Qvec()), RotationMatrixFromQuaternion(true_image->Qvec())});
+    poses.push_back({id, RotationMatrixFromQuaternion(image.Qvec()), RotationMatrixFromQuaternion(true_image->Qvec())});
   }
   if (poses.size() < 2) return {{"error", "fewer than two images in common with " + ground_truth_path}};
   std::vector<double> within, across;
@@ -61,9 +59,8 @@ nlohmann::json RotationErrorsAgainst(const colmap::Reconstruction& reconstructio
 }
 
 nlohmann::json BuildReconstructionSummary(const std::string& image_path, size_t num_images,
-                                          const std::vector<SparseModel>& stock_models,
-                                          const BridgingResult& bridging, const std::string& bridged_path,
-                                          const std::vector<StageTiming>& stages) {
+                                          const std::vector<SparseModel>& stock_models, const BridgingResult& bridging,
+                                          const std::string& bridged_path, const std::vector<StageTiming>& stages) {
   nlohmann::json summary;
   summary["image_path"] = image_path;
   summary["num_images"] = num_images;
@@ -103,8 +100,8 @@ std::string SummaryMarkdown(const nlohmann::json& summary) {
         << "| pairs | count | median° | max° |\n|---|---:|---:|---:|\n";
     for (const char* kind : {"within_stock_models", "across_bridges"}) {
       if (!error.contains(kind) || error[kind].is_null()) continue;
-      out << "| " << kind << " | " << error[kind]["pairs"] << " | " << error[kind]["median_deg"].get<double>()
-          << " | " << error[kind]["max_deg"].get<double>() << " |\n";
+      out << "| " << kind << " | " << error[kind]["pairs"] << " | " << error[kind]["median_deg"].get<double>() << " | "
+          << error[kind]["max_deg"].get<double>() << " |\n";
     }
     out << "\n";
   }
@@ -116,8 +113,8 @@ std::string SummaryMarkdown(const nlohmann::json& summary) {
   }
   out << "\n| stage | kind | seconds | exit |\n|---|---|---:|---:|\n";
   for (const auto& stage : summary["stages"]) {
-    out << "| " << stage["name"].get<std::string>() << " | " << (stage["stock"].get<bool>() ? "stock" : "ours")
-        << " | " << stage["seconds"].get<double>() << " | " << stage["exit_code"] << " |\n";
+    out << "| " << stage["name"].get<std::string>() << " | " << (stage["stock"].get<bool>() ? "stock" : "ours") << " | "
+        << stage["seconds"].get<double>() << " | " << stage["exit_code"] << " |\n";
   }
   return out.str();
 }

@@ -26,14 +26,12 @@ std::map<ImageId, int> ModelOfImage(const std::vector<SparseModel>& models);
 
 // Relative-rotation errors (gauge-free) of every image pair against a ground-truth model, split into pairs
 // that one stock model already held and pairs that the bridging joined (across models, or unregistered).
-nlohmann::json RotationErrorsAgainst(const colmap::Reconstruction& reconstruction,
-                                     const std::string& ground_truth_path,
+nlohmann::json RotationErrorsAgainst(const colmap::Reconstruction& reconstruction, const std::string& ground_truth_path,
                                      const std::map<ImageId, int>& stock_model_of_image);
 
 nlohmann::json BuildReconstructionSummary(const std::string& image_path, size_t num_images,
-                                          const std::vector<SparseModel>& stock_models,
-                                          const BridgingResult& bridging, const std::string& bridged_path,
-                                          const std::vector<StageTiming>& stages);
+                                          const std::vector<SparseModel>& stock_models, const BridgingResult& bridging,
+                                          const std::string& bridged_path, const std::vector<StageTiming>& stages);
 
 std::string SummaryMarkdown(const nlohmann::json& summary);
 

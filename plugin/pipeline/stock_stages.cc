@@ -35,8 +35,8 @@ void MatchExhaustively(const std::string& database_path, const colmap::Exhaustiv
   matcher.Wait();
 }
 
-size_t MapIncrementally(const std::string& database_path, const std::string& image_path,
-                        const std::string& output_path, const colmap::IncrementalMapperOptions& mapper_options) {
+size_t MapIncrementally(const std::string& database_path, const std::string& image_path, const std::string& output_path,
+                        const colmap::IncrementalMapperOptions& mapper_options) {
   colmap::ReconstructionManager reconstructions;
   colmap::IncrementalMapperController mapper(&mapper_options, image_path, database_path, &reconstructions);
   mapper.Start();

@@ -20,7 +20,7 @@ void MatchExhaustively(const std::string& database_path, const colmap::Exhaustiv
 
 // Incremental mapping into OUTPUT_PATH/0, /1, ... (mapper's layout); returns the number of models, 0 when
 // the mapper made none (a pure rotation, for one).
-size_t MapIncrementally(const std::string& database_path, const std::string& image_path,
-                        const std::string& output_path, const colmap::IncrementalMapperOptions& mapper_options);
+size_t MapIncrementally(const std::string& database_path, const std::string& image_path, const std::string& output_path,
+                        const colmap::IncrementalMapperOptions& mapper_options);
 
 }  // namespace colmapx

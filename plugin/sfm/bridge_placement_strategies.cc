@@ -42,9 +42,8 @@ bool PlaceByWeakMatches(const colmap::Database& database, const std::vector<cons
                         const WeakMatchOptions& options, BridgePlacementState* state) {
   WeakMatchBridge best;
   for (const SparseModel* model : unplaced) {
-    WeakMatchBridge bridge =
-        FindWeakMatchBridge(database, *model, state->ModelToBridgedRotation(*model), state->DepthRatioScale(*model),
-                            state->placed_frames(), options);
+    WeakMatchBridge bridge = FindWeakMatchBridge(database, *model, state->ModelToBridgedRotation(*model),
+                                                 state->DepthRatioScale(*model), state->placed_frames(), options);
     if (bridge.found && (!best.found || bridge.num_inliers > best.num_inliers)) best = bridge;
   }
   if (!best.found) return false;
@@ -138,9 +137,8 @@ void PlaceRemainingModels(const std::string& database_path, const ModelBridgingO
 void PlaceUnregisteredImages(BridgePlacementState* state) {
   BridgingResult& result = state->result();
   while (true) {
-    const BridgeEdge bridge = state->BestBridgeEdge([&](ImageId id) {
-      return state->ComponentOf(id) == state->reference_component() && !state->IsPlaced(id);
-    });
+    const BridgeEdge bridge = state->BestBridgeEdge(
+        [&](ImageId id) { return state->ComponentOf(id) == state->reference_component() && !state->IsPlaced(id); });
     if (bridge.edge < 0) break;
     state->PlaceImage(bridge.candidate_image, {result.rotations.cam_from_world.at(bridge.candidate_image),
                                                state->placed().at(bridge.placed_image).center});
@@ -155,4 +153,3 @@ void PlaceUnregisteredImages(BridgePlacementState* state) {
 }
 
 }  // namespace colmapx
-

@@ -38,8 +38,7 @@ colmap::Camera BestCamera(colmap::camera_t camera_id, const std::vector<SparseMo
 }
 
 // The placed cameras, with the database's keypoints, as a reconstruction without points.
-void BuildReconstruction(const std::string& database_path, const BridgePlacementState& state,
-                         BridgingResult* result) {
+void BuildReconstruction(const std::string& database_path, const BridgePlacementState& state, BridgingResult* result) {
   const colmap::Database database(database_path);
   colmap::Reconstruction& reconstruction = result->reconstruction;
   std::vector<ImageId> ids;
@@ -76,11 +75,16 @@ void ModelBridgingOptions::Check() const {
 
 const char* PlacementMethodName(PlacementMethod method) {
   switch (method) {
-    case PlacementMethod::kReference: return "reference";
-    case PlacementMethod::kPosePriors: return "pose_priors";
-    case PlacementMethod::kWeakMatches: return "weak_matches";
-    case PlacementMethod::kCoLocatedBridge: return "co_located_bridge";
-    case PlacementMethod::kRotationOnly: return "rotation_only";
+    case PlacementMethod::kReference:
+      return "reference";
+    case PlacementMethod::kPosePriors:
+      return "pose_priors";
+    case PlacementMethod::kWeakMatches:
+      return "weak_matches";
+    case PlacementMethod::kCoLocatedBridge:
+      return "co_located_bridge";
+    case PlacementMethod::kRotationOnly:
+      return "rotation_only";
   }
   return "?";
 }
@@ -97,8 +101,8 @@ BridgingResult BridgeModels(const std::string& database_path, const std::string&
   if (result.graph.edges.empty()) {
     throw std::runtime_error(database_path + ": the view graph has no edges (no verified pairs, models or priors)");
   }
-  result.rotations = AverageRotations(result.graph.edges, options.rotation_averaging,
-                                      result.graph.reference_cam_from_world);
+  result.rotations =
+      AverageRotations(result.graph.edges, options.rotation_averaging, result.graph.reference_cam_from_world);
   BridgePlacementState state(std::move(models), &result);
   if (state.models().empty()) {
     PlaceRotationOnly(&state);
@@ -138,7 +142,8 @@ nlohmann::json BridgesToJson(const BridgingResult& result) {
                                {"inliers_with_placed_points", weak.num_anchor_points},
                                {"inliers_with_own_points", weak.num_candidate_points}};
       if (weak.num_anchor_points == 0 || weak.num_candidate_points == 0) {
-        entry["approximation"] = "one side of the matches has no 3-D points: scale from the ratio of median scene depths";
+        entry["approximation"] =
+            "one side of the matches has no 3-D points: scale from the ratio of median scene depths";
       }
     }
     if (placement.method == PlacementMethod::kCoLocatedBridge) {

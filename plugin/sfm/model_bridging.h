@@ -51,9 +51,9 @@ struct BridgePlacement {
   std::string subject;  // a model path, or an image name for an image no model registered
   std::vector<ImageId> image_ids;
   PlacementMethod method = PlacementMethod::kReference;
-  double confidence = 1.0;  // 1: measured; lower: an assumption
-  double scale = 1.0;       // applied to the model
-  int bridge_edge = -1;     // index into the view graph's edges, -1 for none
+  double confidence = 1.0;     // 1: measured; lower: an assumption
+  double scale = 1.0;          // applied to the model
+  int bridge_edge = -1;        // index into the view graph's edges, -1 for none
   WeakMatchBridge weak_match;  // for kWeakMatches: the image pair and its evidence
 };
 

@@ -155,7 +155,8 @@ std::string PriorPairListText(const std::map<ImageId, std::string>& names,
   std::ostringstream out;
   out << "# Image pairs that need a rotation prior, best first (score = log(1 + inliers) + 2 / (1 + name "
          "distance))\n# NAME1 NAME2\n";
-  for (const PriorPairCandidate& pair : pairs) out << names.at(pair.image_id1) << " " << names.at(pair.image_id2) << "\n";
+  for (const PriorPairCandidate& pair : pairs)
+    out << names.at(pair.image_id1) << " " << names.at(pair.image_id2) << "\n";
   return out.str();
 }
 

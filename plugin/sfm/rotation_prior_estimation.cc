@@ -39,12 +39,9 @@ NamedPairs PairsToEstimate(const std::string& database_path, const std::string& 
 
 // Embeds every image of the pairs (cropped to the network's field of view with its camera's focal length)
 // and returns the pairs' image ids; throws before anything is written when a name is unknown.
-std::vector<std::pair<colmap::image_t, colmap::image_t>> EmbedImagesOfPairs(const NamedPairs& named_pairs,
-                                                                             const colmap::Database& database,
-                                                                             const std::string& database_path,
-                                                                             const std::string& image_path,
-                                                                             const std::string& names_source,
-                                                                             RotationEstimator* estimator) {
+std::vector<std::pair<colmap::image_t, colmap::image_t>> EmbedImagesOfPairs(
+    const NamedPairs& named_pairs, const colmap::Database& database, const std::string& database_path,
+    const std::string& image_path, const std::string& names_source, RotationEstimator* estimator) {
   std::vector<std::pair<colmap::image_t, colmap::image_t>> ids;
   for (const auto& [name1, name2] : named_pairs) {
     for (const std::string& name : {name1, name2}) {
@@ -69,9 +66,9 @@ std::vector<std::pair<colmap::image_t, colmap::image_t>> EmbedImagesOfPairs(cons
 void RotationPriorEstimationOptions::Check() const { CheckOptionPositive("batch_size", batch_size); }
 
 RotationPriorEstimationSummary EstimateRotationPriors(const std::string& database_path, const std::string& image_path,
-                              const std::string& models_path, const std::string& pairs_path,
-                              const PriorPairSelectionOptions& selection,
-                              const RotationPriorEstimationOptions& options) {
+                                                      const std::string& models_path, const std::string& pairs_path,
+                                                      const PriorPairSelectionOptions& selection,
+                                                      const RotationPriorEstimationOptions& options) {
   torch::set_num_threads(EffectiveNumThreads(options.num_threads));
   RequireExistingDatabase(database_path);
   const NamedPairs named_pairs = PairsToEstimate(database_path, models_path, pairs_path, selection);

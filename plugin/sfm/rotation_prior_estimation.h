@@ -11,9 +11,9 @@
 namespace colmapx {
 
 struct RotationPriorEstimationOptions {
-  std::string weights;   // empty: the shipped weights
-  int batch_size = 32;   // pairs per forward pass
-  int num_threads = 2;   // LibTorch threads; <= 0: all
+  std::string weights;  // empty: the shipped weights
+  int batch_size = 32;  // pairs per forward pass
+  int num_threads = 2;  // LibTorch threads; <= 0: all
 
   // Throws std::invalid_argument naming the first bad value.
   void Check() const;
@@ -27,8 +27,8 @@ struct RotationPriorEstimationSummary {
 // `pairs_path` empty: the pairs SelectPriorPairs picks from the models under `models_path`. Validates every
 // name and reads every image before the database is written. Throws std::runtime_error naming the bad file.
 RotationPriorEstimationSummary EstimateRotationPriors(const std::string& database_path, const std::string& image_path,
-                              const std::string& models_path, const std::string& pairs_path,
-                              const PriorPairSelectionOptions& selection,
-                              const RotationPriorEstimationOptions& options);
+                                                      const std::string& models_path, const std::string& pairs_path,
+                                                      const PriorPairSelectionOptions& selection,
+                                                      const RotationPriorEstimationOptions& options);
 
 }  // namespace colmapx

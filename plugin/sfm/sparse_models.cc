@@ -54,9 +54,8 @@ SparseModel ReadModelOfDatabase(const fs::path& folder, const std::map<ImageId, 
     const std::string& name = model.reconstruction.Image(image_id).Name();
     const auto it = database_image_names.find(image_id);
     if (it == database_image_names.end() || it->second != name) {
-      throw std::runtime_error(folder.string() + ": image " + std::to_string(image_id) + " (" + name +
-                               ") is not in " + database_path +
-                               " under that id; the model belongs to another database");
+      throw std::runtime_error(folder.string() + ": image " + std::to_string(image_id) + " (" + name + ") is not in " +
+                               database_path + " under that id; the model belongs to another database");
     }
     model.registered_image_ids.push_back(image_id);
   }

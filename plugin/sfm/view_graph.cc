@@ -14,7 +14,6 @@
 namespace colmapx {
 namespace {
 
-
 bool HasPose(const colmap::TwoViewGeometry& geometry) {
   // 3.8 stores zeros when matching ran without compute_relative_pose (3.9+: identity and t = 0).
   return geometry.qvec.norm() > 0.5 && !(geometry.qvec.tail<3>().norm() == 0.0 && geometry.tvec.norm() == 0.0);
@@ -99,16 +98,16 @@ void AddModelEdges(const std::vector<SparseModel>& models, const ViewGraphOption
   }
 }
 
-void AddPriorEdges(const colmap::Database& database, const std::string& database_path,
-                   const ViewGraphOptions& options, ViewGraph* graph) {
+void AddPriorEdges(const colmap::Database& database, const std::string& database_path, const ViewGraphOptions& options,
+                   ViewGraph* graph) {
   std::vector<colmap::image_pair_t> pair_ids;
   std::vector<colmap::RotationPrior> priors;
   database.ReadAllRotationPriors(&pair_ids, &priors);
   for (size_t k = 0; k < pair_ids.size(); ++k) {
     RelativeRotationEdge edge;
     colmap::Database::PairIdToImagePair(pair_ids[k], &edge.image_id1, &edge.image_id2);
-    const std::string where = database_path + ": rotation prior of images " + std::to_string(edge.image_id1) +
-                              " and " + std::to_string(edge.image_id2);
+    const std::string where = database_path + ": rotation prior of images " + std::to_string(edge.image_id1) + " and " +
+                              std::to_string(edge.image_id2);
     if (!graph->image_names.count(edge.image_id1) || !graph->image_names.count(edge.image_id2)) {
       throw std::runtime_error(where + " names an image that is not in the database");
     }

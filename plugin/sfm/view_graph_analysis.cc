@@ -13,10 +13,9 @@
 
 namespace colmapx {
 
-
 const char* TwoViewConfigName(int config) {
-  static const char* const kNames[] = {"UNDEFINED", "DEGENERATE", "CALIBRATED", "UNCALIBRATED", "PLANAR",
-                                       "PANORAMIC", "PLANAR_OR_PANORAMIC", "WATERMARK", "MULTIPLE"};
+  static const char* const kNames[] = {"UNDEFINED", "DEGENERATE",          "CALIBRATED", "UNCALIBRATED", "PLANAR",
+                                       "PANORAMIC", "PLANAR_OR_PANORAMIC", "WATERMARK",  "MULTIPLE"};
   return config >= 0 && config < 9 ? kNames[config] : "UNKNOWN";
 }
 
@@ -81,9 +80,7 @@ ViewGraphReport AnalyzeViewGraph(const std::string& database_path, const std::st
       report.pairs_between_models.push_back(pair);
     }
   }
-  const auto by_inliers = [](const VerifiedPair& a, const VerifiedPair& b) {
-    return a.num_inliers > b.num_inliers;
-  };
+  const auto by_inliers = [](const VerifiedPair& a, const VerifiedPair& b) { return a.num_inliers > b.num_inliers; };
   std::stable_sort(report.pairs_between_models.begin(), report.pairs_between_models.end(), by_inliers);
   std::stable_sort(report.pairs_of_unregistered.begin(), report.pairs_of_unregistered.end(), by_inliers);
   return report;
@@ -149,11 +146,13 @@ nlohmann::json ReportToJson(const ViewGraphReport& report) {
           {"min_num_inliers", report.min_num_inliers},
           {"num_images", report.image_names.size()},
           {"num_verified_pairs", report.verified_pairs.size()},
-          {"verified_pair_graph", {{"num_components", report.pair_graph.components.size()},
-                                   {"components", ComponentsToJson(report.pair_graph, report)}}},
+          {"verified_pair_graph",
+           {{"num_components", report.pair_graph.components.size()},
+            {"components", ComponentsToJson(report.pair_graph, report)}}},
           {"models", models},
-          {"model_components", {{"num_components", report.model_components.components.size()},
-                                {"components", ComponentsToJson(report.model_components, report)}}},
+          {"model_components",
+           {{"num_components", report.model_components.components.size()},
+            {"components", ComponentsToJson(report.model_components, report)}}},
           {"unregistered_images", unregistered},
           {"pairs_between_model_components", PairsToJson(report.pairs_between_models, report)},
           {"pairs_with_unregistered_images", PairsToJson(report.pairs_of_unregistered, report)}};
@@ -161,14 +160,13 @@ nlohmann::json ReportToJson(const ViewGraphReport& report) {
 
 void PrintReport(const ViewGraphReport& report, std::ostream& out) {
   out << "Database " << report.database_path << ": " << report.image_names.size() << " images, "
-      << report.verified_pairs.size() << " verified pairs with >= " << report.min_num_inliers
-      << " inliers\n\n";
+      << report.verified_pairs.size() << " verified pairs with >= " << report.min_num_inliers << " inliers\n\n";
   out << "Verified-pair graph: " << report.pair_graph.components.size() << " connected component(s)\n";
   out << "  component | images | members\n";
   for (size_t c = 0; c < report.pair_graph.components.size(); ++c) {
     const auto& members = report.pair_graph.components[c];
-    out << "  " << std::setw(9) << c << " | " << std::setw(6) << members.size() << " | "
-        << Names(members, report) << "\n";
+    out << "  " << std::setw(9) << c << " | " << std::setw(6) << members.size() << " | " << Names(members, report)
+        << "\n";
   }
   out << "\nModels in " << (report.models_path.empty() ? "(none given)" : report.models_path) << ": "
       << report.models.size() << "\n";
@@ -178,8 +176,7 @@ void PrintReport(const ViewGraphReport& report, std::ostream& out) {
     out << "  " << std::setw(5) << m << " | " << std::setw(10) << model.registered_image_ids.size() << " | "
         << std::setw(8) << model.num_points3D << " | " << model.path << "\n";
   }
-  out << "Model components (models sharing images joined): " << report.model_components.components.size()
-      << "\n";
+  out << "Model components (models sharing images joined): " << report.model_components.components.size() << "\n";
   out << "Unregistered images: " << report.unregistered_image_ids.size();
   if (!report.unregistered_image_ids.empty()) out << " (" << Names(report.unregistered_image_ids, report) << ")";
   out << "\n\nVerified pairs between model components: " << report.pairs_between_models.size() << "\n";
@@ -188,9 +185,8 @@ void PrintReport(const ViewGraphReport& report, std::ostream& out) {
     out << "  inliers | config              | image 1 -- image 2\n";
     for (size_t i = 0; i < pairs.size() && i < 20; ++i) {
       out << "  " << std::setw(7) << pairs[i].num_inliers << " | " << std::left << std::setw(19)
-          << TwoViewConfigName(pairs[i].config) << std::right << " | "
-          << report.image_names.at(pairs[i].image_id1) << " -- " << report.image_names.at(pairs[i].image_id2)
-          << "\n";
+          << TwoViewConfigName(pairs[i].config) << std::right << " | " << report.image_names.at(pairs[i].image_id1)
+          << " -- " << report.image_names.at(pairs[i].image_id2) << "\n";
     }
     if (pairs.size() > 20) out << "  ... (" << pairs.size() - 20 << " more in the JSON report)\n";
   };
@@ -211,8 +207,7 @@ void PrintReport(const ViewGraphReport& report, std::ostream& out) {
   } else if (num_models == 1 && report.unregistered_image_ids.empty()) {
     out << "one model with every image.\n";
   } else {
-    out << num_models << " model(s); " << report.unregistered_image_ids.size()
-        << " image(s) unregistered.\n";
+    out << num_models << " model(s); " << report.unregistered_image_ids.size() << " image(s) unregistered.\n";
   }
 }
 

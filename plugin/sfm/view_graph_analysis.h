@@ -43,16 +43,15 @@ struct ViewGraphReport {
   std::vector<VerifiedPair> verified_pairs;    // config >= CALIBRATED and >= min_num_inliers
   ConnectedComponents pair_graph;              // all images, joined by verified pairs
   std::vector<ModelSummary> models;
-  ConnectedComponents model_components;        // registered images, joined by shared models
+  ConnectedComponents model_components;  // registered images, joined by shared models
   std::vector<ImageId> unregistered_image_ids;
-  std::vector<VerifiedPair> pairs_between_models;      // both images registered, different components
-  std::vector<VerifiedPair> pairs_of_unregistered;     // at least one image unregistered
+  std::vector<VerifiedPair> pairs_between_models;   // both images registered, different components
+  std::vector<VerifiedPair> pairs_of_unregistered;  // at least one image unregistered
 };
 
 // Throws std::runtime_error naming the file and the problem. `models_path` is a model folder or a folder
 // of model folders (as written by `mapper`); it may be empty to analyse the database alone.
-ViewGraphReport AnalyzeViewGraph(const std::string& database_path, const std::string& models_path,
-                                 int min_num_inliers);
+ViewGraphReport AnalyzeViewGraph(const std::string& database_path, const std::string& models_path, int min_num_inliers);
 
 // The analysis, with its JSON report written to `output_path` unless that is empty.
 ViewGraphReport AnalyzeViewGraph(const std::string& database_path, const std::string& models_path,

@@ -10,8 +10,8 @@ namespace {
 constexpr int kSize = 800;
 
 cv::Scalar ModelColour(int model) {
-  static const cv::Scalar palette[] = {{180, 119, 31}, {14, 127, 255}, {44, 160, 44}, {40, 39, 214},
-                                       {189, 103, 148}, {75, 86, 140}, {194, 119, 227}, {34, 189, 188}};
+  static const cv::Scalar palette[] = {{180, 119, 31},  {14, 127, 255}, {44, 160, 44},   {40, 39, 214},
+                                       {189, 103, 148}, {75, 86, 140},  {194, 119, 227}, {34, 189, 188}};
   return palette[model % 8];
 }
 
@@ -19,8 +19,8 @@ void DashedLine(cv::Mat& image, cv::Point2d a, cv::Point2d b, const cv::Scalar& 
   const double length = cv::norm(b - a);
   const int dashes = std::max(1, static_cast<int>(length / 12.0));
   for (int k = 0; k < dashes; k += 2) {
-    cv::line(image, a + (b - a) * (static_cast<double>(k) / dashes), a + (b - a) * (static_cast<double>(k + 1) / dashes),
-             colour, 2, cv::LINE_AA);
+    cv::line(image, a + (b - a) * (static_cast<double>(k) / dashes),
+             a + (b - a) * (static_cast<double>(k + 1) / dashes), colour, 2, cv::LINE_AA);
   }
 }
 

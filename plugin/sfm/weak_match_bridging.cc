@@ -35,8 +35,9 @@ Eigen::Vector3d BridgedCenter(const colmap::Image& image, const PlacedModelFrame
   return frame.scale * frame.rotation * image.ProjectionCenter() + frame.offset;
 }
 
-WeakMatchBridge TryPair(const CandidatePair& pair, const SparseModel& candidate, const Eigen::Matrix3d& candidate_rotation,
-                        double fallback_scale, const WeakMatchOptions& options) {
+WeakMatchBridge TryPair(const CandidatePair& pair, const SparseModel& candidate,
+                        const Eigen::Matrix3d& candidate_rotation, double fallback_scale,
+                        const WeakMatchOptions& options) {
   WeakMatchBridge bridge;
   const colmap::Reconstruction& model_i = candidate.reconstruction;
   const colmap::Reconstruction& model_j = pair.anchor_frame->model->reconstruction;
@@ -50,7 +51,8 @@ WeakMatchBridge TryPair(const CandidatePair& pair, const SparseModel& candidate,
     rays.push_back({Ray(camera_i, image_i.Point2D(match.point2D_idx1).XY()),
                     Ray(camera_j, image_j.Point2D(match.point2D_idx2).XY())});
   }
-  const Eigen::Matrix3d R_i = BridgedRotation(image_i, candidate_rotation), R_j = BridgedRotation(image_j, pair.anchor_frame->rotation);
+  const Eigen::Matrix3d R_i = BridgedRotation(image_i, candidate_rotation),
+                        R_j = BridgedRotation(image_j, pair.anchor_frame->rotation);
   const KnownRotationTranslation translation = EstimateKnownRotationTranslation(R_i, R_j, rays, options.translation);
   if (!translation.found) return bridge;
   const Eigen::Vector3d center_j = BridgedCenter(image_j, *pair.anchor_frame);
@@ -60,8 +62,9 @@ WeakMatchBridge TryPair(const CandidatePair& pair, const SparseModel& candidate,
     const colmap::FeatureMatch& match = pair.matches[translation.inliers[k]];
     const colmap::Point2D& point_j = image_j.Point2D(match.point2D_idx2);
     if (point_j.HasPoint3D()) {
-      const Eigen::Vector3d world = pair.anchor_frame->scale * pair.anchor_frame->rotation * model_j.Point3D(point_j.Point3DId()).XYZ() +
-                                    pair.anchor_frame->offset;
+      const Eigen::Vector3d world =
+          pair.anchor_frame->scale * pair.anchor_frame->rotation * model_j.Point3D(point_j.Point3DId()).XYZ() +
+          pair.anchor_frame->offset;
       lengths.push_back((R_j * (world - center_j)).z() / translation.depth_j[k]);
     }
   }
@@ -72,7 +75,8 @@ WeakMatchBridge TryPair(const CandidatePair& pair, const SparseModel& candidate,
     const colmap::FeatureMatch& match = pair.matches[translation.inliers[k]];
     const colmap::Point2D& point_i = image_i.Point2D(match.point2D_idx1);
     if (!point_i.HasPoint3D()) continue;
-    const double model_depth = (image_i.RotationMatrix() * model_i.Point3D(point_i.Point3DId()).XYZ() + image_i.Tvec()).z();
+    const double model_depth =
+        (image_i.RotationMatrix() * model_i.Point3D(point_i.Point3DId()).XYZ() + image_i.Tvec()).z();
     if (model_depth > 0) scales.push_back(translation.depth_i[k] / model_depth);  // times the length, below
   }
   bridge.num_candidate_points = static_cast<int>(scales.size());
@@ -89,7 +93,8 @@ WeakMatchBridge TryPair(const CandidatePair& pair, const SparseModel& candidate,
   bridge.anchor_image = pair.anchor;
   bridge.num_matches = static_cast<int>(pair.matches.size());
   bridge.num_inliers = static_cast<int>(translation.inliers.size());
-  bridge.frame = {&candidate, candidate_rotation, scale, center_i - scale * candidate_rotation * image_i.ProjectionCenter()};
+  bridge.frame = {&candidate, candidate_rotation, scale,
+                  center_i - scale * candidate_rotation * image_i.ProjectionCenter()};
   bridge.confidence = std::isfinite(length) && !scales.empty() ? kPointsBothSidesConfidence : kPointsOneSideConfidence;
   return bridge;
 }
@@ -105,11 +110,13 @@ WeakMatchBridge FindWeakMatchBridge(const colmap::Database& database, const Spar
       for (const ImageId j : frame.model->registered_image_ids) {
         if (i == j || !database.ExistsMatches(i, j)) continue;
         colmap::FeatureMatches matches = database.ReadMatches(i, j);  // oriented (i, j)
-        if (static_cast<int>(matches.size()) >= options.min_matches) pairs.push_back({i, &frame, j, std::move(matches)});
+        if (static_cast<int>(matches.size()) >= options.min_matches)
+          pairs.push_back({i, &frame, j, std::move(matches)});
       }
     }
   }
-  std::sort(pairs.begin(), pairs.end(), [](const auto& a, const auto& b) { return a.matches.size() > b.matches.size(); });
+  std::sort(pairs.begin(), pairs.end(),
+            [](const auto& a, const auto& b) { return a.matches.size() > b.matches.size(); });
   if (static_cast<int>(pairs.size()) > options.max_pairs_tried) pairs.resize(options.max_pairs_tried);
   WeakMatchBridge best;
   for (const CandidatePair& pair : pairs) {

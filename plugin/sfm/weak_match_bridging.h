@@ -11,8 +11,8 @@
 #include <Eigen/Core>
 
 #include "base/database.h"
-#include "priors/known_rotation_translation.h"
 #include "plugin/sfm/sparse_models.h"
+#include "priors/known_rotation_translation.h"
 
 namespace colmapx {
 
@@ -25,8 +25,8 @@ struct PlacedModelFrame {
 };
 
 struct WeakMatchOptions {
-  int min_matches = 8;        // raw feature matches of an image pair to try it
-  int max_pairs_tried = 10;   // the pairs with most matches
+  int min_matches = 8;       // raw feature matches of an image pair to try it
+  int max_pairs_tried = 10;  // the pairs with most matches
   KnownRotationTranslationOptions translation;
 
   // Throws std::invalid_argument naming the first bad value.
@@ -38,7 +38,7 @@ struct WeakMatchBridge {
   ImageId candidate_image = 0, anchor_image = 0;
   int num_matches = 0, num_inliers = 0;
   int num_anchor_points = 0, num_candidate_points = 0;  // inliers whose feature has a 3-D point
-  PlacedModelFrame frame;  // where the candidate model goes
+  PlacedModelFrame frame;                               // where the candidate model goes
   double confidence = 0.0;
 };
 

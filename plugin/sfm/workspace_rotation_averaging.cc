@@ -58,8 +58,8 @@ std::string EdgesCsv(const WorkspaceRotations& rotations) {
   for (size_t e = 0; e < graph.edges.size(); ++e) {
     const RelativeRotationEdge& edge = graph.edges[e];
     out << edge.image_id1 << "," << edge.image_id2 << "," << graph.image_names.at(edge.image_id1) << ","
-        << graph.image_names.at(edge.image_id2) << "," << EdgeSourceName(edge.source) << ","
-        << RadToDeg(edge.sigma_rad) << "," << edge.num_inliers << "," << rotations.result.edge_residual_deg[e] << ","
+        << graph.image_names.at(edge.image_id2) << "," << EdgeSourceName(edge.source) << "," << RadToDeg(edge.sigma_rad)
+        << "," << edge.num_inliers << "," << rotations.result.edge_residual_deg[e] << ","
         << (rotations.result.edge_is_inlier[e] ? 1 : 0) << "\n";
   }
   return out.str();

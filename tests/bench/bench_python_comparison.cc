@@ -20,7 +20,8 @@ namespace fs = std::filesystem;
 
 void WriteFloats(const fs::path& path, const torch::Tensor& tensor) {
   const torch::Tensor t = tensor.to(torch::kFloat32).contiguous();
-  std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(t.data_ptr<float>()), t.numel() * sizeof(float));
+  std::ofstream(path, std::ios::binary)
+      .write(reinterpret_cast<const char*>(t.data_ptr<float>()), t.numel() * sizeof(float));
 }
 
 }  // namespace
@@ -49,8 +50,8 @@ int main(int argc, char** argv) {
   const torch::Tensor output = network(images1, images2);
   const auto start = std::chrono::steady_clock::now();
   for (int k = 0; k < repeats; ++k) network(images1, images2);
-  const double cpp_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() /
-                        repeats / batch;
+  const double cpp_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() / repeats / batch;
   WriteFloats(folder / "images1.f32", images1);
   WriteFloats(folder / "images2.f32", images2);
   WriteFloats(folder / "cpp_output.f32", output);
@@ -62,14 +63,17 @@ int main(int argc, char** argv) {
   }
   std::ifstream stream(folder / "python.json");
   const nlohmann::json python = nlohmann::json::parse(stream);
-  const double python_ms = python["ms_per_pair"], flops = python["flops_per_pair"], difference = python["max_abs_difference"];
+  const double python_ms = python["ms_per_pair"], flops = python["flops_per_pair"],
+               difference = python["max_abs_difference"];
   std::printf("\n%s network, batch %d, %d threads, same weights and inputs (PyTorch %s):\n\n", spec.c_str(), batch,
               threads, python["torch_version"].get<std::string>().c_str());
-  std::printf("| implementation | forward ms/pair | GFLOP/pair | GFLOP/s | ratio to LibTorch | max output difference |\n");
+  std::printf(
+      "| implementation | forward ms/pair | GFLOP/pair | GFLOP/s | ratio to LibTorch | max output difference |\n");
   std::printf("|---|---:|---:|---:|---:|---:|\n");
   std::printf("| LibTorch C++ (ours) | %.1f | %.2f | %.1f | 1.00 | |\n", cpp_ms, flops / 1e9, flops / 1e6 / cpp_ms);
   std::printf("| PyTorch-Python eager | %.1f | %.2f | %.1f | %.2f | %.1e %s |\n", python_ms, flops / 1e9,
-              flops / 1e6 / python_ms, python_ms / cpp_ms, difference, difference <= 1e-4 ? "(<= 1e-4)" : "(EXCEEDS 1e-4)");
+              flops / 1e6 / python_ms, python_ms / cpp_ms, difference,
+              difference <= 1e-4 ? "(<= 1e-4)" : "(EXCEEDS 1e-4)");
   fs::remove_all(folder);
   return difference <= 1e-4 ? 0 : 1;
 }

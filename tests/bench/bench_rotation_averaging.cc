@@ -23,8 +23,7 @@ void Row(const char* method, int cameras, size_t edges, Solve solve,
   const std::vector<double> errors = AlignedErrorsDeg(rotations, truth);
   const double mean = std::accumulate(errors.begin(), errors.end(), 0.0) / errors.size();
   std::printf("| %6d | %7zu | %-22s | %8.2f | %7.2fx | %8.3f | %8.3f | %8.3f |\n", cameras, edges, method, seconds,
-              baseline_seconds > 0 ? seconds / baseline_seconds : 1.0, errors[errors.size() / 2], mean,
-              errors.back());
+              baseline_seconds > 0 ? seconds / baseline_seconds : 1.0, errors[errors.size() / 2], mean, errors.back());
   std::fflush(stdout);
   if (seconds_out) *seconds_out = seconds;
 }
@@ -40,14 +39,17 @@ int main(int argc, char** argv) {
   for (const int n : sizes) {
     const colmapx::testing::SyntheticGraph graph = colmapx::testing::MakeGraph(n, 20, 1.0, 0.05, 42);
     double l2_seconds = 0.0;
-    Row("chordal L2 (baseline)", n, graph.edges.size(),
-        [&] { return colmapx::ChordalL2Rotations(graph.edges); }, graph.truth, 0.0, &l2_seconds);
+    Row(
+        "chordal L2 (baseline)", n, graph.edges.size(), [&] { return colmapx::ChordalL2Rotations(graph.edges); },
+        graph.truth, 0.0, &l2_seconds);
     colmapx::RotationAveragingOptions options;
-    Row("robust (ours)", n, graph.edges.size(),
+    Row(
+        "robust (ours)", n, graph.edges.size(),
         [&] { return colmapx::AverageRotations(graph.edges, options).cam_from_world; }, graph.truth, l2_seconds,
         nullptr);
     options.refine_with_ceres = false;
-    Row("robust, no Ceres stage", n, graph.edges.size(),
+    Row(
+        "robust, no Ceres stage", n, graph.edges.size(),
         [&] { return colmapx::AverageRotations(graph.edges, options).cam_from_world; }, graph.truth, l2_seconds,
         nullptr);
   }

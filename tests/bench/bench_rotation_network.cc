@@ -98,8 +98,12 @@ int main(int argc, char** argv) {
   torch::set_num_threads(threads);
   colmapx::KeepFreedMemoryForReuse();  // as the colmap-extended commands run; the last table compares
   std::printf("threads: %d, training batch: %d\n\n", threads, batch);
-  std::printf("| preset  | params M | train ms/pair | of which embedding | full forward ms/pair | pair head ms/pair (embedded) | masked encoder ms/pair |\n");
-  std::printf("|---------|---------:|--------------:|-------------------:|---------------------:|-----------------------------:|-----------------------:|\n");
+  std::printf(
+      "| preset  | params M | train ms/pair | of which embedding | full forward ms/pair | pair head ms/pair (embedded) "
+      "| masked encoder ms/pair |\n");
+  std::printf(
+      "|---------|---------:|--------------:|-------------------:|---------------------:|-----------------------------:"
+      "|-----------------------:|\n");
   std::vector<AllPairsRow> rows;
   std::vector<MemoryReuseRow> memory_rows;
   for (const std::string& preset : presets) {
@@ -110,8 +114,8 @@ int main(int argc, char** argv) {
     for (const auto& p : network->parameters()) parameters += p.numel();
     const int s = config.image_size;
     const torch::Tensor images1 = torch::randn({batch, 3, s, s}), images2 = torch::randn({batch, 3, s, s});
-    const torch::Tensor target = torch::nn::functional::normalize(
-        torch::randn({batch, 4}), torch::nn::functional::NormalizeFuncOptions().dim(1));
+    const torch::Tensor target = torch::nn::functional::normalize(torch::randn({batch, 4}),
+                                                                  torch::nn::functional::NormalizeFuncOptions().dim(1));
     torch::optim::Adam optimizer(network->parameters(), torch::optim::AdamOptions(5e-4).eps(1e-10));
     network->train();
     const auto train_step = [&] {
@@ -122,10 +126,13 @@ int main(int argc, char** argv) {
     const double train = MillisecondsPer(2, train_step) / batch;
     memory_rows.push_back(CompareMemoryReuse("cascaded " + preset, batch, train_step));
     // The backbone's share of a training step: forward and backward of both images' embeddings only.
-    const double train_embedding = MillisecondsPer(2, [&] {
-                                     optimizer.zero_grad();
-                                     (network->Embed(images1).mean() + network->Embed(images2).mean()).backward();
-                                   }) / batch;
+    const double train_embedding =
+        MillisecondsPer(2,
+                        [&] {
+                          optimizer.zero_grad();
+                          (network->Embed(images1).mean() + network->Embed(images2).mean()).backward();
+                        }) /
+        batch;
     network->eval();
     torch::NoGradGuard no_grad;
     const torch::Tensor one1 = images1.slice(0, 0, 1), one2 = images2.slice(0, 0, 1);
@@ -141,7 +148,8 @@ int main(int argc, char** argv) {
   std::printf("\nAll %d pairs of %d images (batches of 32 pairs):\n\n", kImages * (kImages - 1) / 2, kImages);
   std::printf("| preset | embedding cache on, s | off, s | speed-up |\n|---|---:|---:|---:|\n");
   for (const AllPairsRow& row : rows) {
-    std::printf("| %s | %.2f | %.2f | %.1fx |\n", row.preset.c_str(), row.cached, row.uncached, row.uncached / row.cached);
+    std::printf("| %s | %.2f | %.2f | %.1fx |\n", row.preset.c_str(), row.cached, row.uncached,
+                row.uncached / row.cached);
   }
 
   {  // DenseCorrVol compact: the same data path, its own loss

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <random>
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 namespace colmapx {
 namespace {
@@ -64,8 +64,7 @@ TEST(RotationConventions, RelativeRotationMapsCamera1ToCamera2) {
     const Eigen::Vector3d x1 = R1 * X + t1, x2 = R2 * X + t2;
     const Eigen::Matrix3d R_rel = RelativeRotation(R1, R2);
     EXPECT_LT((R_rel * (x1 - t1) - (x2 - t2)).norm(), 1e-12);
-    const QuaternionWxyz q_rel =
-        RelativeRotation(QuaternionFromRotationMatrix(R1), QuaternionFromRotationMatrix(R2));
+    const QuaternionWxyz q_rel = RelativeRotation(QuaternionFromRotationMatrix(R1), QuaternionFromRotationMatrix(R2));
     ExpectMatrixNear(RotationMatrixFromQuaternion(q_rel), R_rel);
     EXPECT_LT((R1 * CameraCenter(R1, t1) + t1).norm(), 1e-12);
   }

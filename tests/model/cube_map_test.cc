@@ -19,12 +19,18 @@ namespace {
 // OpenGL 4.6, table 8.19, inverted: the direction through face pixel (s, t) in [-1, 1]^2 (t down the rows).
 Eigen::Vector3d GlDirectionOfFacePixel(int face, double s, double t) {
   switch (face) {
-    case 0: return {1, -t, -s};
-    case 1: return {-1, -t, s};
-    case 2: return {s, 1, t};
-    case 3: return {s, -1, -t};
-    case 4: return {s, -t, 1};
-    default: return {-s, -t, -1};
+    case 0:
+      return {1, -t, -s};
+    case 1:
+      return {-1, -t, s};
+    case 2:
+      return {s, 1, t};
+    case 3:
+      return {s, -1, -t};
+    case 4:
+      return {s, -t, 1};
+    default:
+      return {-s, -t, -1};
   }
 }
 
@@ -60,8 +66,10 @@ TEST(CubeMap, KtxRoundTripKeepsValuesToTheFormatsPrecision) {
       for (int c = 0; c < 8; ++c) {
         for (int k = 0; k < 3; ++k) {
           const float expected = std::max(0.0f, faces[face].at<cv::Vec3f>(r, c)[k]);
-          // 5-bit (blue) / 6-bit mantissas: relative error <= 2^-6 / 2^-7; denormals within half a step (2^-20 for blue).
-          EXPECT_NEAR(read[face].at<cv::Vec3f>(r, c)[k], expected, expected / 60.0 + 1e-6) << face << " " << r << " " << c;
+          // 5-bit (blue) / 6-bit mantissas: relative error <= 2^-6 / 2^-7; denormals within half a step (2^-20 for
+          // blue).
+          EXPECT_NEAR(read[face].at<cv::Vec3f>(r, c)[k], expected, expected / 60.0 + 1e-6)
+              << face << " " << r << " " << c;
         }
       }
     }
@@ -86,7 +94,8 @@ TEST(CubeMap, PanoramaPixelsSampleTheFaceOfTheirGlDirection) {
 }
 
 TEST(CubeMap, PanoramaPixelDirectionInvertsDirectionPixel) {
-  for (const Eigen::Vector3d& d : {Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(1, -1, 0.3), Eigen::Vector3d(-2, 0.5, -1)}) {
+  for (const Eigen::Vector3d& d :
+       {Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(1, -1, 0.3), Eigen::Vector3d(-2, 0.5, -1)}) {
     const Eigen::Vector2d pixel = PanoramaPixelOfDirection(d, 512, 256);
     EXPECT_LT((PanoramaDirectionOfPixel(pixel.x(), pixel.y(), 512, 256) - d.normalized()).norm(), 1e-9);
   }

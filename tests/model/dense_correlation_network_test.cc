@@ -8,8 +8,8 @@
 
 #include "model/network_input.h"
 #include "model/panorama_crops.h"
-#include "model/parameter_transfer.h"
 #include "model/panorama_pairs.h"
+#include "model/parameter_transfer.h"
 #include "model/rotation_estimator.h"
 #include "model/rotation_training.h"
 #include "model/rotation_weights.h"
@@ -86,12 +86,16 @@ TEST(DenseCorrVol, TrainingLoopFitsAFewPairs) {
   options.batch_size = 4;
   options.learning_rate = 1e-3;
   options.swap_augmentation = false;
-  const double before = model.Loss(NormalizeForNetwork(data.images1), NormalizeForNetwork(data.images2),
-                                   data.cam2_from_cam1, data.views_deg).item<double>();
+  const double before = model
+                            .Loss(NormalizeForNetwork(data.images1), NormalizeForNetwork(data.images2),
+                                  data.cam2_from_cam1, data.views_deg)
+                            .item<double>();
   TrainNetwork(model, data, PairDataset(), options);
   model.Module().train();
-  const double after = model.Loss(NormalizeForNetwork(data.images1), NormalizeForNetwork(data.images2),
-                                  data.cam2_from_cam1, data.views_deg).item<double>();
+  const double after = model
+                           .Loss(NormalizeForNetwork(data.images1), NormalizeForNetwork(data.images2),
+                                 data.cam2_from_cam1, data.views_deg)
+                           .item<double>();
   // Three 360-way cross-entropies start near 3 ln 360 = 17.7; memorizing 4 pairs drives them far down.
   EXPECT_GT(before, 14.0);
   EXPECT_LT(after, 0.5 * before);

@@ -8,12 +8,11 @@
 #include <Eigen/Dense>
 #include <opencv2/imgproc.hpp>
 
-#include "model/panorama_pairs.h"
 #include "common/units.h"
+#include "model/panorama_pairs.h"
 
 namespace colmapx {
 namespace {
-
 
 // Yaw > 0 turns right (+x), pitch > 0 looks up (-y) in the panorama frame (x right, y down, z forward).
 Eigen::Vector3d ExpectedViewingDirection(double yaw_deg, double pitch_deg) {
@@ -37,7 +36,7 @@ TEST(PanoramaCrops, CropCentreLooksAlongYawAndPitch) {
 TEST(PanoramaCrops, DirectionsMapToEquirectangularPixels) {
   const int w = 512, h = 256;
   EXPECT_LT((PanoramaPixelOfDirection({0, 0, 1}, w, h) - Eigen::Vector2d(255.5, 127.5)).norm(), 1e-9);
-  EXPECT_LT((PanoramaPixelOfDirection({1, 0, 0}, w, h) - Eigen::Vector2d(383.5, 127.5)).norm(), 1e-9);  // right
+  EXPECT_LT((PanoramaPixelOfDirection({1, 0, 0}, w, h) - Eigen::Vector2d(383.5, 127.5)).norm(), 1e-9);      // right
   EXPECT_LT((PanoramaPixelOfDirection({0, -1, 1e-12}, w, h) - Eigen::Vector2d(255.5, -0.5)).norm(), 1e-6);  // up
 }
 
@@ -94,7 +93,6 @@ TEST(PanoramaCrops, GroundTruthMapsAMarkerBearingFromCropOneToCropTwo) {
   // And the inverse does not: the test can tell the direction of the rotation.
   EXPECT_GT(RadToDeg(std::acos(std::min(1.0, (cam2_from_cam1.transpose() * b1).dot(b2)))), 10.0);
 }
-
 
 }  // namespace
 }  // namespace colmapx

@@ -40,8 +40,9 @@ TEST(PanoramaPairGenerator, WritesCropsAndAManifestOfTheRequestedClasses) {
   EXPECT_EQ(counts[OverlapClass::kNone], 1);
   // A folder that is not ours is not overwritten, and nothing is left half-written.
   fs::create_directories(folder / "user_folder");
-  const auto refused = RunCommand(testing::ColmapExtended() + " panorama_pair_generator --input_path " +
-                                  (folder / "panoramas").string() + " --output_path " + (folder / "user_folder").string());
+  const auto refused =
+      RunCommand(testing::ColmapExtended() + " panorama_pair_generator --input_path " +
+                 (folder / "panoramas").string() + " --output_path " + (folder / "user_folder").string());
   EXPECT_NE(refused.exit_code, 0);
   EXPECT_NE(refused.output.find("not overwriting"), std::string::npos) << refused.output;
   EXPECT_EQ(testing::EntriesStartingWith(folder, "user_folder."), std::vector<std::string>());
@@ -56,7 +57,8 @@ TEST(PanoramaPairGenerator, ThePanoramaListsSplitColumnChoosesThePanoramas) {
   list << "panorama_id,scene_id,kind,view,file,split\n";
   for (const std::string name : {"a", "b", "c"}) {
     cv::imwrite((folder / "panoramas" / (name + ".png")).string(), panorama);
-    list << name << "," << name << ",indoor,0,panoramas/" << name << ".png," << (name == "b" ? "test" : "train") << "\n";
+    list << name << "," << name << ",indoor,0,panoramas/" << name << ".png," << (name == "b" ? "test" : "train")
+         << "\n";
   }
   list.close();
   const auto generate = [&](const std::string& split, const std::string& output) {
@@ -66,7 +68,8 @@ TEST(PanoramaPairGenerator, ThePanoramaListsSplitColumnChoosesThePanoramas) {
   };
   const auto test = generate("test", "test_pairs");
   ASSERT_EQ(test.exit_code, 0) << test.output;
-  for (const PairRecord& p : ReadPairManifest((folder / "test_pairs/pairs.csv").string())) EXPECT_EQ(p.panorama_id, "b");
+  for (const PairRecord& p : ReadPairManifest((folder / "test_pairs/pairs.csv").string()))
+    EXPECT_EQ(p.panorama_id, "b");
   const auto train = generate("train", "train_pairs");
   ASSERT_EQ(train.exit_code, 0) << train.output;
   std::set<std::string> train_panoramas;

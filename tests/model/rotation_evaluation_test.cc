@@ -9,9 +9,11 @@ namespace colmapx {
 namespace {
 
 TEST(RotationEvaluation, TableMatchesAHandComputedExample) {
-  const std::vector<EvaluatedPair> pairs = {
-      {OverlapClass::kLarge, true, 1.0}, {OverlapClass::kLarge, true, 3.0}, {OverlapClass::kLarge, true, 20.0},
-      {OverlapClass::kNone, true, 100.0}, {OverlapClass::kNone, false, 0.0}};
+  const std::vector<EvaluatedPair> pairs = {{OverlapClass::kLarge, true, 1.0},
+                                            {OverlapClass::kLarge, true, 3.0},
+                                            {OverlapClass::kLarge, true, 20.0},
+                                            {OverlapClass::kNone, true, 100.0},
+                                            {OverlapClass::kNone, false, 0.0}};
   const std::vector<ErrorTableRow> rows = SummarizeErrors("m", pairs);
   ASSERT_EQ(rows.size(), 3u);  // Large, None, all (no Small pairs)
   EXPECT_EQ(rows[0].overlap, "Large");

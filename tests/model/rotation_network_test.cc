@@ -70,8 +70,8 @@ TEST(RotationNetwork, EncoderMaskZeroesWithinImageAttention) {
   layer->eval();
   const int n = 6;
   const torch::Tensor tokens = torch::randn({2 * n, 1, 32});
-  const auto [attended, weights] =
-      layer->attention->forward(tokens, tokens, tokens, torch::Tensor(), /*need_weights=*/true, CrossImageAttentionMask(n));
+  const auto [attended, weights] = layer->attention->forward(tokens, tokens, tokens, torch::Tensor(),
+                                                             /*need_weights=*/true, CrossImageAttentionMask(n));
   ASSERT_EQ(weights.sizes(), torch::IntArrayRef({1, 2 * n, 2 * n}));
   for (int i = 0; i < 2 * n; ++i) {
     for (int j = 0; j < 2 * n; ++j) {
@@ -142,10 +142,9 @@ TEST(RotationNetwork, OneTrainingStepReachesEveryParameter) {
   network->train();
   std::vector<torch::Tensor> before;
   for (const auto& parameter : network->parameters()) before.push_back(parameter.detach().clone());
-  torch::optim::Adam optimizer(network->parameters(),
-                               torch::optim::AdamOptions(5e-4).betas({0.9, 0.999}).eps(1e-10));
-  const torch::Tensor target = torch::nn::functional::normalize(
-      torch::randn({3, 4}), torch::nn::functional::NormalizeFuncOptions().dim(1));
+  torch::optim::Adam optimizer(network->parameters(), torch::optim::AdamOptions(5e-4).betas({0.9, 0.999}).eps(1e-10));
+  const torch::Tensor target =
+      torch::nn::functional::normalize(torch::randn({3, 4}), torch::nn::functional::NormalizeFuncOptions().dim(1));
   const torch::Tensor loss =
       SignInvariantQuaternionLoss(network(torch::randn({3, 3, 128, 128}), torch::randn({3, 3, 128, 128})), target);
   optimizer.zero_grad();

@@ -19,9 +19,9 @@ TEST(SiftBaseline, RecoversTheRotationOfAnOverlappingPairAndFailsOnBlankImages) 
   const cv::Mat panorama = testing::SyntheticPanorama(3, 1024);
   const CropView v1{10.0, 5.0}, v2{35.0, -5.0};
   const int size = 256;
-  const SiftRotationEstimate estimate = EstimateRotationWithSift(RenderPerspectiveCrop(panorama, v1, size, 90.0),
-                                                                 RenderPerspectiveCrop(panorama, v2, size, 90.0),
-                                                                 CropFocalLengthPx(size, 90.0));
+  const SiftRotationEstimate estimate =
+      EstimateRotationWithSift(RenderPerspectiveCrop(panorama, v1, size, 90.0),
+                               RenderPerspectiveCrop(panorama, v2, size, 90.0), CropFocalLengthPx(size, 90.0));
   ASSERT_TRUE(estimate.has_estimate);
   EXPECT_LT(GeodesicErrorDeg(estimate.cam2_from_cam1, CropPairRotation(v1, v2)), 1.0);
   const cv::Mat blank(size, size, CV_8UC3, cv::Scalar(90, 90, 90));

@@ -7,8 +7,8 @@
 #include <ceres/rotation.h>
 #include <glog/logging.h>
 #include <gtest/gtest.h>
-#include <opencv2/calib3d.hpp>
 #include <torch/torch.h>
+#include <opencv2/calib3d.hpp>
 
 #include "base/database.h"
 #include "base/pose.h"
@@ -74,17 +74,16 @@ TEST(LinkedLibraries, ColmapTorchOpenCvAndCeresShareOneProcess) {
   double estimate[3] = {0.0, 0.0, 0.0};
   for (int i = 0; i < 5; ++i) {
     const Eigen::Vector3d v(normal(rng), normal(rng), normal(rng));
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<RotatedVectorResidual, 3, 3>(
-                                 new RotatedVectorResidual(v, R * v)),
-                             nullptr, estimate);
+    problem.AddResidualBlock(
+        new ceres::AutoDiffCostFunction<RotatedVectorResidual, 3, 3>(new RotatedVectorResidual(v, R * v)), nullptr,
+        estimate);
   }
   ceres::Solver::Options options;
   options.logging_type = ceres::SILENT;
   ceres::Solver::Summary summary;
   ceres::Solve(options, &problem, &summary);
   // 1e-4 deg: the acos of the geodesic error cannot resolve less than about 1e-6 deg.
-  EXPECT_LT(GeodesicErrorDeg(RotationMatrixFromAngleAxis(Eigen::Vector3d(estimate)), R), 1e-4)
-      << summary.BriefReport();
+  EXPECT_LT(GeodesicErrorDeg(RotationMatrixFromAngleAxis(Eigen::Vector3d(estimate)), R), 1e-4) << summary.BriefReport();
 }
 
 }  // namespace

@@ -49,8 +49,8 @@ TEST_F(RotationPriorIo, EveryFormatRoundTripsIntoADatabaseWithOtherIds) {
 
     colmap::Database from(source_), to(target);
     EXPECT_EQ(to.NumRotationPriors(), 3u) << format;
-    for (const auto& [name1, name2] : std::vector<std::pair<std::string, std::string>>{
-             {"a.png", "b.png"}, {"c.png", "a.png"}, {"b.png", "d.png"}}) {
+    for (const auto& [name1, name2] :
+         std::vector<std::pair<std::string, std::string>>{{"a.png", "b.png"}, {"c.png", "a.png"}, {"b.png", "d.png"}}) {
       const colmap::RotationPrior original =
           from.ReadRotationPrior(from.ReadImageWithName(name1).ImageId(), from.ReadImageWithName(name2).ImageId());
       const colmap::RotationPrior imported =
@@ -69,7 +69,9 @@ TEST_F(RotationPriorIo, EveryFormatRoundTripsIntoADatabaseWithOtherIds) {
 TEST_F(RotationPriorIo, UnknownImageFailsAndWritesNothing) {
   const std::string exported = (folder_ / "export").string();
   ASSERT_EQ(RunCommand(testing::ColmapExtended() + " rotation_prior_exporter --database_path " + source_ +
-                       " --output_path " + exported).exit_code, 0);
+                       " --output_path " + exported)
+                .exit_code,
+            0);
   const std::string target = (folder_ / "target.db").string();
   MakeDatabaseWithImages(target, {"a.png", "b.png", "c.png"});  // no d.png
   const auto run = RunCommand(testing::ColmapExtended() + " rotation_prior_importer --database_path " + target +

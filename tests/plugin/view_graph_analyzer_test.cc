@@ -14,15 +14,14 @@ namespace {
 
 using testing::RunCommand;
 
-
 class ViewGraphAnalyzer : public ::testing::Test {
  protected:
   void SetUp() override {
     folder_ = testing::ScratchFolder(std::string("ViewGraphAnalyzer_") +
                                      ::testing::UnitTest::GetInstance()->current_test_info()->name());
     database_path_ = (folder_ / "database.db").string();
-    testing::MakeDatabaseWithImages(database_path_, {"img1.png", "img2.png", "img3.png", "img4.png", "img5.png",
-                                                     "img6.png"});
+    testing::MakeDatabaseWithImages(database_path_,
+                                    {"img1.png", "img2.png", "img3.png", "img4.png", "img5.png", "img6.png"});
     colmap::Database database(database_path_);
     const auto add_pair = [&](colmap::image_t a, colmap::image_t b, int inliers, int config) {
       colmap::TwoViewGeometry geometry;
@@ -47,9 +46,8 @@ class ViewGraphAnalyzer : public ::testing::Test {
 
 TEST_F(ViewGraphAnalyzer, ReportsComponentsUnregisteredImagesAndPairsBetweenModels) {
   const std::string json_path = (folder_ / "report.json").string();
-  const auto run = RunCommand(testing::ColmapExtended() + " view_graph_analyzer --database_path " +
-                              database_path_ + " --input_path " + (folder_ / "sparse").string() +
-                              " --output_path " + json_path);
+  const auto run = RunCommand(testing::ColmapExtended() + " view_graph_analyzer --database_path " + database_path_ +
+                              " --input_path " + (folder_ / "sparse").string() + " --output_path " + json_path);
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_NE(run.output.find("Verified-pair graph: 1 connected component(s)"), std::string::npos) << run.output;
   EXPECT_NE(run.output.find("WATERMARK"), std::string::npos) << run.output;
@@ -107,7 +105,6 @@ TEST_F(ViewGraphAnalyzer, FailsClearlyOnBadInputAndWritesNothing) {
   EXPECT_NE(run.output.find("belongs to another database"), std::string::npos) << run.output;
   EXPECT_FALSE(std::filesystem::exists(json_path));
 }
-
 
 }  // namespace
 }  // namespace colmapx

@@ -11,11 +11,11 @@
 
 #include "base/database.h"
 #include "base/reconstruction.h"
-#include "priors/known_rotation_translation.h"
-#include "plugin/sfm/model_bridging.h"
 #include "common/rotation_conventions.h"
-#include "tests/support/test_support.h"
 #include "common/units.h"
+#include "plugin/sfm/model_bridging.h"
+#include "priors/known_rotation_translation.h"
+#include "tests/support/test_support.h"
 
 namespace colmapx {
 namespace {
@@ -51,14 +51,17 @@ class WeakMatchScene : public ::testing::Test {
     std::normal_distribution<double> pixel_noise(0.0, 0.3);
     const auto cloud = [&](const Eigen::Vector3d& centre, const Eigen::Vector3d& extent, int count) {
       for (int k = 0; k < count; ++k) {
-        points_.push_back(centre + Eigen::Vector3d(u(random) - 0.5, u(random) - 0.5, u(random) - 0.5).cwiseProduct(extent));
+        points_.push_back(centre +
+                          Eigen::Vector3d(u(random) - 0.5, u(random) - 0.5, u(random) - 0.5).cwiseProduct(extent));
       }
     };
-    cloud({-1.0, 0.0, 6.5}, {6.0, 3.0, 3.0}, 400);   // in front of A
-    cloud({6.5, 0.0, 6.0}, {3.0, 3.0, 6.0}, 400);    // in front of B
-    cloud({4.0, 0.0, 6.0}, {1.4, 1.4, 1.4}, 30);     // seen by A's last and B's first images
-    for (int k = 0; k < 7; ++k) cameras_.push_back({"a" + std::to_string(k), Yaw(3.0 * k), {-2.0 + 0.3 * k, 0.0, 0.0}, 0});
-    for (int k = 0; k < 6; ++k) cameras_.push_back({"b" + std::to_string(k), Yaw(45.0 + 4.0 * k), {2.0 + 0.3 * k, 0.0, 1.0}, 1});
+    cloud({-1.0, 0.0, 6.5}, {6.0, 3.0, 3.0}, 400);  // in front of A
+    cloud({6.5, 0.0, 6.0}, {3.0, 3.0, 6.0}, 400);   // in front of B
+    cloud({4.0, 0.0, 6.0}, {1.4, 1.4, 1.4}, 30);    // seen by A's last and B's first images
+    for (int k = 0; k < 7; ++k)
+      cameras_.push_back({"a" + std::to_string(k), Yaw(3.0 * k), {-2.0 + 0.3 * k, 0.0, 0.0}, 0});
+    for (int k = 0; k < 6; ++k)
+      cameras_.push_back({"b" + std::to_string(k), Yaw(45.0 + 4.0 * k), {2.0 + 0.3 * k, 0.0, 1.0}, 1});
     for (const TrueCamera& camera : cameras_) {
       std::vector<Observation> seen;
       for (size_t p = 0; p < points_.size(); ++p) {
@@ -115,7 +118,8 @@ class WeakMatchScene : public ::testing::Test {
       database.WriteKeypoints(image.ImageId(), keypoints);
       image.SetPoints2D(points2D);
       const bool in_b = cameras_[k].group == 1;
-      const Eigen::Matrix3d R = in_b ? Eigen::Matrix3d(cameras_[k].cam_from_world * R_b.transpose()) : cameras_[k].cam_from_world;
+      const Eigen::Matrix3d R =
+          in_b ? Eigen::Matrix3d(cameras_[k].cam_from_world * R_b.transpose()) : cameras_[k].cam_from_world;
       const Eigen::Vector3d C = in_b ? Eigen::Vector3d(s_b * R_b * cameras_[k].center + c_b) : cameras_[k].center;
       image.SetQvec(QuaternionFromRotationMatrix(R));
       image.SetTvec(-R * C);
@@ -126,7 +130,7 @@ class WeakMatchScene : public ::testing::Test {
       for (size_t b = a + 1; b < cameras_.size(); ++b) {
         colmap::FeatureMatches matches = TrueMatches(a, b);
         if (cameras_[a].group != cameras_[b].group) {
-          if (cameras_[a].name != "a6" || cameras_[b].name != "b0") continue;  // the one weak link
+          if (cameras_[a].name != "a6" || cameras_[b].name != "b0") continue;   // the one weak link
           for (int k = 0; k < 4; ++k) matches.emplace_back(k * 7, k * 11 + 3);  // outliers
           database.WriteMatches(ids_[a], ids_[b], matches);
           num_weak_matches_ = static_cast<int>(matches.size());
@@ -161,7 +165,8 @@ class WeakMatchScene : public ::testing::Test {
     }
     colmap::RotationPrior prior;
     const size_t a6 = 6, b0 = 7;
-    prior.qvec = QuaternionFromRotationMatrix(RelativeRotation(cameras_[a6].cam_from_world, cameras_[b0].cam_from_world));
+    prior.qvec =
+        QuaternionFromRotationMatrix(RelativeRotation(cameras_[a6].cam_from_world, cameras_[b0].cam_from_world));
     prior.sigma = DegToRad(2.0);
     prior.source = "test-only:ground-truth";
     database.WriteRotationPrior(ids_[a6], ids_[b0], prior);
@@ -214,7 +219,6 @@ TEST_F(WeakMatchScene, WithoutThemTheCoLocatedAssumptionMissesByTheBaseline) {
   EXPECT_EQ(result.placements[1].method, PlacementMethod::kCoLocatedBridge);
   EXPECT_GT(WorstCenterError(result), 1.0);
 }
-
 
 }  // namespace
 }  // namespace colmapx

@@ -1,8 +1,8 @@
 // The direction between two cameras of known rotation from two correspondences, with its sign.
 #include <vector>
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 #include "common/units.h"
 #include "priors/known_rotation_translation.h"
@@ -18,8 +18,9 @@ TEST(KnownRotationTranslation, TwoCorrespondencesFixTheDirectionAndCheiralityIts
   const Eigen::Matrix3d R_i = Yaw(10.0), R_j = Yaw(-35.0);
   const Eigen::Vector3d C_i(0.5, 0.1, -0.2), C_j(-1.0, 0.0, 0.4);
   std::vector<RayPair> pairs;
-  for (const Eigen::Vector3d& X : {Eigen::Vector3d(0, 0, 5), Eigen::Vector3d(1, 1, 6), Eigen::Vector3d(-1, 0.5, 4),
-                                   Eigen::Vector3d(0.3, -0.8, 7), Eigen::Vector3d(2, 0.2, 5.5), Eigen::Vector3d(-0.5, -0.5, 6)}) {
+  for (const Eigen::Vector3d& X :
+       {Eigen::Vector3d(0, 0, 5), Eigen::Vector3d(1, 1, 6), Eigen::Vector3d(-1, 0.5, 4), Eigen::Vector3d(0.3, -0.8, 7),
+        Eigen::Vector3d(2, 0.2, 5.5), Eigen::Vector3d(-0.5, -0.5, 6)}) {
     pairs.push_back({R_i * (X - C_i), R_j * (X - C_j)});
   }
   KnownRotationTranslationOptions options;

@@ -1,6 +1,6 @@
 // Export formats of rotation priors: hand-derived examples of each convention, round trips, bad input.
-#include "common/units.h"
 #include "priors/prior_formats.h"
+#include "common/units.h"
 
 #include <cmath>
 #include <random>
@@ -87,7 +87,8 @@ TEST(PriorFormats, OneDsfmUsesBundlerAxesAndRiRjTranspose) {
   const Eigen::Matrix3d R1 = testing::RandomRotation(&rng), R2 = testing::RandomRotation(&rng);
   NamedRotationPrior prior = TiltPrior();
   prior.cam2_from_cam1 = QuaternionFromRotationMatrix(RelativeRotation(R1, R2));
-  const std::vector<double> random = Numbers(DataLines(WritePriorFiles(PriorFormat::kOneDsfm, {prior}, 0.1).at("EGs.txt"))[0], 0);
+  const std::vector<double> random =
+      Numbers(DataLines(WritePriorFiles(PriorFormat::kOneDsfm, {prior}, 0.1).at("EGs.txt"))[0], 0);
   const Eigen::Matrix3d D = Eigen::Vector3d(1, -1, -1).asDiagonal();
   const Eigen::Matrix3d R_ij = (D * R1) * (D * R2).transpose();
   for (int k = 0; k < 9; ++k) EXPECT_NEAR(random[2 + k], R_ij(k / 3, k % 3), 1e-12) << k;

@@ -1,6 +1,6 @@
 // Rotation averaging on synthetic view graphs with known ground truth, noise and outliers.
-#include "common/units.h"
 #include "priors/rotation_averaging.h"
+#include "common/units.h"
 
 #include <algorithm>
 #include <random>
@@ -73,7 +73,8 @@ TEST(RotationAveraging, UncertainPriorsBridgeTwoPreciseClusters) {
     prior.image_id2 = 101 + 4 * k;
     prior.sigma_rad = 10.0 * kDeg;
     prior.source = EdgeSource::kRotationPrior;
-    prior.cam2_from_cam1 = Perturb(RelativeRotation(truth[prior.image_id1], truth[prior.image_id2]), prior.sigma_rad, &rng);
+    prior.cam2_from_cam1 =
+        Perturb(RelativeRotation(truth[prior.image_id1], truth[prior.image_id2]), prior.sigma_rad, &rng);
     edges.push_back(prior);
   }
   const RotationAveragingResult result = AverageRotations(edges, RotationAveragingOptions());
@@ -84,7 +85,8 @@ TEST(RotationAveraging, UncertainPriorsBridgeTwoPreciseClusters) {
   for (const auto& [i, Ri] : result.cam_from_world) {
     for (const auto& [j, Rj] : result.cam_from_world) {
       const double error = GeodesicErrorDeg(RelativeRotation(Ri, Rj), RelativeRotation(truth[i], truth[j]));
-      ((i < 100) == (j < 100) ? worst_within : worst_across) = std::max((i < 100) == (j < 100) ? worst_within : worst_across, error);
+      ((i < 100) == (j < 100) ? worst_within : worst_across) =
+          std::max((i < 100) == (j < 100) ? worst_within : worst_across, error);
     }
   }
   EXPECT_LT(worst_within, 0.5);

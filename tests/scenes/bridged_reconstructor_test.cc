@@ -47,9 +47,10 @@ double MaxWithinGroupErrorDeg(const fs::path& model_path, const fs::path& truth_
     for (const colmap::image_t b : model.RegImageIds()) {
       const colmap::Image &image_a = model.Image(a), &image_b = model.Image(b);
       if (image_a.Name().substr(4, 1) != image_b.Name().substr(4, 1)) continue;
-      worst = std::max(worst, GeodesicErrorDeg(RelativeRotation(image_a.RotationMatrix(), image_b.RotationMatrix()),
-                                               RelativeRotation(truth.FindImageWithName(image_a.Name())->RotationMatrix(),
-                                                                truth.FindImageWithName(image_b.Name())->RotationMatrix())));
+      worst = std::max(worst,
+                       GeodesicErrorDeg(RelativeRotation(image_a.RotationMatrix(), image_b.RotationMatrix()),
+                                        RelativeRotation(truth.FindImageWithName(image_a.Name())->RotationMatrix(),
+                                                         truth.FindImageWithName(image_b.Name())->RotationMatrix())));
     }
   }
   return worst;
@@ -89,8 +90,9 @@ TEST(BridgedReconstructor, TripodGetsARotationOnlyModelWithEveryImage) {
   // No stock model: every pair counts as bridged. Within a group of 12 the rotations come from COLMAP's
   // two-view geometries (homographies), across groups from the network.
   EXPECT_EQ(run.summary["rotation_error"]["across_bridges"]["pairs"], 36 * 35 / 2);
-  EXPECT_LT(MaxWithinGroupErrorDeg(run.workspace / "sparse" / "bridged", testing::SceneFolder("tripod") / "ground_truth"),
-            1.0);
+  EXPECT_LT(
+      MaxWithinGroupErrorDeg(run.workspace / "sparse" / "bridged", testing::SceneFolder("tripod") / "ground_truth"),
+      1.0);
   ExpectDebianColmapReads(run.workspace / "sparse" / "bridged", 36);
 }
 

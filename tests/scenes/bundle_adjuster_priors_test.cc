@@ -6,8 +6,8 @@
 
 #include "base/reconstruction.h"
 #include "common/rotation_conventions.h"
-#include "tests/support/room_turn_workspace_fixture.h"
 #include "common/units.h"
+#include "tests/support/room_turn_workspace_fixture.h"
 
 namespace colmapx {
 namespace {
@@ -50,8 +50,7 @@ TEST_F(BundleAdjusterRotationPriors, PlainAdjustmentLetsTheBridgeDriftPriorsHold
   WriteBridgePriors();
 
   auto run = RunCommand(testing::ColmapExtended() + " model_bridger --database_path " + database_ + " --image_path " +
-                        (scene_ / "images").string() + " --input_path " +
-                        SparseModels().string() + " --output_path " +
+                        (scene_ / "images").string() + " --input_path " + SparseModels().string() + " --output_path " +
                         (folder_ / "bridged").string());
   ASSERT_EQ(run.exit_code, 0) << run.output;
   colmap::Reconstruction drifted;
@@ -65,17 +64,16 @@ TEST_F(BundleAdjusterRotationPriors, PlainAdjustmentLetsTheBridgeDriftPriorsHold
 
   const auto adjust = [&](const std::string& name, const std::string& extra) {
     fs::create_directories(folder_ / name);
-    const auto result = RunCommand(testing::ColmapExtended() + " bundle_adjuster --input_path " +
-                                   (folder_ / "drifted").string() + " --output_path " + (folder_ / name).string() +
-                                   extra);
+    const auto result =
+        RunCommand(testing::ColmapExtended() + " bundle_adjuster --input_path " + (folder_ / "drifted").string() +
+                   " --output_path " + (folder_ / name).string() + extra);
     EXPECT_EQ(result.exit_code, 0) << result.output;
     colmap::Reconstruction adjusted;
     adjusted.Read((folder_ / name).string());
     return BridgeErrorDeg(adjusted, ground_truth_);
   };
   const double plain = adjust("plain", "");
-  const double with_priors =
-      adjust("priors", " --BundleAdjustment.use_rotation_priors 1 --database_path " + database_);
+  const double with_priors = adjust("priors", " --BundleAdjustment.use_rotation_priors 1 --database_path " + database_);
   std::cout << "bridge rotation error: bridged " << bridged_error << " deg, drifted by 12 deg " << drifted_error
             << " deg, plain BA " << plain << " deg, BA with priors " << with_priors << " deg\n";
   EXPECT_GT(plain, drifted_error - 1.0);  // nothing across the bridge constrains it
@@ -85,9 +83,9 @@ TEST_F(BundleAdjusterRotationPriors, PlainAdjustmentLetsTheBridgeDriftPriorsHold
   EXPECT_LT(with_priors, drifted_error / 2.0);
 
   // A prior-aware run without a database is refused.
-  const auto refused = RunCommand(testing::ColmapExtended() + " bundle_adjuster --input_path " +
-                                  (folder_ / "drifted").string() + " --output_path " + (folder_ / "plain").string() +
-                                  " --BundleAdjustment.use_rotation_priors 1");
+  const auto refused =
+      RunCommand(testing::ColmapExtended() + " bundle_adjuster --input_path " + (folder_ / "drifted").string() +
+                 " --output_path " + (folder_ / "plain").string() + " --BundleAdjustment.use_rotation_priors 1");
   EXPECT_NE(refused.exit_code, 0);
   EXPECT_NE(refused.output.find("needs an existing `database_path`"), std::string::npos) << refused.output;
 }

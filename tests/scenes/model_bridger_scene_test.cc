@@ -47,11 +47,11 @@ TEST_F(RoomTurnBridging, TwoModelsBecomeOneWithEveryImage) {
     true_centers.push_back(truth->ProjectionCenter());
     for (const colmap::image_t other_id : bridged.RegImageIds()) {
       const colmap::Image& other = bridged.Image(other_id);
-      worst_rotation = std::max(
-          worst_rotation,
-          GeodesicErrorDeg(RelativeRotation(image.RotationMatrix(), other.RotationMatrix()),
-                           RelativeRotation(truth->RotationMatrix(),
-                                            ground_truth_.FindImageWithName(other.Name())->RotationMatrix())));
+      worst_rotation =
+          std::max(worst_rotation,
+                   GeodesicErrorDeg(RelativeRotation(image.RotationMatrix(), other.RotationMatrix()),
+                                    RelativeRotation(truth->RotationMatrix(),
+                                                     ground_truth_.FindImageWithName(other.Name())->RotationMatrix())));
     }
   }
   colmap::SimilarityTransform3 to_truth;
@@ -82,7 +82,8 @@ TEST_F(RoomTurnBridging, TwoModelsBecomeOneWithEveryImage) {
   EXPECT_EQ(bridges["placements"][1]["bridge"]["image2"], "013_B.png");
   EXPECT_TRUE(bridges["unbridged"].empty());
 
-  const auto analyzed = RunCommand(testing::DebianColmap() + " model_analyzer --path " + (folder_ / "bridged").string());
+  const auto analyzed =
+      RunCommand(testing::DebianColmap() + " model_analyzer --path " + (folder_ / "bridged").string());
   ASSERT_EQ(analyzed.exit_code, 0) << analyzed.output;
   EXPECT_NE(analyzed.output.find("Registered images: 26"), std::string::npos) << analyzed.output;
 }
@@ -98,13 +99,12 @@ TEST_F(RoomTurnBridging, WithoutPriorsTheSecondModelStaysUnbridged) {
 TEST_F(RoomTurnBridging, PriorPairsStartAtTheTurn) {
   const fs::path pairs = folder_ / "pairs.txt";
   const auto run = RunCommand(testing::ColmapExtended() + " prior_pair_selector --database_path " + database_ +
-                              " --input_path " + SparseModels().string() +
-                              " --output_path " + pairs.string());
+                              " --input_path " + SparseModels().string() + " --output_path " + pairs.string());
   ASSERT_EQ(run.exit_code, 0) << run.output;
   const std::vector<std::string> lines = testing::ReadDataLines(pairs);
-  ASSERT_EQ(lines.size(), 10u);  // max_pairs_per_component_pair between the two models
+  ASSERT_EQ(lines.size(), 10u);                     // max_pairs_per_component_pair between the two models
   EXPECT_EQ(lines.front(), "012_A.png 013_B.png");  // the last frame before the turn and the first after
-  for (const std::string& pair : lines) {  // every pair joins the two models
+  for (const std::string& pair : lines) {           // every pair joins the two models
     EXPECT_NE(pair.find("_A.png"), std::string::npos) << pair;
     EXPECT_NE(pair.find("_B.png"), std::string::npos) << pair;
   }

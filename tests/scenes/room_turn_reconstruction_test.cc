@@ -37,9 +37,9 @@ double MaxRelativeRotationErrorDeg(const colmap::Reconstruction& model, const co
     for (size_t j = i + 1; j < ids.size(); ++j) {
       const colmap::Image& a = model.Image(ids[i]);
       const colmap::Image& b = model.Image(ids[j]);
-      worst = std::max(worst, GeodesicErrorDeg(RelativeRotation(a.RotationMatrix(), b.RotationMatrix()),
-                                               RelativeRotation(true_rotation.at(a.Name()),
-                                                                true_rotation.at(b.Name()))));
+      worst =
+          std::max(worst, GeodesicErrorDeg(RelativeRotation(a.RotationMatrix(), b.RotationMatrix()),
+                                           RelativeRotation(true_rotation.at(a.Name()), true_rotation.at(b.Name()))));
     }
   }
   return worst;
@@ -79,7 +79,7 @@ TEST(RoomTurnReconstruction, StockMappingGivesSeveralModelsThatDebianColmapReads
   // view_graph_analyzer explains the split: no verified pair links the models.
   const std::string report_path = (workspace / "view_graph.json").string();
   auto run = RunCommand(ours + " view_graph_analyzer --database_path " + database + " --input_path " +
-                   (workspace / "sparse").string() + " --output_path " + report_path);
+                        (workspace / "sparse").string() + " --output_path " + report_path);
   ASSERT_EQ(run.exit_code, 0) << run.output;
   std::cout << run.output;
   const nlohmann::json report = nlohmann::json::parse(std::ifstream(report_path));
@@ -98,8 +98,8 @@ TEST(RoomTurnReconstruction, StockMappingGivesSeveralModelsThatDebianColmapReads
     db.WriteRotationPrior(1, 2, prior);
   }
   fs::create_directories(workspace / "sparse_debian");
-  run = RunCommand(testing::DebianColmap() + " mapper --database_path " + with_priors + " --image_path " +
-                   images + " --output_path " + (workspace / "sparse_debian").string());
+  run = RunCommand(testing::DebianColmap() + " mapper --database_path " + with_priors + " --image_path " + images +
+                   " --output_path " + (workspace / "sparse_debian").string());
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_GE(ModelFolders(workspace / "sparse_debian").size(), 2u);
   EXPECT_EQ(colmap::Database(with_priors).NumRotationPriors(), 1u);

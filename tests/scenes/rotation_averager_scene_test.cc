@@ -21,9 +21,9 @@ using testing::RunCommand;
 class RoomTurnRotationAveraging : public testing::RoomTurnWorkspaceTest {
  protected:
   std::map<std::string, testing::AveragedRotation> Average(const std::string& extra_options = "") {
-    const auto run = RunCommand(testing::ColmapExtended() + " rotation_averager --database_path " + database_ +
-                                " --input_path " + SparseModels().string() +
-                                " --output_path " + (folder_ / "averaged").string() + extra_options);
+    const auto run =
+        RunCommand(testing::ColmapExtended() + " rotation_averager --database_path " + database_ + " --input_path " +
+                   SparseModels().string() + " --output_path " + (folder_ / "averaged").string() + extra_options);
     EXPECT_EQ(run.exit_code, 0) << run.output;
     std::cout << run.output;
     return testing::ReadAveragedRotations(folder_ / "averaged" / "rotations.txt");
@@ -38,10 +38,9 @@ TEST_F(RoomTurnRotationAveraging, PriorsBetweenTheModelsGiveOneRotationFrame) {
   for (const auto& [name1, r1] : rotations) {
     EXPECT_EQ(r1.component, 0) << name1;
     for (const auto& [name2, r2] : rotations) {
-      const double error = GeodesicErrorDeg(
-          RelativeRotation(r1.cam_from_world, r2.cam_from_world),
-          RelativeRotation(ground_truth_.FindImageWithName(name1)->RotationMatrix(),
-                           ground_truth_.FindImageWithName(name2)->RotationMatrix()));
+      const double error = GeodesicErrorDeg(RelativeRotation(r1.cam_from_world, r2.cam_from_world),
+                                            RelativeRotation(ground_truth_.FindImageWithName(name1)->RotationMatrix(),
+                                                             ground_truth_.FindImageWithName(name2)->RotationMatrix()));
       double& worst = name1[4] == name2[4] ? within : across;
       worst = std::max(worst, error);
     }
@@ -76,8 +75,8 @@ TEST_F(RoomTurnRotationAveraging, OutlierPriorsAreRejected) {
   // Two more priors that are plainly wrong (random rotations).
   options.outlier_ratio = 1.0;
   options.seed = 7;
-  const int outliers =
-      testing::WriteGroundTruthPriors(database_, ground_truth_, {{"009_A.png", "016_B.png"}, {"008_A.png", "017_B.png"}}, options);
+  const int outliers = testing::WriteGroundTruthPriors(
+      database_, ground_truth_, {{"009_A.png", "016_B.png"}, {"008_A.png", "017_B.png"}}, options);
   ASSERT_EQ(outliers, 2);
   Average();
   std::ifstream edges(folder_ / "averaged" / "edges.csv");
@@ -85,11 +84,13 @@ TEST_F(RoomTurnRotationAveraging, OutlierPriorsAreRejected) {
   int rejected_priors = 0, kept_priors = 0;
   while (std::getline(edges, line)) {
     if (line.find(",rotation_prior,") == std::string::npos) continue;
-    const bool wrong = line.find("009_A.png,016_B.png") != std::string::npos ||
-                       line.find("008_A.png,017_B.png") != std::string::npos;
+    const bool wrong =
+        line.find("009_A.png,016_B.png") != std::string::npos || line.find("008_A.png,017_B.png") != std::string::npos;
     const bool inlier = line.back() == '1';
-    if (wrong) rejected_priors += !inlier;
-    else kept_priors += inlier;
+    if (wrong)
+      rejected_priors += !inlier;
+    else
+      kept_priors += inlier;
   }
   EXPECT_EQ(rejected_priors, 2);
   EXPECT_EQ(kept_priors, 9);

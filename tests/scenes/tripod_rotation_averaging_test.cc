@@ -43,7 +43,7 @@ TEST(TripodRotationAveraging, RecoversEveryRotationWhereStockMappingMakesNoModel
   testing::WriteGroundTruthPriors(database, ground_truth, bridges, testing::GroundTruthPriorOptions());
 
   auto run = RunCommand(ours + " rotation_averager --database_path " + database + " --output_path " +
-                   (workspace / "averaged").string());
+                        (workspace / "averaged").string());
   ASSERT_EQ(run.exit_code, 0) << run.output;
   std::cout << run.output;
 
@@ -72,9 +72,8 @@ TEST(TripodRotationAveraging, RecoversEveryRotationWhereStockMappingMakesNoModel
   EXPECT_LT(across, 7.0);
 
   // model_bridger turns it into a rotation-only model with every image, which the stock colmap reads.
-  run = RunCommand(ours + " model_bridger --database_path " + database + " --image_path " + images +
-                   " --input_path " + (workspace / "sparse").string() + " --output_path " +
-                   (workspace / "bridged").string());
+  run = RunCommand(ours + " model_bridger --database_path " + database + " --image_path " + images + " --input_path " +
+                   (workspace / "sparse").string() + " --output_path " + (workspace / "bridged").string());
   ASSERT_EQ(run.exit_code, 0) << run.output;
   colmap::Reconstruction bridged;
   bridged.Read((workspace / "bridged").string());
@@ -83,7 +82,8 @@ TEST(TripodRotationAveraging, RecoversEveryRotationWhereStockMappingMakesNoModel
     EXPECT_LT(bridged.Image(id).ProjectionCenter().norm(), 1e-9);
     EXPECT_LT(GeodesicErrorDeg(bridged.Image(id).RotationMatrix(), averaged.at(bridged.Image(id).Name())), 1e-3);
   }
-  const auto analyzed = RunCommand(testing::DebianColmap() + " model_analyzer --path " + (workspace / "bridged").string());
+  const auto analyzed =
+      RunCommand(testing::DebianColmap() + " model_analyzer --path " + (workspace / "bridged").string());
   ASSERT_EQ(analyzed.exit_code, 0) << analyzed.output;
   EXPECT_NE(analyzed.output.find("Registered images: 36"), std::string::npos) << analyzed.output;
 }

@@ -6,8 +6,8 @@
 
 #include "base/database.h"
 #include "common/rotation_conventions.h"
-#include "tests/support/synthetic_view_graph.h"
 #include "common/units.h"
+#include "tests/support/synthetic_view_graph.h"
 
 namespace colmapx::testing {
 

@@ -36,7 +36,9 @@ class RoomTurnWorkspaceTest : public ::testing::Test {
   }
 
   // Test-only priors on the bridge pairs: ground truth with 5 deg noise per axis, sigma 5 deg.
-  void WriteBridgePriors() { WriteGroundTruthPriors(database_, ground_truth_, BridgePairs(), GroundTruthPriorOptions()); }
+  void WriteBridgePriors() {
+    WriteGroundTruthPriors(database_, ground_truth_, BridgePairs(), GroundTruthPriorOptions());
+  }
 
   std::filesystem::path SparseModels() const { return RoomTurnWorkspace() / "sparse"; }
 

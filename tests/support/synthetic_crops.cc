@@ -16,8 +16,8 @@ cv::Mat SyntheticPanorama(int seed, int width) {
   rng.fill(panorama, cv::RNG::UNIFORM, 0, 60);
   for (int k = 0; k < 400; ++k) {
     const cv::Point centre(rng.uniform(0, width), rng.uniform(0, width / 2));
-    cv::circle(panorama, centre, rng.uniform(2, 14), cv::Scalar(rng.uniform(0, 255), rng.uniform(0, 255), rng.uniform(0, 255)),
-               cv::FILLED);
+    cv::circle(panorama, centre, rng.uniform(2, 14),
+               cv::Scalar(rng.uniform(0, 255), rng.uniform(0, 255), rng.uniform(0, 255)), cv::FILLED);
   }
   return panorama;
 }

@@ -22,8 +22,7 @@ Eigen::Matrix3d Perturb(const Eigen::Matrix3d& R, double sigma_rad, std::mt19937
   return RotationMatrixFromAngleAxis(Eigen::Vector3d(normal(*rng), normal(*rng), normal(*rng))) * R;
 }
 
-SyntheticGraph MakeGraph(int n, int degree, double noise_deg, double outlier_ratio, unsigned seed,
-                         ImageId first_id) {
+SyntheticGraph MakeGraph(int n, int degree, double noise_deg, double outlier_ratio, unsigned seed, ImageId first_id) {
   std::mt19937 rng(seed);
   SyntheticGraph graph;
   for (int i = 0; i < n; ++i) graph.truth[first_id + i] = RandomRotation(&rng);
@@ -40,8 +39,7 @@ SyntheticGraph MakeGraph(int n, int degree, double noise_deg, double outlier_rat
       edge.image_id2 = first_id + j;
       edge.sigma_rad = DegToRad(noise_deg);
       const bool outlier = uniform(rng) < outlier_ratio;
-      const Eigen::Matrix3d true_relative =
-          RelativeRotation(graph.truth[edge.image_id1], graph.truth[edge.image_id2]);
+      const Eigen::Matrix3d true_relative = RelativeRotation(graph.truth[edge.image_id1], graph.truth[edge.image_id2]);
       edge.cam2_from_cam1 = outlier ? RandomRotation(&rng) : Perturb(true_relative, edge.sigma_rad, &rng);
       graph.edges.push_back(edge);
       graph.is_outlier.push_back(outlier);

@@ -1,12 +1,12 @@
 #include "tests/support/test_support.h"
 
+#include <sys/wait.h>
 #include <array>
 #include <cstdio>
 #include <cstdlib>
-#include <stdexcept>
 #include <fstream>
 #include <sstream>
-#include <sys/wait.h>
+#include <stdexcept>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -49,17 +49,16 @@ CommandResult RunCommand(const std::string& command) {
   return result;
 }
 
-StockReconstruction RunStockReconstruction(const std::filesystem::path& scene,
-                                           const std::filesystem::path& workspace) {
+StockReconstruction RunStockReconstruction(const std::filesystem::path& scene, const std::filesystem::path& workspace) {
   const nlohmann::json info = nlohmann::json::parse(std::ifstream(scene / "scene.json"));
   const std::string database = (workspace / "database.db").string();
   const std::string images = (scene / "images").string();
   StockReconstruction result;
-  result.features = RunCommand(ColmapExtended() + " feature_extractor --database_path " + database +
-                               " --image_path " + images +
-                               " --ImageReader.single_camera 1 --ImageReader.camera_model PINHOLE"
-                               " --ImageReader.camera_params " + info["camera_params"].get<std::string>() +
-                               " --SiftExtraction.use_gpu 0");
+  result.features =
+      RunCommand(ColmapExtended() + " feature_extractor --database_path " + database + " --image_path " + images +
+                 " --ImageReader.single_camera 1 --ImageReader.camera_model PINHOLE"
+                 " --ImageReader.camera_params " +
+                 info["camera_params"].get<std::string>() + " --SiftExtraction.use_gpu 0");
   if (result.features.exit_code != 0) return result;
   result.features =
       RunCommand(ColmapExtended() + " exhaustive_matcher --database_path " + database + " --SiftMatching.use_gpu 0");
@@ -126,9 +125,7 @@ std::filesystem::path ScratchFolder(const std::string& name) {
 
 std::string ColmapExtended() { return COLMAPX_BINARY; }
 std::string DebianColmap() { return COLMAPX_DEBIAN_COLMAP; }
-std::filesystem::path SceneFolder(const std::string& scene) {
-  return std::filesystem::path(COLMAPX_SCENES) / scene;
-}
+std::filesystem::path SceneFolder(const std::string& scene) { return std::filesystem::path(COLMAPX_SCENES) / scene; }
 
 std::filesystem::path RoomTurnWorkspace() {
   return std::filesystem::path(COLMAPX_TEST_SCRATCH) / "room_turn_workspace";

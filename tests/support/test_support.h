@@ -55,8 +55,8 @@ void MakeDatabaseWithImages(const std::string& path, const std::vector<std::stri
 std::filesystem::path ScratchFolder(const std::string& name);
 
 // The executables under test, from compile definitions.
-std::string ColmapExtended();   // ours
-std::string DebianColmap();     // the stock Debian binary, an independent reader
+std::string ColmapExtended();                                 // ours
+std::string DebianColmap();                                   // the stock Debian binary, an independent reader
 std::filesystem::path SceneFolder(const std::string& scene);  // rendered by the scene fixtures
 // Where scripts/install_deps.sh unpacks data packages (texture-packages/ under $COLMAP_EXTENDED_CACHE,
 // default /var/cache/colmap-extended).
