@@ -24,9 +24,11 @@ add_executable(fast_tests
   model/dense_correlation_network_test.cc
   model/image_io_test.cc
   model/memory_reuse_test.cc
+  model/method_comparison_test.cc
   model/network_input_test.cc
   model/pair_manifest_test.cc
   model/panorama_crops_test.cc
+  model/panorama_list_test.cc
   model/panorama_pair_generation_test.cc
   model/panorama_pairs_test.cc
   model/quaternion_loss_test.cc
@@ -37,6 +39,7 @@ add_executable(fast_tests
   model/rotation_training_test.cc
   model/rotation_weights_test.cc
   model/sift_rotation_baseline_test.cc
+  model/training_run_test.cc
   plugin/command_line_test.cc
   plugin/linked_libraries_test.cc
   plugin/option_checks_test.cc

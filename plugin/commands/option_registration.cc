@@ -76,11 +76,10 @@ void AddViewGraphAnalysisOptions(colmap::OptionManager& options, ViewGraphAnalys
                            "verified pairs with fewer inliers never link images in the mapper");
 }
 
-void AddRotationPriorEstimationOptions(colmap::OptionManager& options, RotationPriorEstimationOptions* estimation,
-                                       const std::string& section) {
+void AddRotationPriorEstimationOptions(colmap::OptionManager& options, RotationPriorEstimationOptions* estimation) {
   options.AddDefaultOption("weights", &estimation->weights, "rotation network weights; default: the shipped weights");
-  options.AddDefaultOption(section + "batch_size", &estimation->batch_size, "pairs per forward pass");
-  options.AddDefaultOption(section + "num_threads", &estimation->num_threads, "LibTorch threads; -1: all");
+  options.AddDefaultOption("PriorEstimation.batch_size", &estimation->batch_size, "pairs per forward pass");
+  options.AddDefaultOption("PriorEstimation.num_threads", &estimation->num_threads, "LibTorch threads; -1: all");
 }
 
 void AddRotationPriorExportOptions(colmap::OptionManager& options, RotationPriorExportOptions* exporting) {
@@ -110,7 +109,7 @@ void AddBridgedReconstructionOptions(colmap::OptionManager& options, BridgedReco
   options.AddDefaultOption("ground_truth_path", &reconstruction->ground_truth_path,
                            "a sparse model to report rotation errors against");
   AddPriorPairSelectionOptions(options, &reconstruction->pair_selection);
-  AddRotationPriorEstimationOptions(options, &reconstruction->prior_estimation, "PriorEstimation.");
+  AddRotationPriorEstimationOptions(options, &reconstruction->prior_estimation);
   AddModelBridgingOptions(options, &reconstruction->bridging);
 }
 

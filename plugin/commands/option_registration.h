@@ -31,9 +31,8 @@ void AddPriorPairSelectionOptions(colmap::OptionManager& options, PriorPairSelec
 // Bridging.*, with the ViewGraph.* and RotationAveraging.* options of the averaging it runs.
 void AddModelBridgingOptions(colmap::OptionManager& options, ModelBridgingOptions* bridging);
 void AddViewGraphAnalysisOptions(colmap::OptionManager& options, ViewGraphAnalysisOptions* analysis);
-// --weights, and SECTION batch_size and num_threads.
-void AddRotationPriorEstimationOptions(colmap::OptionManager& options, RotationPriorEstimationOptions* estimation,
-                                       const std::string& section = "");
+// --weights, --PriorEstimation.batch_size and --PriorEstimation.num_threads.
+void AddRotationPriorEstimationOptions(colmap::OptionManager& options, RotationPriorEstimationOptions* estimation);
 void AddRotationPriorExportOptions(colmap::OptionManager& options, RotationPriorExportOptions* exporting);
 void AddRotationPriorImportOptions(colmap::OptionManager& options, RotationPriorImportOptions* importing);
 // Every section of bridged_reconstructor: COLMAP's stages' (ImageReader, SiftExtraction, SiftMatching,

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "common/atomic_file.h"
+#include "common/file_checks.h"
 #include "common/rotation_conventions.h"
 #include "exe/sfm.h"
 
@@ -63,9 +64,10 @@ BridgingResult BridgeModelsIntoFolder(const std::string& database_path, const st
                                       const ModelBridgingOptions& options,
                                       const colmap::IncrementalMapperOptions& mapper_options,
                                       const colmap::BundleAdjustmentOptions& bundle_adjustment_options) {
-  if (fs::exists(output_path) && !fs::is_directory(output_path)) {
-    throw std::runtime_error(output_path + ": exists and is not a folder");
-  }
+  RequireOutputApartFromInputs(output_path, {database_path, image_path, models_path});
+  RequireOutputOutside(output_path, models_path);
+  RequireReplaceableOutputFolder(output_path, {"cameras.bin", "images.bin", "points3D.bin", "cameras.txt", "images.txt",
+                                               "points3D.txt", "bridges.json"});
   BridgingResult result = BridgeModels(database_path, models_path, options);
   if (result.reconstruction.NumRegImages() == 0) throw std::runtime_error(models_path + ": nothing to bridge");
   PrintPlacements(result, std::cout);

@@ -12,7 +12,8 @@
 namespace colmapx {
 
 // Writes the bridged model and bridges.json into `output_path` (staged beside it, then renamed over it).
-// Throws std::runtime_error naming the problem; the output is then untouched.
+// Refuses an output that is or holds an input, and an existing folder holding anything but an earlier
+// bridged model. Throws naming the problem; the output is then untouched.
 BridgingResult BridgeModelsIntoFolder(const std::string& database_path, const std::string& image_path,
                                       const std::string& models_path, const std::string& output_path,
                                       const ModelBridgingOptions& options,

@@ -63,7 +63,7 @@ std::vector<std::pair<colmap::image_t, colmap::image_t>> EmbedImagesOfPairs(
 
 }  // namespace
 
-void RotationPriorEstimationOptions::Check() const { CheckOptionPositive("batch_size", batch_size); }
+void RotationPriorEstimationOptions::Check() const { CheckOptionPositive("PriorEstimation.batch_size", batch_size); }
 
 RotationPriorEstimationSummary EstimateRotationPriors(const std::string& database_path, const std::string& image_path,
                                                       const std::string& models_path, const std::string& pairs_path,

@@ -13,6 +13,7 @@ namespace {
 namespace fs = std::filesystem;
 using testing::ExpectErrorMentions;
 using testing::ScratchFolder;
+
 TEST(ImageIo, BadImagesGiveErrorsNamingTheFile) {
   const fs::path folder = ScratchFolder("image_io");
   const std::string tiny = (folder / "tiny.png").string(), gray = (folder / "gray.png").string(),

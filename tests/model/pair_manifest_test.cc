@@ -15,6 +15,7 @@ namespace {
 namespace fs = std::filesystem;
 using testing::ExpectErrorMentions;
 using testing::ScratchFolder;
+
 TEST(PairManifest, RoundTripsAndRejectsMalformedRows) {
   const fs::path folder = ScratchFolder("pair_manifest");
   PairRecord pair;

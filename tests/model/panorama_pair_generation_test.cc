@@ -18,6 +18,7 @@ namespace {
 namespace fs = std::filesystem;
 using testing::RunCommand;
 using testing::ScratchFolder;
+
 TEST(PanoramaPairGenerator, WritesCropsAndAManifestOfTheRequestedClasses) {
   const fs::path folder = ScratchFolder("panorama_pair_generator");
   fs::create_directories(folder / "panoramas");

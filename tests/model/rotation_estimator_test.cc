@@ -17,6 +17,7 @@ namespace colmapx {
 namespace {
 
 namespace fs = std::filesystem;
+
 TEST(RotationEstimator, EmbedsEachImageOnceAndReportsSymmetricEstimates) {
   const fs::path folder = testing::ScratchFolder("rotation_estimator");
   torch::manual_seed(5);

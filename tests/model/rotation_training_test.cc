@@ -13,6 +13,7 @@ namespace colmapx {
 namespace {
 
 namespace fs = std::filesystem;
+
 TEST(RotationTraining, ResumingFromACheckpointContinuesExactly) {
   const fs::path folder = testing::ScratchFolder("training_resume");
   const PairDataset data = testing::SyntheticCropPairs(12, 64, 1);

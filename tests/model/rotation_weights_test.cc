@@ -12,6 +12,7 @@ namespace {
 namespace fs = std::filesystem;
 using testing::ExpectErrorMentions;
 using testing::ScratchFolder;
+
 TEST(RotationWeights, ReloadIsBitIdenticalAndBadFilesAreRejected) {
   const fs::path folder = ScratchFolder("rotation_weights");
   torch::manual_seed(4);

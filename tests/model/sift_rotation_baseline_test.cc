@@ -15,6 +15,7 @@ namespace colmapx {
 namespace {
 
 namespace fs = std::filesystem;
+
 TEST(SiftBaseline, RecoversTheRotationOfAnOverlappingPairAndFailsOnBlankImages) {
   const cv::Mat panorama = testing::SyntheticPanorama(3, 1024);
   const CropView v1{10.0, 5.0}, v2{35.0, -5.0};

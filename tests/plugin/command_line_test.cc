@@ -10,6 +10,7 @@ namespace colmapx {
 namespace {
 
 using testing::RunCommand;
+
 TEST(ColmapExtendedBinary, HelpListsStockAndPluginCommands) {
   const auto run = RunCommand(testing::ColmapExtended() + " help");
   ASSERT_EQ(run.exit_code, 0) << run.output;

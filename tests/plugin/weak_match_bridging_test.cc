@@ -3,6 +3,8 @@
 // a rotation prior links them. With the rotation known, those matches fix the direction, A's points the
 // length and B's points its scale, so B's cameras land where they truly are; the co-located assumption
 // misses by the baseline.
+#include <fstream>
+#include <map>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -11,6 +13,7 @@
 
 #include "base/database.h"
 #include "base/reconstruction.h"
+#include "common/file_digest.h"
 #include "common/rotation_conventions.h"
 #include "common/units.h"
 #include "plugin/sfm/model_bridging.h"
@@ -218,6 +221,31 @@ TEST_F(WeakMatchScene, WithoutThemTheCoLocatedAssumptionMissesByTheBaseline) {
   ASSERT_EQ(result.placements.size(), 2u);
   EXPECT_EQ(result.placements[1].method, PlacementMethod::kCoLocatedBridge);
   EXPECT_GT(WorstCenterError(result), 1.0);
+}
+
+// model_bridger never replaces what it did not write: neither the models it reads, nor the workspace
+// around them, nor a folder holding a user's file.
+TEST_F(WeakMatchScene, OutputThatIsAnInputOrHoldsOtherFilesIsRefused) {
+  fs::create_directories(folder_ / "images");
+  fs::create_directories(folder_ / "user_folder");
+  std::ofstream(folder_ / "user_folder" / "notes.txt") << "mine\n";
+  std::map<std::string, std::string> before;
+  for (const auto& entry : fs::recursive_directory_iterator(folder_)) {
+    before[entry.path().string()] = entry.is_regular_file() ? FileDigest(entry.path().string()) : "folder";
+  }
+  for (const fs::path& output : {folder_ / "sparse", folder_ / "sparse" / "0", folder_, folder_ / "user_folder"}) {
+    const testing::CommandResult run =
+        testing::RunCommand(testing::ColmapExtended() + " model_bridger --database_path " + database_ +
+                            " --image_path " + (folder_ / "images").string() + " --input_path " +
+                            (folder_ / "sparse").string() + " --output_path " + output.string());
+    EXPECT_NE(run.exit_code, 0) << output << "\n" << run.output;
+    EXPECT_NE(run.output.find(output.string()), std::string::npos) << run.output;
+  }
+  std::map<std::string, std::string> after;
+  for (const auto& entry : fs::recursive_directory_iterator(folder_)) {
+    after[entry.path().string()] = entry.is_regular_file() ? FileDigest(entry.path().string()) : "folder";
+  }
+  EXPECT_EQ(after, before);
 }
 
 }  // namespace
