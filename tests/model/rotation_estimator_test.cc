@@ -2,13 +2,10 @@
 #include <filesystem>
 
 #include <gtest/gtest.h>
-#include <opencv2/imgproc.hpp>
 
-#include "model/network_input.h"
 #include "model/panorama_crops.h"
 #include "model/panorama_pairs.h"
 #include "model/rotation_estimator.h"
-#include "model/rotation_training.h"
 #include "model/rotation_weights.h"
 #include "tests/support/synthetic_crops.h"
 #include "tests/support/test_support.h"

@@ -2,7 +2,6 @@
 #include <filesystem>
 
 #include <gtest/gtest.h>
-#include <opencv2/imgproc.hpp>
 
 #include "model/rotation_training.h"
 #include "model/rotation_weights.h"

@@ -1,8 +1,5 @@
 // SIFT + RANSAC recovers the rotation of an overlapping pair of real crops and refuses blank ones.
-#include <filesystem>
-
 #include <gtest/gtest.h>
-#include <opencv2/imgproc.hpp>
 
 #include "common/rotation_conventions.h"
 #include "model/panorama_crops.h"
@@ -13,8 +10,6 @@
 
 namespace colmapx {
 namespace {
-
-namespace fs = std::filesystem;
 
 TEST(SiftBaseline, RecoversTheRotationOfAnOverlappingPairAndFailsOnBlankImages) {
   const cv::Mat panorama = testing::SyntheticPanorama(3, 1024);
