@@ -7,7 +7,6 @@
 
 #include "common/name_order.h"
 #include "common/rotation_conventions.h"
-#include "common/statistics.h"
 
 namespace colmapx {
 
