@@ -4,6 +4,7 @@
 
 #include <torch/torch.h>
 
+#include "common/file_checks.h"
 #include "common/option_checks.h"
 #include "model/image_io.h"
 #include "model/network_input.h"
@@ -22,6 +23,7 @@ void AttentionMapOptions::Check() const {
 
 AttentionMapSummary RenderAttentionMapOfPair(const std::string& image_path1, const std::string& image_path2,
                                              const std::string& output_path, const AttentionMapOptions& options) {
+  RequireOutputApartFromInputs(output_path, {image_path1, image_path2, options.weights});
   torch::NoGradGuard no_grad;
   LoadedRotationNetwork loaded = LoadRotationWeights(ResolveWeightsPath(options.weights));
   const RotationNetworkConfig& config = loaded.network->config;

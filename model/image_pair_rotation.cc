@@ -2,6 +2,7 @@
 
 #include <torch/torch.h>
 
+#include "common/file_checks.h"
 #include "common/option_checks.h"
 #include "common/rotation_conventions.h"
 #include "common/threads.h"
@@ -15,6 +16,11 @@ namespace colmapx {
 void ImagePairRotationOptions::Check() const {
   CheckOptionNonNegative("focal_length1", focal_length1);
   CheckOptionNonNegative("focal_length2", focal_length2);
+}
+
+void RequireImagePairRotationOutputApart(const std::string& output_path, const std::string& image_path1,
+                                         const std::string& image_path2, const ImagePairRotationOptions& options) {
+  if (!output_path.empty()) RequireOutputApartFromInputs(output_path, {image_path1, image_path2, options.weights});
 }
 
 nlohmann::json EstimateImagePairRotation(const std::string& image_path1, const std::string& image_path2,

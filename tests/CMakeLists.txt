@@ -43,6 +43,7 @@ add_executable(fast_tests
   plugin/command_line_test.cc
   plugin/linked_libraries_test.cc
   plugin/option_checks_test.cc
+  plugin/output_paths_test.cc
   plugin/prior_pair_selector_test.cc
   plugin/rotation_prior_io_test.cc
   plugin/rotation_priors_database_test.cc

@@ -18,6 +18,7 @@ int RunRotationEstimator(int argc, char** argv) {
   options.Parse(argc, argv);
   return RunCommandBody("rotation_estimator", [&] {
     estimation.Check();
+    RequireImagePairRotationOutputApart(output_path, image_path1, image_path2, estimation);
     const std::string text = EstimateImagePairRotation(image_path1, image_path2, estimation).dump(2) + "\n";
     if (!output_path.empty()) WriteFileAtomically(output_path, text);
     std::cout << text;

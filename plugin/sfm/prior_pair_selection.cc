@@ -9,6 +9,7 @@
 
 #include "base/database.h"
 #include "common/atomic_file.h"
+#include "common/file_checks.h"
 #include "common/name_order.h"
 #include "common/option_checks.h"
 
@@ -163,6 +164,7 @@ std::string PriorPairListText(const std::map<ImageId, std::string>& names,
 std::vector<PriorPairCandidate> WritePriorPairList(const std::string& database_path, const std::string& models_path,
                                                    const std::string& output_path,
                                                    const PriorPairSelectionOptions& options) {
+  RequireOutputApartFromInputs(output_path, {database_path, models_path});
   const std::map<ImageId, std::string> names = ReadDatabaseImageNames(database_path);
   const std::vector<PriorPairCandidate> pairs =
       SelectPriorPairs(database_path, ReadModelsOfDatabase(models_path, names, database_path), options);

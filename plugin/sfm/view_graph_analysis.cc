@@ -215,6 +215,7 @@ void ViewGraphAnalysisOptions::Check() const { CheckOptionNonNegative("min_num_i
 
 ViewGraphReport AnalyzeViewGraph(const std::string& database_path, const std::string& models_path,
                                  const std::string& output_path, const ViewGraphAnalysisOptions& options) {
+  if (!output_path.empty()) RequireOutputApartFromInputs(output_path, {database_path, models_path});
   ViewGraphReport report = AnalyzeViewGraph(database_path, models_path, options.min_num_inliers);
   if (!output_path.empty()) WriteFileAtomically(output_path, ReportToJson(report).dump(2) + "\n");
   return report;
