@@ -37,9 +37,13 @@ void RequireOutputOutside(const std::string& output_path, const std::string& inp
   }
 }
 
+void RequireFolderOrAbsent(const std::string& path) {
+  if (fs::exists(path) && !fs::is_directory(path)) throw std::runtime_error(path + ": exists and is not a folder");
+}
+
 void RequireReplaceableOutputFolder(const std::string& folder, const std::vector<std::string>& replaceable) {
+  RequireFolderOrAbsent(folder);
   if (!fs::exists(folder)) return;
-  if (!fs::is_directory(folder)) throw std::runtime_error(folder + ": exists and is not a folder");
   for (const auto& entry : fs::directory_iterator(folder)) {
     const std::string name = entry.path().filename().string();
     if (!entry.is_regular_file() || std::find(replaceable.begin(), replaceable.end(), name) == replaceable.end()) {

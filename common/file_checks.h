@@ -18,6 +18,10 @@ void RequireOutputApartFromInputs(const std::string& output_path, const std::vec
 // folders whose every entry is read as input, such as a folder of sparse models.
 void RequireOutputOutside(const std::string& output_path, const std::string& input_folder);
 
+// Throws std::runtime_error "PATH: exists and is not a folder" when `path` names something other than a
+// folder; an absent path is fine (the command creates it).
+void RequireFolderOrAbsent(const std::string& path);
+
 // Throws std::runtime_error when `folder` exists and holds anything but files named in `replaceable`
 // (what an earlier run of the same command wrote): replacing it must never delete a user's other files.
 void RequireReplaceableOutputFolder(const std::string& folder, const std::vector<std::string>& replaceable);

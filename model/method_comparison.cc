@@ -9,6 +9,7 @@
 #include <torch/torch.h>
 
 #include "common/atomic_file.h"
+#include "common/file_checks.h"
 #include "common/file_digest.h"
 #include "common/option_checks.h"
 #include "common/threads.h"
@@ -51,10 +52,12 @@ std::string PredictionsCsv(const std::vector<PairRecord>& pairs, const std::vect
   return out.str();
 }
 
+// `network_weights`: the network's resolved weights path, empty without the network.
 std::vector<MethodPredictions> PredictWithEveryMethod(const std::vector<PairRecord>& pairs,
+                                                      const std::string& network_weights,
                                                       const MethodComparisonOptions& options) {
   std::vector<MethodPredictions> methods;
-  if (options.network) methods.push_back(PredictWithNetwork(ResolveWeightsPath(options.weights), pairs));
+  if (!network_weights.empty()) methods.push_back(PredictWithNetwork(network_weights, pairs));
   std::stringstream names(options.comparison_methods);
   for (std::string name; std::getline(names, name, ',');) {
     if (name == "sift") {
@@ -72,8 +75,8 @@ std::vector<MethodPredictions> PredictWithEveryMethod(const std::vector<PairReco
 }
 
 // The reliability of the network's sigma, after fitting and recording the calibration when asked to.
-std::string SigmaCalibrationMarkdown(MethodPredictions& network, const std::string& manifest_path,
-                                     const MethodComparisonOptions& options) {
+std::string SigmaCalibrationMarkdown(MethodPredictions& network, const std::string& weights_path,
+                                     const std::string& manifest_path, const MethodComparisonOptions& options) {
   std::vector<double> errors;
   for (const EvaluatedPair& pair : network.evaluated) errors.push_back(pair.error_deg);
   const SigmaCalibration calibration =
@@ -81,7 +84,6 @@ std::string SigmaCalibrationMarkdown(MethodPredictions& network, const std::stri
                         : SigmaCalibration::FromJson(network.sidecar.value("sigma_calibration", nlohmann::json()));
   std::string markdown;
   if (options.calibrate) {
-    const std::string weights_path = ResolveWeightsPath(options.weights);
     network.sidecar["sigma_calibration"] = calibration.ToJson();
     network.sidecar["sigma_calibration"]["manifest_digest"] = FileDigest(manifest_path);
     WriteRotationSidecar(weights_path, network.sidecar);
@@ -170,12 +172,12 @@ std::vector<PairRecord> EvenlySpacedPairs(const std::vector<PairRecord>& pairs, 
 std::string CompareRotationMethods(const std::string& manifest_path, const std::string& output_path,
                                    const MethodComparisonOptions& options) {
   torch::set_num_threads(EffectiveNumThreads(options.num_threads));
-  if (fs::exists(output_path) && !fs::is_directory(output_path))
-    throw std::runtime_error(output_path + ": not a folder");
+  RequireFolderOrAbsent(output_path);
   const std::vector<PairRecord> all_pairs = ReadPairManifest(manifest_path);
   if (all_pairs.empty()) throw std::runtime_error(manifest_path + ": no pairs");
   const std::vector<PairRecord> pairs = EvenlySpacedPairs(all_pairs, options.max_pairs);
-  std::vector<MethodPredictions> methods = PredictWithEveryMethod(pairs, options);
+  const std::string network_weights = options.network ? ResolveWeightsPath(options.weights) : "";
+  std::vector<MethodPredictions> methods = PredictWithEveryMethod(pairs, network_weights, options);
   std::vector<ErrorTableRow> rows;
   for (const MethodPredictions& m : methods) {
     const std::vector<ErrorTableRow> method_rows = SummarizeErrors(m.name, m.evaluated);
@@ -183,7 +185,7 @@ std::string CompareRotationMethods(const std::string& manifest_path, const std::
   }
   std::string markdown =
       "Pairs: " + manifest_path + " (" + std::to_string(pairs.size()) + ")\n\n" + ErrorTableMarkdown(rows);
-  if (options.network) markdown += SigmaCalibrationMarkdown(methods[0], manifest_path, options);
+  if (options.network) markdown += SigmaCalibrationMarkdown(methods[0], network_weights, manifest_path, options);
   fs::create_directories(output_path);
   WriteFileAtomically((fs::path(output_path) / "table.md").string(), markdown);
   WriteFileAtomically((fs::path(output_path) / "table.csv").string(), ErrorTableCsv(rows));

@@ -59,9 +59,7 @@ ExportedRotationPriors ExportRotationPriors(const std::string& database_path, co
                                             const RotationPriorExportOptions& options) {
   const PriorFormat format = PriorFormatFromName(options.format);
   RequireExistingDatabase(database_path);
-  if (fs::exists(output_path) && !fs::is_directory(output_path)) {
-    throw std::runtime_error(output_path + ": exists and is not a folder");
-  }
+  RequireFolderOrAbsent(output_path);
   const std::vector<NamedRotationPrior> priors = ReadDatabasePriors(colmap::Database(database_path));
   const PriorFiles files = WritePriorFiles(format, priors, DegToRad(options.default_sigma_deg));
   fs::create_directories(output_path);

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "common/atomic_file.h"
+#include "common/file_checks.h"
 #include "common/rotation_conventions.h"
 #include "common/units.h"
 
@@ -18,9 +19,7 @@ namespace fs = std::filesystem;
 WorkspaceRotations AverageWorkspaceRotations(const std::string& database_path, const std::string& models_path,
                                              const std::string& output_path, const ViewGraphOptions& graph_options,
                                              const RotationAveragingOptions& averaging_options) {
-  if (fs::exists(output_path) && !fs::is_directory(output_path)) {
-    throw std::runtime_error(output_path + ": exists and is not a folder");
-  }
+  RequireFolderOrAbsent(output_path);
   WorkspaceRotations rotations;
   rotations.graph = BuildViewGraph(
       database_path, ReadModelsOfDatabase(models_path, ReadDatabaseImageNames(database_path), database_path),
