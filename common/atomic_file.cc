@@ -12,13 +12,7 @@ namespace colmapx {
 namespace fs = std::filesystem;
 
 std::string TemporaryPathBeside(const std::string& path) {
-  const fs::path target(path);
-  const std::string suffix = ".partial-" + std::to_string(::getpid());
-  return target.has_extension() && !fs::is_directory(target)
-             ? (target.parent_path() /
-                (target.stem().string() + target.extension().string() + suffix + target.extension().string()))
-                   .string()
-             : path + suffix;
+  return path + ".partial-" + std::to_string(::getpid()) + fs::path(path).extension().string();
 }
 
 void WriteThroughTemporary(const std::string& path, const std::function<void(const std::string&)>& write) {

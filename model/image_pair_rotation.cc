@@ -2,6 +2,7 @@
 
 #include <torch/torch.h>
 
+#include "common/atomic_file.h"
 #include "common/file_checks.h"
 #include "common/option_checks.h"
 #include "common/rotation_conventions.h"
@@ -18,13 +19,9 @@ void ImagePairRotationOptions::Check() const {
   CheckOptionNonNegative("focal_length2", focal_length2);
 }
 
-void RequireImagePairRotationOutputApart(const std::string& output_path, const std::string& image_path1,
-                                         const std::string& image_path2, const ImagePairRotationOptions& options) {
-  if (!output_path.empty()) RequireOutputApartFromInputs(output_path, {image_path1, image_path2, options.weights});
-}
-
 nlohmann::json EstimateImagePairRotation(const std::string& image_path1, const std::string& image_path2,
-                                         const ImagePairRotationOptions& options) {
+                                         const std::string& output_path, const ImagePairRotationOptions& options) {
+  if (!output_path.empty()) RequireOutputApartFromInputs(output_path, {image_path1, image_path2, options.weights});
   torch::set_num_threads(EffectiveNumThreads(options.num_threads));
   RotationEstimator estimator(ResolveWeightsPath(options.weights));
   const int size = estimator.image_size();
@@ -35,17 +32,20 @@ nlohmann::json EstimateImagePairRotation(const std::string& image_path1, const s
   const Eigen::Matrix3d R = RotationMatrixFromQuaternion(estimate.cam2_from_cam1);
   const Eigen::Vector3d ypr = YawPitchRollDegFromRelativeRotation(R);
   const QuaternionWxyz& q = estimate.cam2_from_cam1;
-  return {{"image1", image_path1},
-          {"image2", image_path2},
-          {"convention", "cam2_from_cam1: x_cam2 = R x_cam1, COLMAP camera axes (x right, y down, z forward)"},
-          {"quaternion_wxyz", {q(0), q(1), q(2), q(3)}},
-          {"matrix", {{R(0, 0), R(0, 1), R(0, 2)}, {R(1, 0), R(1, 1), R(1, 2)}, {R(2, 0), R(2, 1), R(2, 2)}}},
-          {"yaw_pitch_roll_deg", {ypr(0), ypr(1), ypr(2)}},
-          {"angle_deg", RotationAngleDeg(R)},
-          {"sigma_deg", estimate.sigma_deg},
-          {"swap_disagreement_deg", estimate.swap_disagreement_deg},
-          {"sigma_calibrated", estimator.sidecar().contains("sigma_calibration")},
-          {"weights", estimator.weights_id()}};
+  const nlohmann::json result = {
+      {"image1", image_path1},
+      {"image2", image_path2},
+      {"convention", "cam2_from_cam1: x_cam2 = R x_cam1, COLMAP camera axes (x right, y down, z forward)"},
+      {"quaternion_wxyz", {q(0), q(1), q(2), q(3)}},
+      {"matrix", {{R(0, 0), R(0, 1), R(0, 2)}, {R(1, 0), R(1, 1), R(1, 2)}, {R(2, 0), R(2, 1), R(2, 2)}}},
+      {"yaw_pitch_roll_deg", {ypr(0), ypr(1), ypr(2)}},
+      {"angle_deg", RotationAngleDeg(R)},
+      {"sigma_deg", estimate.sigma_deg},
+      {"swap_disagreement_deg", estimate.swap_disagreement_deg},
+      {"sigma_calibrated", estimator.sidecar().contains("sigma_calibration")},
+      {"weights", estimator.weights_id()}};
+  if (!output_path.empty()) WriteFileAtomically(output_path, result.dump(2) + "\n");
+  return result;
 }
 
 }  // namespace colmapx

@@ -17,13 +17,11 @@ struct ImagePairRotationOptions {
   void Check() const;
 };
 
-// Throws std::invalid_argument when `output_path` (may be empty) is one of the inputs.
-void RequireImagePairRotationOutputApart(const std::string& output_path, const std::string& image_path1,
-                                         const std::string& image_path2, const ImagePairRotationOptions& options);
-
 // cam2_from_cam1 (COLMAP camera axes) as quaternion, matrix and yaw/pitch/roll, its angle, sigma, the
-// forward/backward disagreement and the weights' id. Throws std::runtime_error naming a bad file.
+// forward/backward disagreement and the weights' id; written as JSON to `output_path` unless it is empty.
+// Throws std::invalid_argument for an output that is one of the inputs (before any work),
+// std::runtime_error naming a bad file.
 nlohmann::json EstimateImagePairRotation(const std::string& image_path1, const std::string& image_path2,
-                                         const ImagePairRotationOptions& options);
+                                         const std::string& output_path, const ImagePairRotationOptions& options);
 
 }  // namespace colmapx

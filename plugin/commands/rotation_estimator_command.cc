@@ -1,6 +1,5 @@
 #include <iostream>
 
-#include "common/atomic_file.h"
 #include "plugin/commands/command_registry.h"
 #include "plugin/commands/command_support.h"
 #include "plugin/commands/option_registration.h"
@@ -18,10 +17,7 @@ int RunRotationEstimator(int argc, char** argv) {
   options.Parse(argc, argv);
   return RunCommandBody("rotation_estimator", [&] {
     estimation.Check();
-    RequireImagePairRotationOutputApart(output_path, image_path1, image_path2, estimation);
-    const std::string text = EstimateImagePairRotation(image_path1, image_path2, estimation).dump(2) + "\n";
-    if (!output_path.empty()) WriteFileAtomically(output_path, text);
-    std::cout << text;
+    std::cout << EstimateImagePairRotation(image_path1, image_path2, output_path, estimation).dump(2) << std::endl;
   });
 }
 
