@@ -7,7 +7,6 @@
 
 #include <gtest/gtest.h>
 
-#include "common/file_digest.h"
 #include "tests/support/test_support.h"
 
 namespace colmapx {
@@ -19,15 +18,6 @@ struct BadOption {
   std::string command;  // the arguments after colmap-extended, with {F} for the scratch folder
   std::string named;    // what the message must name
 };
-
-// Every file under the folder with its digest.
-std::map<std::string, std::string> Snapshot(const fs::path& folder) {
-  std::map<std::string, std::string> files;
-  for (const auto& entry : fs::recursive_directory_iterator(folder)) {
-    files[entry.path().string()] = entry.is_regular_file() ? FileDigest(entry.path().string()) : "folder";
-  }
-  return files;
-}
 
 std::string Substitute(std::string text, const std::string& folder) {
   for (size_t at = text.find("{F}"); at != std::string::npos; at = text.find("{F}")) text.replace(at, 3, folder);
@@ -84,13 +74,13 @@ TEST(OptionChecks, EveryStructRefusesABadValueBeforeAnyWork) {
       {"rotation_model_trainer --train_manifest {F}/pairs.csv --output_path {F}/out.pt --preset compact:num_heads=5",
        "model_dim must be divisible by num_heads"},
   };
-  const std::map<std::string, std::string> before = Snapshot(folder);
+  const std::map<std::string, std::string> before = testing::FolderDigests(folder);
   for (const BadOption& bad : cases) {
     const std::string arguments = Substitute(bad.command, folder.string());
     const testing::CommandResult run = testing::RunCommand(testing::ColmapExtended() + " " + arguments);
     EXPECT_NE(run.exit_code, 0) << arguments << "\n" << run.output;
     EXPECT_NE(run.output.find(bad.named), std::string::npos) << arguments << "\n" << run.output;
-    EXPECT_EQ(Snapshot(folder), before) << arguments;
+    EXPECT_EQ(testing::FolderDigests(folder), before) << arguments;
   }
 }
 

@@ -13,7 +13,6 @@
 
 #include "base/database.h"
 #include "base/reconstruction.h"
-#include "common/file_digest.h"
 #include "common/rotation_conventions.h"
 #include "common/units.h"
 #include "plugin/sfm/model_bridging.h"
@@ -229,10 +228,7 @@ TEST_F(WeakMatchScene, OutputThatIsAnInputOrHoldsOtherFilesIsRefused) {
   fs::create_directories(folder_ / "images");
   fs::create_directories(folder_ / "user_folder");
   std::ofstream(folder_ / "user_folder" / "notes.txt") << "mine\n";
-  std::map<std::string, std::string> before;
-  for (const auto& entry : fs::recursive_directory_iterator(folder_)) {
-    before[entry.path().string()] = entry.is_regular_file() ? FileDigest(entry.path().string()) : "folder";
-  }
+  const std::map<std::string, std::string> before = testing::FolderDigests(folder_);
   for (const fs::path& output : {folder_ / "sparse", folder_ / "sparse" / "0", folder_, folder_ / "user_folder"}) {
     const testing::CommandResult run =
         testing::RunCommand(testing::ColmapExtended() + " model_bridger --database_path " + database_ +
@@ -241,11 +237,7 @@ TEST_F(WeakMatchScene, OutputThatIsAnInputOrHoldsOtherFilesIsRefused) {
     EXPECT_NE(run.exit_code, 0) << output << "\n" << run.output;
     EXPECT_NE(run.output.find(output.string()), std::string::npos) << run.output;
   }
-  std::map<std::string, std::string> after;
-  for (const auto& entry : fs::recursive_directory_iterator(folder_)) {
-    after[entry.path().string()] = entry.is_regular_file() ? FileDigest(entry.path().string()) : "folder";
-  }
-  EXPECT_EQ(after, before);
+  EXPECT_EQ(testing::FolderDigests(folder_), before);
 }
 
 }  // namespace

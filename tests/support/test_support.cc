@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "base/database.h"
+#include "common/file_digest.h"
 #include "common/rotation_conventions.h"
 
 namespace colmapx::testing {
@@ -25,6 +26,14 @@ void ExpectErrorMentions(const std::function<void()>& action, const std::vector<
       EXPECT_NE(std::string(error.what()).find(word), std::string::npos) << error.what();
     }
   }
+}
+
+std::map<std::string, std::string> FolderDigests(const std::filesystem::path& folder) {
+  std::map<std::string, std::string> digests;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(folder)) {
+    digests[entry.path().string()] = entry.is_regular_file() ? FileDigest(entry.path().string()) : "folder";
+  }
+  return digests;
 }
 
 std::vector<std::string> EntriesStartingWith(const std::filesystem::path& folder, const std::string& prefix) {

@@ -19,6 +19,10 @@ struct CommandResult {
 // Expects `action` to throw an exception whose message contains every one of `words`.
 void ExpectErrorMentions(const std::function<void()>& action, const std::vector<std::string>& words);
 
+// Every path under `folder` with its file's digest ("folder" for folders): equal snapshots before and after
+// a command mean it changed nothing there.
+std::map<std::string, std::string> FolderDigests(const std::filesystem::path& folder);
+
 // The entries of `folder` whose names start with `prefix` (e.g. an output's leftover temporaries).
 std::vector<std::string> EntriesStartingWith(const std::filesystem::path& folder, const std::string& prefix);
 
