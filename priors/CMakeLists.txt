@@ -2,6 +2,7 @@
 # translation). Knows no LibTorch and no COLMAP.
 find_package(Ceres REQUIRED)
 add_library(colmapx_priors
+  bridge_rotation_consensus.cc
   connected_components.cc
   image_pair_list.cc
   known_rotation_translation.cc

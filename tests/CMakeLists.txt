@@ -51,6 +51,7 @@ add_executable(fast_tests
   plugin/view_graph_analyzer_test.cc
   plugin/view_graph_test.cc
   plugin/weak_match_bridging_test.cc
+  priors/bridge_rotation_consensus_test.cc
   priors/connected_components_test.cc
   priors/known_rotation_translation_test.cc
   priors/prior_formats_test.cc
