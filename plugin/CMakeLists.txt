@@ -20,6 +20,7 @@ add_library(colmapx_plugin
   pipeline/bridged_reconstruction.cc
   pipeline/bridged_reconstruction_summary.cc
   pipeline/stock_stages.cc
+  sfm/bridge_decisions.cc
   sfm/bridge_placement_state.cc
   sfm/bridge_placement_strategies.cc
   sfm/bridged_model_refinement.cc
@@ -28,6 +29,7 @@ add_library(colmapx_plugin
   sfm/rotation_prior_estimation.cc
   sfm/rotation_prior_io.cc
   sfm/sparse_models.cc
+  sfm/verified_pairs.cc
   sfm/view_graph.cc
   sfm/view_graph_analysis.cc
   sfm/view_graph_drawing.cc

@@ -53,6 +53,18 @@ void AddPriorPairSelectionOptions(colmap::OptionManager& options, PriorPairSelec
 void AddModelBridgingOptions(colmap::OptionManager& options, ModelBridgingOptions* bridging) {
   AddViewGraphOptions(options, &bridging->view_graph);
   AddRotationAveragingOptions(options, &bridging->rotation_averaging);
+  BridgeDecisionOptions* decision = &bridging->decision;
+  options.AddDefaultOption("Bridging.max_rotation_sigma_deg", &decision->max_rotation_sigma_deg,
+                           "bridge two parts only when the consensus rotation across has at most this sigma, degrees");
+  options.AddDefaultOption("Bridging.min_inlier_fraction", &decision->min_inlier_fraction,
+                           "... and at least this share of the image pairs across agree with it");
+  options.AddDefaultOption("Bridging.force", &decision->force,
+                           "bridge refused parts anyway (marked as forced in bridges.json and the summary)");
+  options.AddDefaultOption("Bridging.consensus_inlier_sigma_multiple", &decision->consensus.inlier_sigma_multiple,
+                           "a pair agrees when within this many of its sigmas of the consensus");
+  options.AddDefaultOption("Bridging.consensus_robust_scale_sigmas", &decision->consensus.robust_scale_sigmas,
+                           "Cauchy scale of the consensus, in each pair's sigmas");
+  options.AddDefaultOption("Bridging.consensus_max_num_iterations", &decision->consensus.max_num_iterations);
   options.AddDefaultOption("Bridging.use_pose_priors", &bridging->use_pose_priors,
                            "place models by their images' position priors (images.prior_tx/ty/tz)");
   options.AddDefaultOption("Bridging.min_pose_priors_per_model", &bridging->min_pose_priors_per_model);

@@ -151,7 +151,7 @@ BridgedReconstruction RunBridgedReconstruction(const std::string& image_path, co
   result.summary = BuildReconstructionSummary(image_path, names.size(), stock_models, bridging, paths.bridged, stages);
   if (!options.ground_truth_path.empty()) {
     result.summary["rotation_error"] =
-        RotationErrorsAgainst(bridging.reconstruction, options.ground_truth_path, stock_model_of_image);
+        RotationErrorsAgainst(bridging.reconstruction, options.ground_truth_path, bridging.bridges.GroupOfImage());
   }
   const std::vector<std::string> pictures = DrawViewGraphs(paths, bridging, stock_model_of_image);
   result.summary["pictures"] = pictures;

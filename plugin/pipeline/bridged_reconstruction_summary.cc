@@ -26,7 +26,7 @@ std::map<ImageId, int> ModelOfImage(const std::vector<SparseModel>& models) {
 }
 
 nlohmann::json RotationErrorsAgainst(const colmap::Reconstruction& reconstruction, const std::string& ground_truth_path,
-                                     const std::map<ImageId, int>& stock_model_of_image) {
+                                     const std::unordered_map<ImageId, int>& group_of_image) {
   colmap::Reconstruction truth;
   truth.Read(ground_truth_path);
   struct Pose {
@@ -46,14 +46,13 @@ nlohmann::json RotationErrorsAgainst(const colmap::Reconstruction& reconstructio
     for (size_t b = a + 1; b < poses.size(); ++b) {
       const double error = GeodesicErrorDeg(RelativeRotation(poses[a].estimated, poses[b].estimated),
                                             RelativeRotation(poses[a].true_rotation, poses[b].true_rotation));
-      const auto ma = stock_model_of_image.find(poses[a].id), mb = stock_model_of_image.find(poses[b].id);
-      const bool same_model =
-          ma != stock_model_of_image.end() && mb != stock_model_of_image.end() && ma->second == mb->second;
-      (same_model ? within : across).push_back(error);
+      const auto ga = group_of_image.find(poses[a].id), gb = group_of_image.find(poses[b].id);
+      const bool same_group = ga != group_of_image.end() && gb != group_of_image.end() && ga->second == gb->second;
+      (same_group ? within : across).push_back(error);
     }
   }
   return {{"images_compared", poses.size()},
-          {"within_stock_models", DescribeErrors(within)},
+          {"within_groups", DescribeErrors(within)},
           {"across_bridges", DescribeErrors(across)},
           {"ground_truth", ground_truth_path}};
 }
@@ -74,10 +73,23 @@ nlohmann::json BuildReconstructionSummary(const std::string& image_path, size_t 
   summary["bridged"]["path"] = bridged_path;
   summary["bridged"]["registered"] = bridging.reconstruction.NumRegImages();
   summary["bridged"]["points"] = bridging.reconstruction.NumPoints3D();
+  summary["kept_apart"]["parts"] = 0;
+  summary["kept_apart"]["images"] = 0;
+  for (size_t g = 0; g < bridging.bridges.groups.size(); ++g) {
+    if (IsInBridgedModel(bridging.bridges.decisions[g].verdict)) continue;
+    summary["kept_apart"]["parts"] = summary["kept_apart"]["parts"].get<int>() + 1;
+    summary["kept_apart"]["images"] =
+        summary["kept_apart"]["images"].get<int>() + static_cast<int>(bridging.bridges.groups[g].image_ids.size());
+  }
   int num_priors = 0;
   for (const RelativeRotationEdge& edge : bridging.graph.edges) num_priors += edge.source == EdgeSource::kRotationPrior;
   summary["num_rotation_priors"] = num_priors;
-  summary["bridges"] = BridgesToJson(bridging).value("placements", nlohmann::json::array());
+  const nlohmann::json bridges = BridgesToJson(bridging);
+  summary["verdict"] = bridges["verdict"];
+  summary["all_bridged"] = bridges["all_bridged"];
+  summary["decisions"] = bridges["decisions"];
+  summary["bridges"] = bridges["placements"];
+  summary["unbridged"] = bridges["unbridged"];
   for (const StageTiming& stage : stages) {
     summary["stages"].push_back(
         {{"name", stage.name}, {"seconds", stage.seconds}, {"exit_code", stage.exit_code}, {"stock", stage.stock}});
@@ -89,16 +101,22 @@ std::string SummaryMarkdown(const nlohmann::json& summary) {
   std::ostringstream out;
   out << std::fixed << std::setprecision(2);
   out << "# bridged_reconstructor summary\n\n"
+      << "**" << summary["verdict"].get<std::string>() << "**\n\n"
       << "| | models | images registered (of " << summary["num_images"] << ") |\n|---|---:|---:|\n"
       << "| stock COLMAP mapper | " << summary["stock"]["models"].size() << " (" << summary["stock"]["model_sizes"]
       << ") | " << summary["stock"]["registered"] << " |\n"
-      << "| bridged | " << (summary["bridged"]["registered"].get<int>() > 0 ? 1 : 0) << " | "
-      << summary["bridged"]["registered"] << " |\n\n";
+      << "| bridged model | " << (summary["bridged"]["registered"].get<int>() > 0 ? 1 : 0) << " | "
+      << summary["bridged"]["registered"] << " |\n";
+  if (summary["kept_apart"]["parts"].get<int>() > 0) {
+    out << "| kept apart (not bridged) | " << summary["kept_apart"]["parts"] << " | " << summary["kept_apart"]["images"]
+        << " |\n";
+  }
+  out << "\n";
   if (summary.contains("rotation_error")) {
     const nlohmann::json& error = summary["rotation_error"];
     out << "Relative-rotation error vs ground truth (image pairs):\n\n"
         << "| pairs | count | median° | max° |\n|---|---:|---:|---:|\n";
-    for (const char* kind : {"within_stock_models", "across_bridges"}) {
+    for (const char* kind : {"within_groups", "across_bridges"}) {
       if (!error.contains(kind) || error[kind].is_null()) continue;
       out << "| " << kind << " | " << error[kind]["pairs"] << " | " << error[kind]["median_deg"].get<double>() << " | "
           << error[kind]["max_deg"].get<double>() << " |\n";
@@ -106,7 +124,17 @@ std::string SummaryMarkdown(const nlohmann::json& summary) {
     out << "\n";
   }
   out << "Rotation priors written: " << summary["num_rotation_priors"]
-      << "\n\n| bridge placement | images | confidence | what |\n|---|---:|---:|---|\n";
+      << "\n\n| part | images | decision | pairs across | agreeing | sigma° | reason |\n|---|---:|---|---:|---:|---:|---|\n";
+  for (const auto& decision : summary["decisions"]) {
+    const bool has_consensus = decision.contains("consensus");
+    out << "| " << decision["what"].get<std::string>() << " | " << decision["num_images"] << " | "
+        << decision["decision"].get<std::string>() << " | "
+        << (has_consensus ? decision["consensus"]["pairs"].dump() : "") << " | "
+        << (has_consensus ? decision["consensus"]["inliers"].dump() : "") << " | ";
+    if (has_consensus) out << decision["consensus"]["sigma_deg"].get<double>();
+    out << " | " << decision.value("reason", "") << " |\n";
+  }
+  out << "\n| bridge placement | images | confidence | what |\n|---|---:|---:|---|\n";
   for (const auto& placement : summary["bridges"]) {
     out << "| " << placement.value("method", "") << " | " << placement.value("num_images", 0) << " | "
         << placement.value("confidence", 0.0) << " | " << placement.value("what", "") << " |\n";

@@ -4,6 +4,7 @@
 
 #include <map>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -25,9 +26,10 @@ struct StageTiming {
 std::map<ImageId, int> ModelOfImage(const std::vector<SparseModel>& models);
 
 // Relative-rotation errors (gauge-free) of every image pair against a ground-truth model, split into pairs
-// that one stock model already held and pairs that the bridging joined (across models, or unregistered).
+// inside one of the bridging's camera groups (a stock model, or images that verified geometry joins) and
+// pairs across bridges.
 nlohmann::json RotationErrorsAgainst(const colmap::Reconstruction& reconstruction, const std::string& ground_truth_path,
-                                     const std::map<ImageId, int>& stock_model_of_image);
+                                     const std::unordered_map<ImageId, int>& group_of_image);
 
 nlohmann::json BuildReconstructionSummary(const std::string& image_path, size_t num_images,
                                           const std::vector<SparseModel>& stock_models, const BridgingResult& bridging,

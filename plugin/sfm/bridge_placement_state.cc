@@ -22,21 +22,17 @@ double MedianSceneDepth(const colmap::Reconstruction& reconstruction) {
   return depths[depths.size() / 2];
 }
 
-BridgePlacementState::BridgePlacementState(std::vector<SparseModel> models, BridgingResult* result)
+BridgePlacementState::BridgePlacementState(std::vector<SparseModel> models, const BridgeDecisionOptions& options,
+                                           BridgingResult* result)
     : models_(std::move(models)), result_(result), name_rank_(NameOrderRanks(result->graph.image_names)) {
-  if (models_.empty()) return;
-  reference_depth_ = MedianSceneDepth(models_.front().reconstruction);
-  reference_component_ = ComponentOf(models_.front().registered_image_ids.front());
+  result_->bridges = DecideBridges(models_, result_->graph, result_->rotations, options);
+  group_of_image_ = result_->bridges.GroupOfImage();
+  if (!models_.empty()) reference_depth_ = MedianSceneDepth(models_.front().reconstruction);
 }
 
-int BridgePlacementState::ComponentOf(ImageId id) const {
-  const auto& component_of = result_->rotations.components.component_of;
-  const auto it = component_of.find(id);
-  return it == component_of.end() ? -1 : it->second;
-}
-
-bool BridgePlacementState::InReferenceComponent(const SparseModel& model) const {
-  return reference_component_ >= 0 && ComponentOf(model.registered_image_ids.front()) == reference_component_;
+bool BridgePlacementState::IsBridged(const SparseModel& model) const {
+  const int group = group_of_image_.at(model.registered_image_ids.front());
+  return IsInBridgedModel(bridges().decisions[group].verdict);
 }
 
 bool BridgePlacementState::IsPlaced(const SparseModel& model) const {
@@ -45,11 +41,12 @@ bool BridgePlacementState::IsPlaced(const SparseModel& model) const {
 }
 
 Eigen::Matrix3d BridgePlacementState::ModelToBridgedRotation(const SparseModel& model) const {
-  Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
-  for (const ImageId id : model.registered_image_ids) {
-    sum += result_->rotations.cam_from_world.at(id).transpose() * model.reconstruction.Image(id).RotationMatrix();
-  }
-  return NearestRotation(sum);
+  return bridges().decisions[group_of_image_.at(model.registered_image_ids.front())].bridged_from_group;
+}
+
+Eigen::Matrix3d BridgePlacementState::BridgedRotation(ImageId id) const {
+  const int group = group_of_image_.at(id);
+  return bridges().groups[group].cam_from_group.at(id) * bridges().decisions[group].bridged_from_group.transpose();
 }
 
 double BridgePlacementState::DepthRatioScale(const SparseModel& model) const {
@@ -77,7 +74,7 @@ BridgeEdge BridgePlacementState::BestBridgeEdge(const std::function<bool(ImageId
   std::pair<long, double> best_key;
   const auto& edges = result_->graph.edges;
   for (size_t e = 0; e < edges.size(); ++e) {
-    if (!result_->rotations.edge_is_inlier[e]) continue;
+    if (!result_->rotations.edge_is_inlier[e] || bridges().edge_rejected[e]) continue;
     for (const bool forward : {true, false}) {
       const ImageId candidate = forward ? edges[e].image_id2 : edges[e].image_id1;
       const ImageId placed = forward ? edges[e].image_id1 : edges[e].image_id2;

@@ -76,25 +76,26 @@ bool PlaceByCoLocatedBridge(const std::unordered_map<ImageId, const SparseModel*
 }  // namespace
 
 void PlaceRotationOnly(BridgePlacementState* state) {
-  BridgingResult& result = state->result();
-  if (result.rotations.components.components.empty()) return;
-  BridgePlacement placement;
-  placement.subject = "all images (no sparse model: pure rotation about one centre)";
-  placement.method = PlacementMethod::kRotationOnly;
-  placement.confidence = kCoLocatedConfidence;
-  for (const ImageId id : result.rotations.components.components.front()) {
-    state->PlaceImage(id, {result.rotations.cam_from_world.at(id), Eigen::Vector3d::Zero()});
-    placement.image_ids.push_back(id);
+  const BridgeDecisions& bridges = state->bridges();
+  for (size_t g = 0; g < bridges.groups.size(); ++g) {
+    if (!IsInBridgedModel(bridges.decisions[g].verdict)) continue;
+    BridgePlacement placement;
+    placement.subject = bridges.groups[g].subject + " (no sparse model: pure rotation about one centre)";
+    placement.method = PlacementMethod::kRotationOnly;
+    placement.confidence = kCoLocatedConfidence;
+    for (const ImageId id : bridges.groups[g].image_ids) {
+      state->PlaceImage(id, {state->BridgedRotation(id), Eigen::Vector3d::Zero()});
+      placement.image_ids.push_back(id);
+    }
+    state->result().placements.push_back(placement);
   }
-  result.placements.push_back(placement);
 }
 
 bool PlaceByPosePriors(const std::string& database_path, int min_pose_priors_per_model, BridgePlacementState* state) {
-  if (state->reference_component() < 0) return false;  // the reference model has no edge: nothing to align
   const colmap::Database database(database_path);
   std::vector<PlacedModelFrame> frames;
   for (const SparseModel& model : state->models()) {
-    if (!state->InReferenceComponent(model)) continue;
+    if (!state->IsBridged(model)) continue;
     PositionPriors priors;
     for (const ImageId id : model.registered_image_ids) {
       const Eigen::Vector3d prior = database.ReadImage(id).TvecPrior();
@@ -123,7 +124,7 @@ void PlaceRemainingModels(const std::string& database_path, const ModelBridgingO
     std::unordered_map<ImageId, const SparseModel*> unplaced_model_of;
     std::vector<const SparseModel*> unplaced;
     for (const SparseModel& model : state->models()) {
-      if (!state->InReferenceComponent(model) || state->IsPlaced(model)) continue;
+      if (!state->IsBridged(model) || state->IsPlaced(model)) continue;
       for (const ImageId id : model.registered_image_ids) unplaced_model_of.emplace(id, &model);
       unplaced.push_back(&model);
     }
@@ -136,11 +137,17 @@ void PlaceRemainingModels(const std::string& database_path, const ModelBridgingO
 
 void PlaceUnregisteredImages(BridgePlacementState* state) {
   BridgingResult& result = state->result();
+  std::unordered_map<ImageId, bool> bridged_without_model;
+  const BridgeDecisions& bridges = state->bridges();
+  for (size_t g = 0; g < bridges.groups.size(); ++g) {
+    if (bridges.groups[g].model != nullptr || !IsInBridgedModel(bridges.decisions[g].verdict)) continue;
+    for (const ImageId id : bridges.groups[g].image_ids) bridged_without_model[id] = true;
+  }
   while (true) {
-    const BridgeEdge bridge = state->BestBridgeEdge(
-        [&](ImageId id) { return state->ComponentOf(id) == state->reference_component() && !state->IsPlaced(id); });
+    const BridgeEdge bridge =
+        state->BestBridgeEdge([&](ImageId id) { return bridged_without_model.count(id) && !state->IsPlaced(id); });
     if (bridge.edge < 0) break;
-    state->PlaceImage(bridge.candidate_image, {result.rotations.cam_from_world.at(bridge.candidate_image),
+    state->PlaceImage(bridge.candidate_image, {state->BridgedRotation(bridge.candidate_image),
                                                state->placed().at(bridge.placed_image).center});
     BridgePlacement placement;
     placement.subject = result.graph.image_names.at(bridge.candidate_image);

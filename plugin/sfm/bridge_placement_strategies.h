@@ -8,20 +8,20 @@
 
 namespace colmapx {
 
-// No sparse model (pure rotation): every image of the largest averaged component at one centre.
+// No sparse model (pure rotation): every image of the bridged groups at one centre.
 void PlaceRotationOnly(BridgePlacementState* state);
 
-// Every model of the reference component in the frame of its images' position priors (at least
+// Every bridged model in the frame of its images' position priors (at least
 // `min_pose_priors_per_model` each). Places nothing and returns false when one model cannot be placed so.
 bool PlaceByPosePriors(const std::string& database_path, int min_pose_priors_per_model, BridgePlacementState* state);
 
-// The reference model as it is, then each other model of the reference component: by weak matches with
+// The reference model as it is, then each other bridged model: by weak matches with
 // the placed part when `use_weak_matches` finds a bridge, else across its bridge edge with the co-located
 // approximation.
 void PlaceRemainingModels(const std::string& database_path, const ModelBridgingOptions& options,
                           BridgePlacementState* state);
 
-// Images no model registered, in the reference component: each at its bridge neighbour's centre.
+// Bridged images no model registered: each at its bridge neighbour's centre.
 void PlaceUnregisteredImages(BridgePlacementState* state);
 
 }  // namespace colmapx

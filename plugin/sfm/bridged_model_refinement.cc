@@ -24,7 +24,11 @@ void BundleAdjustWithPriors(const BridgingResult& result, const colmap::BundleAd
   int num_priors = 0;
   for (size_t e = 0; e < result.graph.edges.size(); ++e) {
     const RelativeRotationEdge& edge = result.graph.edges[e];
-    if (edge.source != EdgeSource::kRotationPrior || !result.rotations.edge_is_inlier[e]) continue;
+    if (edge.source != EdgeSource::kRotationPrior || !result.rotations.edge_is_inlier[e] ||
+        result.bridges.edge_rejected[e] || !reconstruction->ExistsImage(edge.image_id1) ||
+        !reconstruction->ExistsImage(edge.image_id2)) {
+      continue;
+    }
     colmap::RelativeRotationPrior prior;
     prior.image_id1 = edge.image_id1;
     prior.image_id2 = edge.image_id2;

@@ -70,6 +70,7 @@ void ModelBridgingOptions::Check() const {
   rotation_averaging.Check();
   CheckOptionInRange("Bridging.min_pose_priors_per_model", min_pose_priors_per_model, 2,
                      std::numeric_limits<int>::max());
+  decision.Check();
   weak_matches.Check();
 }
 
@@ -103,7 +104,7 @@ BridgingResult BridgeModels(const std::string& database_path, const std::string&
   }
   result.rotations =
       AverageRotations(result.graph.edges, options.rotation_averaging, result.graph.reference_cam_from_world);
-  BridgePlacementState state(std::move(models), &result);
+  BridgePlacementState state(std::move(models), options.decision, &result);
   if (state.models().empty()) {
     PlaceRotationOnly(&state);
   } else {
@@ -156,13 +157,53 @@ nlohmann::json BridgesToJson(const BridgingResult& result) {
     }
     placements.push_back(entry);
   }
-  return {{"num_images", result.reconstruction.NumRegImages()},
+  return {{"verdict", BridgingVerdict(result)},
+          {"all_bridged", result.bridges.AllBridged()},
+          {"num_images", result.reconstruction.NumRegImages()},
+          {"decisions", BridgeDecisionsToJson(result.bridges, result.graph)},
           {"placements", placements},
           {"unbridged", result.unbridged},
           {"rotation_only", result.all_co_located}};
 }
 
+std::string BridgingVerdict(const BridgingResult& result) {
+  const BridgeDecisions& bridges = result.bridges;
+  std::vector<std::string> refused, forced;
+  for (size_t g = 0; g < bridges.groups.size(); ++g) {
+    const BridgeDecision& decision = bridges.decisions[g];
+    const std::string what = bridges.groups[g].subject + " (" + std::to_string(bridges.groups[g].image_ids.size()) +
+                             " images): " + decision.reason;
+    if (!IsInBridgedModel(decision.verdict)) refused.push_back(what);
+    if (decision.verdict == BridgeVerdict::kForced) forced.push_back(what);
+  }
+  const auto join = [](const std::vector<std::string>& parts) {
+    std::string text;
+    for (const std::string& part : parts) text += (text.empty() ? "" : "; ") + part;
+    return text;
+  };
+  const std::string parts = std::to_string(bridges.groups.size()) + " parts";
+  if (!refused.empty()) {
+    return "not bridged: " + std::to_string(refused.size()) + " of " + parts + " kept apart — " + join(refused);
+  }
+  if (!forced.empty()) return "bridged by force: " + join(forced);
+  if (bridges.groups.size() <= 1) return "nothing to bridge: the images form one part";
+  return "bridged: " + parts + " into one model of " + std::to_string(result.reconstruction.NumRegImages()) +
+         " images";
+}
+
 void PrintPlacements(const BridgingResult& result, std::ostream& out) {
+  out << BridgingVerdict(result) << "\n";
+  out << "  decision    | images | pairs | agree | sigma deg | what\n";
+  for (size_t g = 0; g < result.bridges.groups.size(); ++g) {
+    const BridgeDecision& decision = result.bridges.decisions[g];
+    out << "  " << std::left << std::setw(11) << BridgeVerdictName(decision.verdict) << std::right << " | "
+        << std::setw(6) << result.bridges.groups[g].image_ids.size() << " | " << std::setw(5)
+        << decision.consensus.num_pairs << " | " << std::setw(5) << decision.consensus.num_inliers << " | "
+        << std::setw(9) << std::fixed << std::setprecision(2)
+        << (decision.verdict == BridgeVerdict::kReference || decision.pair_edges.empty() ? 0.0
+                                                                                          : decision.consensus.sigma_deg)
+        << " | " << result.bridges.groups[g].subject << "\n";
+  }
   out << "Bridged model: " << result.reconstruction.NumRegImages() << " images\n";
   out << "  placement          | images | confidence |  scale | what\n";
   for (const BridgePlacement& placement : result.placements) {

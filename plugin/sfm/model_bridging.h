@@ -1,5 +1,8 @@
-// Bridging: sparse models that share no images, joined into one reconstruction. Orientation comes from
-// rotation averaging over the view graph (two-view geometries, the models' poses, rotation priors).
+// Bridging: sparse models that share no images, joined into one reconstruction — where the evidence
+// supports it. Rotation averaging over the view graph (two-view geometries, the models' poses, rotation
+// priors) rotates the images no model registered; which models and image groups are bridged, and with
+// which rotation, is decided per bridge from every image pair across it (bridge_decisions.h): a bridge
+// whose consensus rotation is too uncertain or disputed is refused and its part left out, with the reason.
 // Position and scale of each bridged model, in this order of preference:
 //   1. pose priors: images.prior_tx/ty/tz of at least two images in every model put all of them in the
 //      priors' frame (scale and translation by least squares; the rotation stays the averaged one);
@@ -11,9 +14,9 @@
 //      reference model's.
 // The bridge edge of a model is the edge linking it to the already placed part whose images are closest
 // in name order (sequential captures turn on the spot between neighbouring frames), then the most
-// certain. Images that no model registered but whose rotation is known are placed with their best-linked
-// placed neighbour under the same co-located assumption; with no model at all (pure rotation captures)
-// every image shares one centre and the result is a rotation-only model.
+// certain. Bridged images that no model registered are placed with their best-linked placed neighbour
+// under the same co-located assumption; with no model at all (pure rotation captures) every image shares
+// one centre and the result is a rotation-only model.
 #pragma once
 
 #include <ostream>
@@ -23,6 +26,7 @@
 #include <nlohmann/json.hpp>
 
 #include "base/reconstruction.h"
+#include "plugin/sfm/bridge_decisions.h"
 #include "plugin/sfm/view_graph.h"
 #include "plugin/sfm/weak_match_bridging.h"
 #include "priors/rotation_averaging.h"
@@ -32,6 +36,7 @@ namespace colmapx {
 struct ModelBridgingOptions {
   ViewGraphOptions view_graph;
   RotationAveragingOptions rotation_averaging;
+  BridgeDecisionOptions decision;
   bool use_pose_priors = true;
   int min_pose_priors_per_model = 2;
   bool use_weak_matches = true;
@@ -60,9 +65,10 @@ struct BridgePlacement {
 struct BridgingResult {
   colmap::Reconstruction reconstruction;  // poses only (no points): triangulate next
   std::vector<BridgePlacement> placements;
-  std::vector<std::string> unbridged;  // models or images left out (no rotation link to the reference)
+  std::vector<std::string> unbridged;  // models or images left out (refused, or no link to the reference)
   ViewGraph graph;
   RotationAveragingResult rotations;
+  BridgeDecisions bridges;
   bool all_co_located = false;  // every camera at one centre: nothing to triangulate
 };
 
@@ -71,6 +77,9 @@ BridgingResult BridgeModels(const std::string& database_path, const std::string&
                             const ModelBridgingOptions& options);
 
 nlohmann::json BridgesToJson(const BridgingResult& result);
+
+// One line a user reads first: "bridged: ...", "not bridged: ..." with the reasons, or "bridged by force: ...".
+std::string BridgingVerdict(const BridgingResult& result);
 
 // The placements as a table, and what was left out.
 void PrintPlacements(const BridgingResult& result, std::ostream& out);

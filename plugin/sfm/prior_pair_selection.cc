@@ -12,6 +12,7 @@
 #include "common/file_checks.h"
 #include "common/name_order.h"
 #include "common/option_checks.h"
+#include "plugin/sfm/verified_pairs.h"
 
 namespace colmapx {
 
@@ -19,35 +20,30 @@ namespace {
 
 using ImagePair = std::pair<ImageId, ImageId>;
 
-// Verified inlier matches of every pair, however few: raw matches are no signal, since the ratio test
-// leaves a few random ones between most pairs of images that share nothing.
-std::map<ImagePair, int> ReadVerifiedInlierCounts(const std::string& database_path) {
+// Verified inlier matches of every geometric pair, however few (a score, not a link): raw matches are no
+// signal, since the ratio test leaves a few random ones between most pairs of images that share nothing.
+std::map<ImagePair, int> GeometricInlierCounts(const std::vector<TwoViewPair>& pairs) {
   std::map<ImagePair, int> inliers;
-  std::vector<std::pair<colmap::image_t, colmap::image_t>> verified_pairs;
-  std::vector<int> num_inliers;
-  colmap::Database(database_path).ReadTwoViewGeometryNumInliers(&verified_pairs, &num_inliers);
-  for (size_t k = 0; k < verified_pairs.size(); ++k) {
-    const auto [a, b] = verified_pairs[k];
-    inliers[{std::min(a, b), std::max(a, b)}] = num_inliers[k];
+  for (const TwoViewPair& pair : pairs) {
+    if (IsGeometricConfiguration(pair.config)) inliers[{pair.image_id1, pair.image_id2}] = pair.num_inliers;
   }
   return inliers;
 }
 
-// Components: models joined when they share images, and images joined by verified pairs the mapper would
-// use (a pure-rotation capture has no model but its groups are connected that way). An image linked to
+// Components: models joined when they share images, and images joined by verified pairs (verified_pairs.h) (a pure-rotation capture has no model but its groups are connected that way). An image linked to
 // nothing is on its own: "unregistered".
 class LinkedComponents {
  public:
   LinkedComponents(const std::map<ImageId, std::string>& names, const std::vector<SparseModel>& models,
-                   const std::map<ImagePair, int>& inliers, int min_num_inliers) {
+                   const std::vector<TwoViewPair>& two_view_pairs, int min_num_inliers) {
     std::vector<ImageId> all_images;
     std::vector<ImagePair> links;
     for (const auto& [id, name] : names) all_images.push_back(id);
     for (const SparseModel& model : models) {
       for (const ImageId id : model.registered_image_ids) links.emplace_back(model.registered_image_ids.front(), id);
     }
-    for (const auto& [pair, count] : inliers) {
-      if (count >= min_num_inliers) links.push_back(pair);
+    for (const TwoViewPair& pair : two_view_pairs) {
+      if (IsVerifiedPair(pair, min_num_inliers)) links.emplace_back(pair.image_id1, pair.image_id2);
     }
     components_ = FindConnectedComponents(all_images, links);
   }
@@ -145,8 +141,9 @@ std::vector<PriorPairCandidate> SelectPriorPairs(const std::string& database_pat
                                                  const std::vector<SparseModel>& models,
                                                  const PriorPairSelectionOptions& options) {
   const std::map<ImageId, std::string> names = ReadDatabaseImageNames(database_path);
-  const std::map<ImagePair, int> inliers = ReadVerifiedInlierCounts(database_path);
-  const LinkedComponents components(names, models, inliers, options.min_num_inliers);
+  const std::vector<TwoViewPair> two_view_pairs = ReadTwoViewPairs(database_path);
+  const std::map<ImagePair, int> inliers = GeometricInlierCounts(two_view_pairs);
+  const LinkedComponents components(names, models, two_view_pairs, options.min_num_inliers);
   return KeepBestCandidates(CollectCandidates(names, inliers, components, options.name_order_window), components,
                             options);
 }

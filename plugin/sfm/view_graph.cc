@@ -1,15 +1,15 @@
 #include "plugin/sfm/view_graph.h"
 
-#include "common/option_checks.h"
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <stdexcept>
 
 #include "base/database.h"
+#include "common/option_checks.h"
 #include "common/rotation_conventions.h"
 #include "common/units.h"
+#include "plugin/sfm/verified_pairs.h"
 
 namespace colmapx {
 namespace {
@@ -60,16 +60,13 @@ void AddTwoViewEdges(const colmap::Database& database, const std::map<ImageId, c
   KeypointCache keypoints(database);
   for (size_t k = 0; k < pair_ids.size(); ++k) {
     const colmap::TwoViewGeometry& geometry = geometries[k];
-    // UNCALIBRATED pairs have no metric rotation; WATERMARK, MULTIPLE and DEGENERATE none at all.
-    const int config = geometry.config;
-    if (config != colmap::TwoViewGeometry::CALIBRATED && config != colmap::TwoViewGeometry::PLANAR &&
-        config != colmap::TwoViewGeometry::PANORAMIC && config != colmap::TwoViewGeometry::PLANAR_OR_PANORAMIC) {
-      continue;
-    }
     const int num_inliers = static_cast<int>(geometry.inlier_matches.size());
-    if (num_inliers < options.min_num_inliers) continue;
     RelativeRotationEdge edge;
     colmap::Database::PairIdToImagePair(pair_ids[k], &edge.image_id1, &edge.image_id2);
+    if (!IsVerifiedPair({edge.image_id1, edge.image_id2, num_inliers, geometry.config}, options.min_num_inliers) ||
+        !HasMetricRotation(geometry.config)) {
+      continue;
+    }
     if (!TwoViewRotation(geometry, database, &keypoints, images.at(edge.image_id1), images.at(edge.image_id2),
                          &edge.cam2_from_cam1)) {
       continue;

@@ -33,20 +33,13 @@ ViewGraphReport AnalyzeViewGraph(const std::string& database_path, const std::st
     report.image_names[image.ImageId()] = image.Name();
     all_ids.push_back(image.ImageId());
   }
-  std::vector<colmap::image_pair_t> pair_ids;
-  std::vector<colmap::TwoViewGeometry> geometries;
-  database.ReadTwoViewGeometries(&pair_ids, &geometries);
-  std::vector<std::pair<ImageId, ImageId>> edges;
-  for (size_t i = 0; i < pair_ids.size(); ++i) {
-    VerifiedPair pair;
-    colmap::Database::PairIdToImagePair(pair_ids[i], &pair.image_id1, &pair.image_id2);
-    pair.num_inliers = static_cast<int>(geometries[i].inlier_matches.size());
-    pair.config = geometries[i].config;
-    if (pair.config < colmap::TwoViewGeometry::CALIBRATED || pair.num_inliers < min_num_inliers) continue;
-    report.verified_pairs.push_back(pair);
-    edges.emplace_back(pair.image_id1, pair.image_id2);
-  }
   database.Close();
+  std::vector<std::pair<ImageId, ImageId>> edges;
+  for (const TwoViewPair& two_view : ReadTwoViewPairs(database_path)) {
+    if (!IsVerifiedPair(two_view, min_num_inliers)) continue;
+    report.verified_pairs.push_back(two_view);
+    edges.emplace_back(two_view.image_id1, two_view.image_id2);
+  }
   report.pair_graph = FindConnectedComponents(all_ids, edges);
 
   std::vector<ImageId> registered;
@@ -72,7 +65,7 @@ ViewGraphReport AnalyzeViewGraph(const std::string& database_path, const std::st
   }
 
   const auto& component_of = report.model_components.component_of;
-  for (const VerifiedPair& pair : report.verified_pairs) {
+  for (const TwoViewPair& pair : report.verified_pairs) {
     const auto c1 = component_of.find(pair.image_id1), c2 = component_of.find(pair.image_id2);
     if (c1 == component_of.end() || c2 == component_of.end()) {
       report.pairs_of_unregistered.push_back(pair);
@@ -80,7 +73,7 @@ ViewGraphReport AnalyzeViewGraph(const std::string& database_path, const std::st
       report.pairs_between_models.push_back(pair);
     }
   }
-  const auto by_inliers = [](const VerifiedPair& a, const VerifiedPair& b) { return a.num_inliers > b.num_inliers; };
+  const auto by_inliers = [](const TwoViewPair& a, const TwoViewPair& b) { return a.num_inliers > b.num_inliers; };
   std::stable_sort(report.pairs_between_models.begin(), report.pairs_between_models.end(), by_inliers);
   std::stable_sort(report.pairs_of_unregistered.begin(), report.pairs_of_unregistered.end(), by_inliers);
   return report;
@@ -88,9 +81,9 @@ ViewGraphReport AnalyzeViewGraph(const std::string& database_path, const std::st
 
 namespace {
 
-nlohmann::json PairsToJson(const std::vector<VerifiedPair>& pairs, const ViewGraphReport& report) {
+nlohmann::json PairsToJson(const std::vector<TwoViewPair>& pairs, const ViewGraphReport& report) {
   nlohmann::json result = nlohmann::json::array();
-  for (const VerifiedPair& pair : pairs) {
+  for (const TwoViewPair& pair : pairs) {
     const auto& components = report.model_components.component_of;
     const auto component = [&](ImageId id) -> nlohmann::json {
       const auto it = components.find(id);
@@ -180,7 +173,7 @@ void PrintReport(const ViewGraphReport& report, std::ostream& out) {
   out << "Unregistered images: " << report.unregistered_image_ids.size();
   if (!report.unregistered_image_ids.empty()) out << " (" << Names(report.unregistered_image_ids, report) << ")";
   out << "\n\nVerified pairs between model components: " << report.pairs_between_models.size() << "\n";
-  const auto print_pairs = [&](const std::vector<VerifiedPair>& pairs) {
+  const auto print_pairs = [&](const std::vector<TwoViewPair>& pairs) {
     if (pairs.empty()) return;
     out << "  inliers | config              | image 1 -- image 2\n";
     for (size_t i = 0; i < pairs.size() && i < 20; ++i) {

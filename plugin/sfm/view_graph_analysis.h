@@ -10,16 +10,10 @@
 #include <nlohmann/json.hpp>
 
 #include "common/defaults.h"
+#include "plugin/sfm/verified_pairs.h"
 #include "priors/connected_components.h"
 
 namespace colmapx {
-
-struct VerifiedPair {
-  ImageId image_id1 = 0;
-  ImageId image_id2 = 0;
-  int num_inliers = 0;
-  int config = 0;  // COLMAP's TwoViewGeometry::ConfigurationType
-};
 
 struct ModelSummary {
   std::string path;
@@ -40,13 +34,13 @@ struct ViewGraphReport {
   std::string models_path;
   int min_num_inliers = 0;
   std::map<ImageId, std::string> image_names;  // every image of the database
-  std::vector<VerifiedPair> verified_pairs;    // config >= CALIBRATED and >= min_num_inliers
+  std::vector<TwoViewPair> verified_pairs;    // IsTwoViewPair (verified_pairs.h)
   ConnectedComponents pair_graph;              // all images, joined by verified pairs
   std::vector<ModelSummary> models;
   ConnectedComponents model_components;  // registered images, joined by shared models
   std::vector<ImageId> unregistered_image_ids;
-  std::vector<VerifiedPair> pairs_between_models;   // both images registered, different components
-  std::vector<VerifiedPair> pairs_of_unregistered;  // at least one image unregistered
+  std::vector<TwoViewPair> pairs_between_models;   // both images registered, different components
+  std::vector<TwoViewPair> pairs_of_unregistered;  // at least one image unregistered
 };
 
 // Throws std::runtime_error naming the file and the problem. `models_path` is a model folder or a folder

@@ -1,7 +1,9 @@
-// bridged_reconstructor end to end through colmap-extended with the shipped weights: on room_turn, where
-// stock COLMAP leaves two models, one model with every image; on tripod (pure rotation, stock COLMAP
-// builds no model), every image in a rotation-only model. The Debian colmap reads both results.
+// bridged_reconstructor end to end through colmap-extended with the shipped weights, on room_turn (stock
+// COLMAP leaves two models) and tripod (pure rotation, stock COLMAP builds no model): every part is either
+// bridged with its rotation right across the bridge or kept apart with the reason in the summary. The
+// Debian colmap reads the results.
 #include <fstream>
+#include <sstream>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -62,38 +64,70 @@ void ExpectDebianColmapReads(const fs::path& model, int images) {
   EXPECT_NE(analyzed.output.find("Registered images: " + std::to_string(images)), std::string::npos) << analyzed.output;
 }
 
-TEST(BridgedReconstructor, RoomTurnBecomesOneModelWithEveryImage) {
+// Right or refused: a part is merged only with its rotation within 5 deg of the truth across the bridge;
+// a part kept apart is named in the verdict with the reason. Never a merge 10 deg wrong.
+void ExpectBridgedCorrectlyOrRefused(const PipelineRun& run, int num_images) {
+  const std::string verdict = run.summary["verdict"];
+  std::ostringstream markdown_text;
+  markdown_text << std::ifstream(run.workspace / "summary.md").rdbuf();
+  const std::string markdown = markdown_text.str();
+  EXPECT_NE(markdown.find("**" + verdict + "**"), std::string::npos) << markdown;
+  const nlohmann::json& across = run.summary["rotation_error"]["across_bridges"];
+  int bridged_images = 0, refused = 0;
+  for (const nlohmann::json& decision : run.summary["decisions"]) {
+    const std::string kind = decision["decision"];
+    EXPECT_NE(kind, "forced");  // not without --Bridging.force
+    if (kind == "refused" || kind == "no_evidence") {
+      ++refused;
+      EXPECT_FALSE(decision.value("reason", "").empty()) << decision.dump(2);
+      EXPECT_NE(verdict.find(decision["what"].get<std::string>()), std::string::npos) << verdict;
+    } else {
+      bridged_images += decision["num_images"].get<int>();
+    }
+  }
+  EXPECT_EQ(run.summary["bridged"]["registered"], bridged_images);
+  if (refused == 0) {
+    EXPECT_EQ(verdict.rfind("bridged:", 0), 0u) << verdict;
+    EXPECT_EQ(bridged_images, num_images);
+    ASSERT_FALSE(across.is_null());
+    EXPECT_LE(across["max_deg"].get<double>(), 5.0) << verdict;
+  } else {
+    EXPECT_EQ(verdict.rfind("not bridged:", 0), 0u) << verdict;
+    EXPECT_EQ(run.summary["kept_apart"]["images"].get<int>() + bridged_images, num_images);
+    if (!across.is_null()) EXPECT_LE(across["max_deg"].get<double>(), 5.0) << verdict;
+  }
+}
+
+TEST(BridgedReconstructor, RoomTurnIsBridgedWithinFiveDegreesOrRefusedWithTheReason) {
   const PipelineRun run = Reconstruct("room_turn");
   ASSERT_EQ(run.command.exit_code, 0) << run.command.output;
   std::cout << std::ifstream(run.workspace / "summary.md").rdbuf() << std::endl;
   EXPECT_GE(run.summary["stock"]["models"].size(), 2u);
-  EXPECT_EQ(run.summary["bridged"]["registered"], 26);
   EXPECT_GT(run.summary["num_rotation_priors"].get<int>(), 0);
   // Within each stock model the bridging, triangulation and prior-aware BA keep COLMAP's rotations: every
-  // such pair within 1 deg of the ground truth (plugin/README.md: 0.04 deg worst). Across the bridge the
-  // rotation is what the network's priors say; with the shipped weights (docs/accuracy.md: no better than
-  // chance on no-overlap pairs) that is reported, not bounded.
-  const nlohmann::json& error = run.summary["rotation_error"];
-  EXPECT_LT(error["within_stock_models"]["max_deg"].get<double>(), 1.0);
-  EXPECT_EQ(error["across_bridges"]["pairs"], 13 * 13);
+  // such pair within 1 deg of the ground truth (plugin/README.md: 0.04 deg worst).
+  EXPECT_LT(run.summary["rotation_error"]["within_groups"]["max_deg"].get<double>(), 1.0);
+  ExpectBridgedCorrectlyOrRefused(run, 26);
   for (const char* picture : {"view_graph_before.png", "view_graph_after.png"}) {
     EXPECT_FALSE(cv::imread((run.workspace / picture).string()).empty()) << picture;
   }
-  ExpectDebianColmapReads(run.workspace / "sparse" / "bridged", 26);
+  ExpectDebianColmapReads(run.workspace / "sparse" / "bridged", run.summary["bridged"]["registered"]);
 }
 
-TEST(BridgedReconstructor, TripodGetsARotationOnlyModelWithEveryImage) {
+TEST(BridgedReconstructor, TripodIsBridgedWithinFiveDegreesOrRefusedWithTheReason) {
   const PipelineRun run = Reconstruct("tripod");
   ASSERT_EQ(run.command.exit_code, 0) << run.command.output;
-  EXPECT_EQ(run.summary["bridged"]["registered"], 36);
+  std::cout << std::ifstream(run.workspace / "summary.md").rdbuf() << std::endl;
   EXPECT_EQ(run.summary["stock"]["models"].size(), 0u);
-  // No stock model: every pair counts as bridged. Within a group of 12 the rotations come from COLMAP's
-  // two-view geometries (homographies), across groups from the network.
-  EXPECT_EQ(run.summary["rotation_error"]["across_bridges"]["pairs"], 36 * 35 / 2);
+  // No stock model: the parts are the three groups of 12 that COLMAP's two-view geometries (homographies)
+  // join; within them the rotations are right.
+  ASSERT_EQ(run.summary["decisions"].size(), 3u);
+  for (const nlohmann::json& decision : run.summary["decisions"]) EXPECT_EQ(decision["num_images"], 12);
   EXPECT_LT(
       MaxWithinGroupErrorDeg(run.workspace / "sparse" / "bridged", testing::SceneFolder("tripod") / "ground_truth"),
       1.0);
-  ExpectDebianColmapReads(run.workspace / "sparse" / "bridged", 36);
+  ExpectBridgedCorrectlyOrRefused(run, 36);
+  ExpectDebianColmapReads(run.workspace / "sparse" / "bridged", run.summary["bridged"]["registered"]);
 }
 
 }  // namespace

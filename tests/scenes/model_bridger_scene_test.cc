@@ -1,15 +1,20 @@
 // model_bridger through colmap-extended on room_turn: the two stock models, joined by test-only priors
 // (ground truth + 5 deg noise) between the last frames of group A and the first of group B, become one
-// triangulated model with every image, which the stock Debian colmap reads.
+// triangulated model with every image, which the stock Debian colmap reads. Priors that do not support
+// the bridge (uninformative, or none) leave the models apart and say why; --Bridging.force merges anyway.
+#include <cmath>
 #include <fstream>
+#include <limits>
 #include <regex>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "base/database.h"
 #include "base/reconstruction.h"
 #include "base/similarity_transform.h"
 #include "common/rotation_conventions.h"
+#include "common/units.h"
 #include "tests/support/room_turn_workspace_fixture.h"
 
 namespace colmapx {
@@ -20,10 +25,56 @@ using testing::RunCommand;
 
 class RoomTurnBridging : public testing::RoomTurnWorkspaceTest {
  protected:
-  testing::CommandResult Bridge(const fs::path& models) {
+  testing::CommandResult Bridge(const fs::path& models, const std::string& extra_options = "") {
     return RunCommand(testing::ColmapExtended() + " model_bridger --database_path " + database_ + " --image_path " +
                       (scene_ / "images").string() + " --input_path " + models.string() + " --output_path " +
-                      (folder_ / "bridged").string());
+                      (folder_ / "bridged").string() + " " + extra_options);
+  }
+
+  nlohmann::json Bridges() const {
+    return nlohmann::json::parse(std::ifstream(folder_ / "bridged" / "bridges.json"));
+  }
+
+  // The largest relative-rotation error against the ground truth over pairs with one image of each group
+  // (A before the turn, B after); NaN when the bridged model lacks either group.
+  double MaxAcrossBridgeErrorDeg() const {
+    colmap::Reconstruction bridged;
+    bridged.Read((folder_ / "bridged").string());
+    double worst = std::numeric_limits<double>::quiet_NaN();
+    for (const colmap::image_t a : bridged.RegImageIds()) {
+      for (const colmap::image_t b : bridged.RegImageIds()) {
+        const colmap::Image &image_a = bridged.Image(a), &image_b = bridged.Image(b);
+        if (image_a.Name().find("_A") == std::string::npos || image_b.Name().find("_B") == std::string::npos) continue;
+        const double error =
+            GeodesicErrorDeg(RelativeRotation(image_a.RotationMatrix(), image_b.RotationMatrix()),
+                             RelativeRotation(ground_truth_.FindImageWithName(image_a.Name())->RotationMatrix(),
+                                              ground_truth_.FindImageWithName(image_b.Name())->RotationMatrix()));
+        worst = std::isnan(worst) ? error : std::max(worst, error);
+      }
+    }
+    return worst;
+  }
+
+  // Uninformative priors: "no rotation" with sigma 40 deg (what an untrained network says) on the pairs
+  // across the turn.
+  void WriteUninformativePriors() {
+    colmap::Database database(database_);
+    for (const auto& [name1, name2] : WideBridgePairs()) {
+      colmap::RotationPrior prior;
+      prior.qvec = Eigen::Vector4d(1, 0, 0, 0);
+      prior.sigma = DegToRad(40.0);
+      prior.source = "test-only:identity";
+      database.WriteRotationPrior(database.ReadImageWithName(name1).ImageId(),
+                                  database.ReadImageWithName(name2).ImageId(), prior);
+    }
+  }
+
+  // Five frames before the turn and five after: 25 pairs.
+  static std::vector<std::pair<std::string, std::string>> WideBridgePairs() {
+    std::vector<std::pair<std::string, std::string>> pairs;
+    for (const char* a : {"008_A.png", "009_A.png", "010_A.png", "011_A.png", "012_A.png"})
+      for (const char* b : {"013_B.png", "014_B.png", "015_B.png", "016_B.png", "017_B.png"}) pairs.emplace_back(a, b);
+    return pairs;
   }
 };
 
@@ -74,7 +125,10 @@ TEST_F(RoomTurnBridging, TwoModelsBecomeOneWithEveryImage) {
   // rotation error over B's 2.4 m path (2.5 deg: 0.1 m at its end). Measured: 0.018 m RMS, 0.036 m worst.
   EXPECT_LT(rms, 0.15);
 
-  const nlohmann::json bridges = nlohmann::json::parse(std::ifstream(folder_ / "bridged" / "bridges.json"));
+  const nlohmann::json bridges = Bridges();
+  EXPECT_EQ(bridges["verdict"].get<std::string>().rfind("bridged: 2 parts", 0), 0u) << bridges["verdict"];
+  EXPECT_EQ(bridges["decisions"][1]["decision"], "bridged");
+  EXPECT_EQ(bridges["decisions"][1]["consensus"]["pairs"], 9);
   ASSERT_EQ(bridges["placements"].size(), 2u);
   EXPECT_EQ(bridges["placements"][0]["method"], "reference");
   EXPECT_EQ(bridges["placements"][1]["method"], "co_located_bridge");
@@ -88,12 +142,61 @@ TEST_F(RoomTurnBridging, TwoModelsBecomeOneWithEveryImage) {
   EXPECT_NE(analyzed.output.find("Registered images: 26"), std::string::npos) << analyzed.output;
 }
 
+TEST_F(RoomTurnBridging, NoisyPriorsWithOutliersGiveABridgeWithinThreeDegrees) {
+  testing::GroundTruthPriorOptions options;
+  options.outlier_ratio = 0.2;
+  const int num_outliers = testing::WriteGroundTruthPriors(database_, ground_truth_, WideBridgePairs(), options);
+  ASSERT_GT(num_outliers, 0);
+  const auto run = Bridge(SparseModels());
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const nlohmann::json bridges = Bridges();
+  ASSERT_EQ(bridges["decisions"][1]["decision"], "bridged") << bridges["decisions"].dump(2);
+  const nlohmann::json& consensus = bridges["decisions"][1]["consensus"];
+  EXPECT_EQ(consensus["pairs"], 25);
+  EXPECT_LE(consensus["pairs"].get<int>() - consensus["inliers"].get<int>(), num_outliers + 1);
+  const double error = MaxAcrossBridgeErrorDeg();
+  std::cout << "25 priors, " << num_outliers << " outliers: bridge sigma " << consensus["sigma_deg"]
+            << " deg, worst across-bridge error " << error << " deg\n";
+  EXPECT_LT(error, 3.0);
+}
+
+TEST_F(RoomTurnBridging, UninformativePriorsAreRefusedAndSayWhy) {
+  WriteUninformativePriors();
+  const auto run = Bridge(SparseModels());
+  ASSERT_EQ(run.exit_code, 0) << run.output;  // a refusal is an answer, not a failure
+  const nlohmann::json bridges = Bridges();
+  const std::string verdict = bridges["verdict"];
+  EXPECT_EQ(verdict.rfind("not bridged: 1 of 2 parts kept apart", 0), 0u) << verdict;
+  EXPECT_NE(verdict.find("too uncertain"), std::string::npos) << verdict;
+  EXPECT_NE(run.output.find(verdict), std::string::npos) << run.output;
+  EXPECT_EQ(bridges["decisions"][1]["decision"], "refused");
+  EXPECT_GT(bridges["decisions"][1]["consensus"]["sigma_deg"].get<double>(), 10.0);
+  EXPECT_FALSE(bridges["all_bridged"].get<bool>());
+  ASSERT_EQ(bridges["unbridged"].size(), 1u);
+  colmap::Reconstruction bridged;
+  bridged.Read((folder_ / "bridged").string());
+  EXPECT_EQ(bridged.NumRegImages(), 13u);  // the reference model only
+  EXPECT_TRUE(std::isnan(MaxAcrossBridgeErrorDeg()));
+}
+
+TEST_F(RoomTurnBridging, ForceMergesARefusedBridgeAndMarksIt) {
+  WriteUninformativePriors();
+  const auto run = Bridge(SparseModels(), "--Bridging.force 1");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const nlohmann::json bridges = Bridges();
+  EXPECT_EQ(bridges["verdict"].get<std::string>().rfind("bridged by force", 0), 0u) << bridges["verdict"];
+  EXPECT_EQ(bridges["decisions"][1]["decision"], "forced");
+  EXPECT_EQ(bridges["num_images"], 26);
+}
+
 TEST_F(RoomTurnBridging, WithoutPriorsTheSecondModelStaysUnbridged) {
   const auto run = Bridge(SparseModels());
   ASSERT_EQ(run.exit_code, 0) << run.output;
-  const nlohmann::json bridges = nlohmann::json::parse(std::ifstream(folder_ / "bridged" / "bridges.json"));
+  const nlohmann::json bridges = Bridges();
   EXPECT_EQ(bridges["placements"].size(), 1u);
   EXPECT_EQ(bridges["unbridged"].size(), 1u);
+  EXPECT_EQ(bridges["decisions"][1]["decision"], "no_evidence");
+  EXPECT_EQ(bridges["verdict"].get<std::string>().rfind("not bridged", 0), 0u) << bridges["verdict"];
 }
 
 TEST_F(RoomTurnBridging, PriorPairsStartAtTheTurn) {
