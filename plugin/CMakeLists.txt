@@ -24,6 +24,7 @@ add_library(colmapx_plugin
   sfm/bridge_placement_state.cc
   sfm/bridge_placement_strategies.cc
   sfm/bridged_model_refinement.cc
+  sfm/camera_layout_drawing.cc
   sfm/model_bridging.cc
   sfm/prior_pair_selection.cc
   sfm/rotation_prior_estimation.cc

@@ -114,7 +114,8 @@ BridgeRotationConsensus CombineCrossPairRotations(const std::vector<CrossPairRot
   const double independent = std::min(consensus.num_images_a, consensus.num_images_b);
   const double effective_information = inverse_variance_sum * independent / consensus.num_inliers;
   consensus.statistical_sigma_deg = RadToDeg(1.0 / std::sqrt(effective_information));
-  consensus.spread_sigma_deg = RadToDeg(std::sqrt(squared_residual_sum / consensus.num_inliers / independent));
+  // Per axis, as the pairs' sigmas: an isotropic error of sigma per axis has a mean squared angle of 3 sigma^2.
+  consensus.spread_sigma_deg = RadToDeg(std::sqrt(squared_residual_sum / (3.0 * consensus.num_inliers) / independent));
   consensus.sigma_deg = std::max(consensus.statistical_sigma_deg, consensus.spread_sigma_deg);
   return consensus;
 }

@@ -36,8 +36,10 @@ struct BridgeRotationConsensusOptions {
 
 struct BridgeRotationConsensus {
   Eigen::Matrix3d b_from_a = Eigen::Matrix3d::Identity();
-  // max(statistical, spread): what the pairs' own sigmas allow, counting only as many independent
-  // measurements as there are distinct images on the thinner side, and what their scatter shows.
+  // Per axis, like the pairs' sigmas (the angle's RMS is sqrt(3) times it; 95 % of angles are below
+  // 2.8 times it). max(statistical, spread): what the pairs' own sigmas allow, counting only as many
+  // independent measurements as there are distinct images on the thinner side, and what their scatter
+  // shows.
   double sigma_deg = 180.0;
   double statistical_sigma_deg = 180.0;
   double spread_sigma_deg = 0.0;

@@ -65,7 +65,7 @@ gtest_add_tests(TARGET fast_tests TEST_LIST fast_test_names)
 set_tests_properties(${fast_test_names} PROPERTIES LABELS "fast;full" ENVIRONMENT OMP_NUM_THREADS=1)
 
 # Rendered scenes (POV-Ray, cached per machine by content hash) as CTest fixtures.
-foreach(scene room_turn tripod)
+foreach(scene room_turn tripod room_turn_90 room_uturn room_turn_with_frames)
   add_test(NAME render_${scene}
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/scenes/render_scene.py ${scene}
                    ${COLMAPX_SCENES}/${scene})

@@ -5,6 +5,7 @@
 #include <functional>
 #include <iostream>
 #include <stdexcept>
+#include <unordered_map>
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -12,6 +13,7 @@
 #include "plugin/pipeline/bridged_reconstruction_summary.h"
 #include "plugin/pipeline/stock_stages.h"
 #include "plugin/sfm/bridged_model_refinement.h"
+#include "plugin/sfm/camera_layout_drawing.h"
 #include "plugin/sfm/view_graph_drawing.h"
 
 namespace colmapx {
@@ -108,6 +110,42 @@ std::vector<std::string> DrawViewGraphs(const WorkspacePaths& paths, const Bridg
   return {before, after};
 }
 
+// The cameras of a reconstruction, coloured by their bridging part (found by image name).
+CameraLayout LayoutOf(const std::string& title, const colmap::Reconstruction& reconstruction,
+                      const std::unordered_map<std::string, int>& part_of_name) {
+  CameraLayout layout{title, {}, {}, {}};
+  for (const colmap::image_t id : reconstruction.RegImageIds()) {
+    const colmap::Image& image = reconstruction.Image(id);
+    layout.cam_from_world.push_back(image.RotationMatrix());
+    layout.centers.push_back(image.ProjectionCenter());
+    const auto it = part_of_name.find(image.Name());
+    layout.parts.push_back(it == part_of_name.end() ? -1 : it->second);
+  }
+  return layout;
+}
+
+// Stock models (the first four), the bridged model and the ground truth, seen from above.
+std::string DrawCameraLayoutPicture(const WorkspacePaths& paths, const std::vector<SparseModel>& stock_models,
+                                    const BridgingResult& bridging, const std::string& ground_truth_path) {
+  std::unordered_map<std::string, int> part_of_name;
+  for (const auto& [id, part] : bridging.bridges.GroupOfImage()) part_of_name[bridging.graph.image_names.at(id)] = part;
+  std::vector<CameraLayout> layouts;
+  for (size_t m = 0; m < stock_models.size() && m < 4; ++m) {
+    layouts.push_back(LayoutOf("stock " + fs::path(stock_models[m].path).filename().string() + " (own frame)",
+                               stock_models[m].reconstruction, part_of_name));
+  }
+  layouts.push_back(LayoutOf("bridged: " + std::to_string(bridging.reconstruction.NumRegImages()) + " images",
+                             bridging.reconstruction, part_of_name));
+  if (!ground_truth_path.empty()) {
+    colmap::Reconstruction truth;
+    truth.Read(ground_truth_path);
+    layouts.push_back(LayoutOf("ground truth", truth, part_of_name));
+  }
+  const std::string picture = (paths.root / "cameras_top_down.png").string();
+  cv::imwrite(picture, DrawCameraLayouts(layouts));
+  return picture;
+}
+
 }  // namespace
 
 void BridgedReconstructionOptions::Check() const {
@@ -153,12 +191,14 @@ BridgedReconstruction RunBridgedReconstruction(const std::string& image_path, co
     result.summary["rotation_error"] =
         RotationErrorsAgainst(bridging.reconstruction, options.ground_truth_path, bridging.bridges.GroupOfImage());
   }
-  const std::vector<std::string> pictures = DrawViewGraphs(paths, bridging, stock_model_of_image);
+  std::vector<std::string> pictures = DrawViewGraphs(paths, bridging, stock_model_of_image);
+  pictures.push_back(DrawCameraLayoutPicture(paths, stock_models, bridging, options.ground_truth_path));
   result.summary["pictures"] = pictures;
   WriteFileAtomically((paths.root / "summary.json").string(), result.summary.dump(2) + "\n");
   result.summary_markdown = SummaryMarkdown(result.summary);
   WriteFileAtomically((paths.root / "summary.md").string(), result.summary_markdown);
-  result.outputs = {paths.bridged, (paths.root / "summary.md").string(), pictures[0], pictures[1]};
+  result.outputs = {paths.bridged, (paths.root / "summary.md").string()};
+  result.outputs.insert(result.outputs.end(), pictures.begin(), pictures.end());
   return result;
 }
 

@@ -3,7 +3,9 @@
 // ours: rotation priors from the network for the pairs the stock models leave apart
 // (rotation_prior_estimation.h), rotation averaging, bridging, triangulation and the prior-aware bundle
 // adjustment (bridged_model_refinement.h) into WORKSPACE/sparse/bridged. Writes WORKSPACE/summary.json and
-// summary.md (bridged_reconstruction_summary.h) and view_graph_before.png / view_graph_after.png.
+// summary.md (bridged_reconstruction_summary.h; the first line says whether everything was bridged, and
+// why not), view_graph_before.png / view_graph_after.png and cameras_top_down.png (every camera seen from
+// above: stock models, the bridged model, the ground truth when given).
 #pragma once
 
 #include <string>

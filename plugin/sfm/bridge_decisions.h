@@ -22,8 +22,9 @@
 namespace colmapx {
 
 struct BridgeDecisionOptions {
-  // A bridge is made only when the consensus sigma is at most this (degrees) ...
-  double max_rotation_sigma_deg = 10.0;
+  // A bridge is made only when the consensus sigma (per axis, degrees) is at most this: with honest sigmas
+  // 95 % of such bridges are within 2.8 x 3.5 < 10 deg ...
+  double max_rotation_sigma_deg = 3.5;
   // ... and at least this share of its pairs agree with it.
   double min_inlier_fraction = 0.5;
   // Bridge refused groups anyway (the most certain first) and mark them as forced.

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Renders a ground-truth test scene with POV-Ray as a COLMAP-style workspace.
 
-    render_scene.py {room_turn,tripod} OUTPUT_DIR [--texture-root DIR] [--cache DIR] [--jobs N]
+    render_scene.py {room_turn,room_turn_90,room_uturn,room_turn_with_frames,tripod} OUTPUT_DIR [--texture-root DIR] [--cache DIR] [--jobs N]
 
 OUTPUT_DIR receives
     images/NNN_G.png        the frames (G = group letter), PNG metadata stripped so renders are byte-identical
@@ -49,8 +49,9 @@ def heading_direction(heading_deg, pitch_deg):
     return (math.sin(h) * math.cos(p), math.sin(p), math.cos(h) * math.cos(p))
 
 
-def room_turn_frames(seed, turn_deg=120.0, frames_per_group=13):
-    """Group A walks east facing north; a sharp turn; group B steps along its right vector."""
+def room_turn_frames(seed, turn_deg=120.0, frames_per_group=13, headings_in_turn=()):
+    """Group A walks east facing north; a sharp turn (with frames T at `headings_in_turn` taken on the spot
+    during it); group B steps along its right vector."""
     rng = random.Random(seed)
     jitter = lambda: rng.uniform(-1.0, 1.0)  # noqa: E731
     frames = []
@@ -58,6 +59,8 @@ def room_turn_frames(seed, turn_deg=120.0, frames_per_group=13):
         centre = (1.2 + 0.35 * k, CAMERA_HEIGHT, 3.2)
         frames.append(("A", centre, heading_direction(0.0 + jitter(), jitter())))
     turn_point = frames[-1][1]
+    for heading in headings_in_turn:
+        frames.append(("T", turn_point, heading_direction(heading, 0.0)))
     h = math.radians(turn_deg)
     right = (math.cos(h), 0.0, -math.sin(h))
     for k in range(frames_per_group):
@@ -79,6 +82,13 @@ def tripod_frames(groups=(0.0, 120.0, 240.0), frames_per_group=12, step_deg=4.5)
 
 SCENES = {
     "room_turn": dict(frames=lambda: room_turn_frames(seed=1), marker_frames=(0, 6, 12, 13, 19, 25)),
+    # No-overlap turns of other angles: facing the east wall after the turn, and facing back (south).
+    "room_turn_90": dict(frames=lambda: room_turn_frames(seed=2, turn_deg=90.0), marker_frames=(0, 13, 25)),
+    "room_uturn": dict(frames=lambda: room_turn_frames(seed=3, turn_deg=180.0), marker_frames=(0, 13, 25)),
+    # The 120 deg turn with two frames inside it: stock mapping still keeps two models (a pure rotation
+    # cannot be triangulated), but verified two-view geometries link them.
+    "room_turn_with_frames": dict(frames=lambda: room_turn_frames(seed=1, headings_in_turn=(40.0, 80.0)),
+                                  marker_frames=(0, 13, 27)),
     "tripod": dict(frames=tripod_frames, marker_frames=(0, 17, 30)),
 }
 

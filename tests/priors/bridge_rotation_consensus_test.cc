@@ -75,7 +75,31 @@ TEST(BridgeRotationConsensus, NoiseAndOutliersAreSeparated) {
       rejected_inliers += !bridge.is_outlier[k] && !consensus.is_inlier[k];
     }
     EXPECT_LE(rejected_inliers, 3) << "seed " << seed;
-    EXPECT_LT(consensus.sigma_deg, 5.0) << "seed " << seed;
+    EXPECT_LT(consensus.sigma_deg, 3.5) << "seed " << seed;  // Bridging.max_rotation_sigma_deg
+  }
+}
+
+TEST(BridgeRotationConsensus, SigmaIsNeverOverconfident) {
+  // Mean squared angle against 3 sigma^2 (per-axis sigma) over many bridges, with and without shared
+  // errors: when the pairs' errors come from their images (one error per image, as a network's would),
+  // counting distinct images keeps the sigma honest; with independent pairs it is conservative.
+  for (const bool shared_errors : {false, true}) {
+    double squared_error = 0.0, squared_sigma = 0.0;
+    for (unsigned seed = 1; seed <= 200; ++seed) {
+      SyntheticBridge bridge = MakeBridge(4, shared_errors ? 0.0 : 5.0, 5.0, 0.0, seed);
+      if (shared_errors) {
+        std::mt19937 rng(1000 + seed);
+        std::vector<Eigen::Matrix3d> error_of_image_a;
+        for (int i = 0; i < 4; ++i) error_of_image_a.push_back(Perturb(Eigen::Matrix3d::Identity(), DegToRad(5.0), &rng));
+        for (CrossPairRotation& pair : bridge.pairs) pair.b_from_a = pair.b_from_a * error_of_image_a[pair.image_a - 1];
+      }
+      const BridgeRotationConsensus consensus = CombineCrossPairRotations(bridge.pairs, {});
+      squared_error += std::pow(GeodesicErrorDeg(consensus.b_from_a, bridge.b_from_a), 2);
+      squared_sigma += 3.0 * std::pow(consensus.sigma_deg, 2);
+    }
+    EXPECT_LT(squared_error, 1.3 * squared_sigma) << (shared_errors ? "errors shared per image" : "independent");
+    std::cout << (shared_errors ? "errors shared per image" : "independent pairs")
+              << ": mean squared error / 3 sigma^2 = " << squared_error / squared_sigma << "\n";
   }
 }
 

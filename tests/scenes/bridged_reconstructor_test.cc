@@ -130,5 +130,39 @@ TEST(BridgedReconstructor, TripodIsBridgedWithinFiveDegreesOrRefusedWithTheReaso
   ExpectDebianColmapReads(run.workspace / "sparse" / "bridged", run.summary["bridged"]["registered"]);
 }
 
+// No-overlap turns of other angles (the bridge pairs are 90 and 180 deg apart): right or refused.
+class NoOverlapTurn : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(NoOverlapTurn, IsBridgedWithinFiveDegreesOrRefusedWithTheReason) {
+  const PipelineRun run = Reconstruct(GetParam());
+  ASSERT_EQ(run.command.exit_code, 0) << run.command.output;
+  std::cout << std::ifstream(run.workspace / "summary.md").rdbuf() << std::endl;
+  ASSERT_GE(run.summary["stock"]["models"].size(), 2u) << "stock mapping joined the scene: it no longer tests bridging";
+  EXPECT_LT(run.summary["rotation_error"]["within_groups"]["max_deg"].get<double>(), 1.0);
+  ExpectBridgedCorrectlyOrRefused(run, 26);
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, NoOverlapTurn, ::testing::Values("room_turn_90", "room_uturn"));
+
+// Two frames taken inside the 120 deg turn: stock mapping still leaves two models, and the verified
+// two-view geometries through the turn frames bridge them, without any help from the network.
+TEST(BridgedReconstructor, FramesInsideTheTurnBridgeItFromVerifiedGeometry) {
+  const PipelineRun run = Reconstruct("room_turn_with_frames");
+  ASSERT_EQ(run.command.exit_code, 0) << run.command.output;
+  std::cout << std::ifstream(run.workspace / "summary.md").rdbuf() << std::endl;
+  ASSERT_GE(run.summary["stock"]["models"].size(), 2u) << "stock mapping joined the scene: it no longer tests bridging";
+  EXPECT_EQ(run.summary["verdict"].get<std::string>().rfind("bridged:", 0), 0u) << run.summary["verdict"];
+  EXPECT_EQ(run.summary["bridged"]["registered"], 28);
+  EXPECT_LT(run.summary["rotation_error"]["across_bridges"]["max_deg"].get<double>(), 1.0);
+  int geometric_pairs = 0;
+  for (const nlohmann::json& decision : run.summary["decisions"]) {
+    for (const nlohmann::json& pair : decision.value("pairs", nlohmann::json::array())) {
+      geometric_pairs += pair["source"] == "two_view_geometry" && pair["inlier"].get<bool>();
+    }
+  }
+  EXPECT_GT(geometric_pairs, 0);
+  ExpectDebianColmapReads(run.workspace / "sparse" / "bridged", 28);
+}
+
 }  // namespace
 }  // namespace colmapx

@@ -146,7 +146,8 @@ TEST_P(SceneGroundTruth, MarkersLandWhereTheGroundTruthProjectsThem) {
             << total.sum_error_px / total.num_checked << " px, max " << total.max_error_px << " px\n";
 }
 
-INSTANTIATE_TEST_SUITE_P(Scenes, SceneGroundTruth, ::testing::Values("room_turn", "tripod"));
+INSTANTIATE_TEST_SUITE_P(Scenes, SceneGroundTruth,
+                         ::testing::Values("room_turn", "tripod", "room_turn_90", "room_uturn", "room_turn_with_frames"));
 
 }  // namespace
 }  // namespace colmapx
