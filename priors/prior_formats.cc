@@ -1,8 +1,10 @@
 #include "priors/prior_formats.h"
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <limits>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 #include <unordered_map>
@@ -11,6 +13,7 @@
 
 #include "common/rotation_conventions.h"
 #include "common/units.h"
+#include "priors/prior_validation.h"
 
 namespace colmapx {
 namespace {
@@ -107,12 +110,26 @@ void ForEachDataLine(const std::string& text, Handle handle) {
   }
 }
 
-void CheckFinite(const NamedRotationPrior& prior, const std::string& file, int line) {
-  if (!prior.cam2_from_cam1.allFinite() || prior.cam2_from_cam1.norm() < 1e-6) {
-    Malformed(file, line, "rotation is not finite");
+// prior_validation.h's rules, reported at the file and line.
+void Validate(NamedRotationPrior* prior, const std::string& file, int line) {
+  try {
+    prior->cam2_from_cam1 = ValidPriorQuaternion(prior->cam2_from_cam1);
+    prior->sigma_rad = ValidPriorSigmaRad(prior->sigma_rad);
+  } catch (const std::invalid_argument& error) {
+    Malformed(file, line, error.what());
   }
-  if (!std::isnan(prior.sigma_rad) && !(std::isfinite(prior.sigma_rad) && prior.sigma_rad > 0.0)) {
-    Malformed(file, line, "sigma must be positive and finite");
+}
+
+// A pair given twice (in either order) is ambiguous: which one holds?
+void RejectDuplicatePairs(const std::vector<NamedRotationPrior>& priors, const std::string& file) {
+  std::map<std::pair<std::string, std::string>, size_t> seen;
+  for (size_t k = 0; k < priors.size(); ++k) {
+    const std::pair<std::string, std::string> key = std::minmax(priors[k].image_name1, priors[k].image_name2);
+    const auto [it, inserted] = seen.emplace(key, k);
+    if (!inserted) {
+      throw std::runtime_error(file + ": the pair " + key.first + " " + key.second + " has two priors (entries " +
+                               std::to_string(it->second + 1) + " and " + std::to_string(k + 1) + ")");
+    }
   }
 }
 
@@ -142,10 +159,15 @@ std::vector<NamedRotationPrior> ReadGlomap(const std::function<std::string(const
     if (!fields) Malformed(kGlomapFile, number, "expected NAME1 NAME2 QW QX QY QZ TX TY TZ");
     // Our two extra columns are optional: plain GLOMAP files have none.
     prior.sigma_rad = kNaN;
-    if (fields >> sigma_deg) prior.sigma_rad = DegToRad(std::stod(sigma_deg));
+    if (fields >> sigma_deg) {
+      std::istringstream sigma_field(sigma_deg);
+      double value;
+      if (!(sigma_field >> Number{&value})) Malformed(kGlomapFile, number, "sigma '" + sigma_deg + "' is not a number");
+      prior.sigma_rad = DegToRad(value);
+    }
     if (!(fields >> prior.source) || prior.source == "-") prior.source.clear();
     prior.score = kNaN;
-    CheckFinite(prior, kGlomapFile, number);
+    Validate(&prior, kGlomapFile, number);
     priors.push_back(prior);
   });
   return priors;
@@ -178,8 +200,12 @@ std::vector<NamedRotationPrior> ReadOneDsfm(const std::function<std::string(cons
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 3; ++c) fields >> Number{&R_ij(r, c)};
     if (!fields) Malformed(kOneDsfmEdges, number, "expected I J and 9 rotation entries");
-    if (!R_ij.allFinite()) Malformed(kOneDsfmEdges, number, "rotation is not finite");
     NamedRotationPrior prior;
+    try {
+      R_ij = RotationMatrixFromQuaternion(ValidPriorRotationMatrix(R_ij));
+    } catch (const std::invalid_argument& error) {
+      Malformed(kOneDsfmEdges, number, error.what());
+    }
     prior.image_name1 = NameAt(names, i, kOneDsfmList, number);
     prior.image_name2 = NameAt(names, j, kOneDsfmList, number);
     prior.cam2_from_cam1 = QuaternionFromRotationMatrix((kBundlerFromColmap * R_ij * kBundlerFromColmap).transpose());
@@ -228,15 +254,14 @@ std::vector<NamedRotationPrior> ReadG2o(const std::function<std::string(const st
     NamedRotationPrior prior;
     prior.image_name1 = NameAt(names, i, kG2oNames, number);
     prior.image_name2 = NameAt(names, j, kG2oNames, number);
-    if (!(std::isfinite(w) && std::isfinite(x) && std::isfinite(y) && std::isfinite(z))) {
-      Malformed(kG2oFile, number, "rotation is not finite");
-    }
-    prior.cam2_from_cam1 = InverseQuaternion(QuaternionWxyz(w, x, y, z));
     // The quaternion block of the upper triangle: entries (3,3), (4,4), (5,5) are indices 15, 18, 20.
     const double rotation_information = (information[15] + information[18] + information[20]) / 3.0;
+    if (!std::isfinite(rotation_information)) Malformed(kG2oFile, number, "rotation information is not finite");
     prior.sigma_rad = rotation_information > 0.0 ? 2.0 / std::sqrt(rotation_information) : kNaN;
     prior.score = kNaN;
-    CheckFinite(prior, kG2oFile, number);
+    prior.cam2_from_cam1 = QuaternionWxyz(w, x, y, z);
+    Validate(&prior, kG2oFile, number);
+    prior.cam2_from_cam1 = InverseQuaternion(prior.cam2_from_cam1);
     priors.push_back(prior);
   });
   return priors;
@@ -283,7 +308,7 @@ std::vector<NamedRotationPrior> ReadJson(const std::function<std::string(const s
       prior.sigma_rad = DegToRad(number("sigma_deg"));
       prior.score = number("score");
       prior.source = entry.value("source", "");
-      CheckFinite(prior, kJsonFile, index);
+      Validate(&prior, kJsonFile, index);
       priors.push_back(prior);
     }
   } catch (const nlohmann::json::exception& error) {
@@ -307,6 +332,13 @@ PriorFiles WritePriorFiles(PriorFormat format, const std::vector<NamedRotationPr
   for (const NamedRotationPrior& prior : priors) {
     CheckName(prior.image_name1);
     CheckName(prior.image_name2);
+    try {
+      ValidPriorQuaternion(prior.cam2_from_cam1);
+      ValidPriorSigmaRad(prior.sigma_rad);
+    } catch (const std::invalid_argument& error) {
+      throw std::invalid_argument("the prior of " + prior.image_name1 + " and " + prior.image_name2 + ": " +
+                                  error.what());
+    }
     if (prior.source.find_first_of(" \t\r\n") != std::string::npos && format == PriorFormat::kGlomap) {
       throw std::invalid_argument("prior source '" + prior.source + "' has whitespace");
     }
@@ -326,17 +358,28 @@ PriorFiles WritePriorFiles(PriorFormat format, const std::vector<NamedRotationPr
 
 std::vector<NamedRotationPrior> ReadPriorFiles(PriorFormat format,
                                                const std::function<std::string(const std::string&)>& read_file) {
+  std::vector<NamedRotationPrior> priors;
+  std::string file;
   switch (format) {
     case PriorFormat::kGlomap:
-      return ReadGlomap(read_file);
+      priors = ReadGlomap(read_file);
+      file = kGlomapFile;
+      break;
     case PriorFormat::kOneDsfm:
-      return ReadOneDsfm(read_file);
+      priors = ReadOneDsfm(read_file);
+      file = kOneDsfmEdges;
+      break;
     case PriorFormat::kG2o:
-      return ReadG2o(read_file);
+      priors = ReadG2o(read_file);
+      file = kG2oFile;
+      break;
     case PriorFormat::kJson:
-      return ReadJson(read_file);
+      priors = ReadJson(read_file);
+      file = kJsonFile;
+      break;
   }
-  return {};
+  RejectDuplicatePairs(priors, file);
+  return priors;
 }
 
 }  // namespace colmapx

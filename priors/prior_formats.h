@@ -14,6 +14,7 @@
 #pragma once
 
 #include <functional>
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -26,7 +27,7 @@ struct NamedRotationPrior {
   std::string image_name1;
   std::string image_name2;
   Eigen::Vector4d cam2_from_cam1 = Eigen::Vector4d(1, 0, 0, 0);  // Hamilton w, x, y, z
-  double sigma_rad = 0.0;                                        // NaN when unknown
+  double sigma_rad = std::numeric_limits<double>::quiet_NaN();   // NaN when unknown
   std::string source;
   double score = 0.0;  // NaN when unknown
 };
@@ -39,13 +40,14 @@ PriorFormat PriorFormatFromName(const std::string& name);
 // The files of one export: file name -> contents.
 using PriorFiles = std::map<std::string, std::string>;
 
-// Throws std::invalid_argument for a name with whitespace (no format can hold it) or a prior whose sigma
-// a format needs but is unknown (g2o: NaN sigma -> `default_sigma_rad`).
+// Throws std::invalid_argument for a name with whitespace (no format can hold it) or a prior that is not
+// valid (prior_validation.h). A sigma a format needs but that is absent becomes `default_sigma_rad` (g2o).
 PriorFiles WritePriorFiles(PriorFormat format, const std::vector<NamedRotationPrior>& priors, double default_sigma_rad);
 
 // Reads what WritePriorFiles wrote (and files of the same format from other tools). `read_file` returns a
 // file's contents by name and throws std::runtime_error naming the path when it is missing. Throws
-// std::runtime_error naming the file and line for malformed input.
+// std::runtime_error naming the file and line for malformed input or an invalid prior (prior_validation.h:
+// quaternions are returned normalised), and naming the pair when a pair has two priors.
 std::vector<NamedRotationPrior> ReadPriorFiles(PriorFormat format,
                                                const std::function<std::string(const std::string&)>& read_file);
 

@@ -92,6 +92,8 @@ void AddRotationPriorEstimationOptions(colmap::OptionManager& options, RotationP
   options.AddDefaultOption("weights", &estimation->weights, "rotation network weights; default: the shipped weights");
   options.AddDefaultOption("PriorEstimation.batch_size", &estimation->batch_size, "pairs per forward pass");
   options.AddDefaultOption("PriorEstimation.num_threads", &estimation->num_threads, "LibTorch threads; -1: all");
+  options.AddDefaultOption("PriorEstimation.overwrite", &estimation->overwrite,
+                           "replace stored priors from other sources (imported, surveyed) too");
 }
 
 void AddRotationPriorExportOptions(colmap::OptionManager& options, RotationPriorExportOptions* exporting) {

@@ -23,6 +23,15 @@ int RunRotationPriorEstimator(int argc, char** argv) {
     selection.Check();
     const RotationPriorEstimationSummary summary =
         EstimateRotationPriors(database_path, image_path, input_path, pairs_path, selection, estimation);
+    if (summary.num_duplicate_pairs > 0) {
+      std::cout << "Pairs given more than once (either order), estimated once: " << summary.num_duplicate_pairs
+                << std::endl;
+    }
+    if (summary.num_kept_trusted_priors > 0) {
+      std::cout << "Pairs whose stored prior from another source was kept (--PriorEstimation.overwrite 1 replaces "
+                   "them): "
+                << summary.num_kept_trusted_priors << std::endl;
+    }
     if (summary.num_priors == 0) {
       std::cout << "No pairs need a rotation prior; the database is unchanged." << std::endl;
     } else {

@@ -20,12 +20,12 @@ namespace {
 
 using ImagePair = std::pair<ImageId, ImageId>;
 
-// Verified inlier matches of every geometric pair, however few (a score, not a link): raw matches are no
+// Verified inlier matches of every pair, however few (a score, not a link): raw matches are no
 // signal, since the ratio test leaves a few random ones between most pairs of images that share nothing.
-std::map<ImagePair, int> GeometricInlierCounts(const std::vector<TwoViewPair>& pairs) {
+std::map<ImagePair, int> VerifiedInlierCounts(const std::vector<TwoViewPair>& pairs) {
   std::map<ImagePair, int> inliers;
   for (const TwoViewPair& pair : pairs) {
-    if (IsGeometricConfiguration(pair.config)) inliers[{pair.image_id1, pair.image_id2}] = pair.num_inliers;
+    if (IsVerifiedConfiguration(pair.config)) inliers[{pair.image_id1, pair.image_id2}] = pair.num_inliers;
   }
   return inliers;
 }
@@ -142,7 +142,7 @@ std::vector<PriorPairCandidate> SelectPriorPairs(const std::string& database_pat
                                                  const PriorPairSelectionOptions& options) {
   const std::map<ImageId, std::string> names = ReadDatabaseImageNames(database_path);
   const std::vector<TwoViewPair> two_view_pairs = ReadTwoViewPairs(database_path);
-  const std::map<ImagePair, int> inliers = GeometricInlierCounts(two_view_pairs);
+  const std::map<ImagePair, int> inliers = VerifiedInlierCounts(two_view_pairs);
   const LinkedComponents components(names, models, two_view_pairs, options.min_num_inliers);
   return KeepBestCandidates(CollectCandidates(names, inliers, components, options.name_order_window), components,
                             options);

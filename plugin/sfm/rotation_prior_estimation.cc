@@ -1,7 +1,9 @@
 #include "plugin/sfm/rotation_prior_estimation.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
+#include <set>
 #include <stdexcept>
 
 #include <torch/torch.h>
@@ -17,6 +19,7 @@
 #include "model/shipped_weights.h"
 #include "plugin/sfm/sparse_models.h"
 #include "priors/image_pair_list.h"
+#include "priors/prior_validation.h"
 
 namespace colmapx {
 namespace {
@@ -61,6 +64,31 @@ std::vector<std::pair<colmap::image_t, colmap::image_t>> EmbedImagesOfPairs(
   return ids;
 }
 
+// Each pair once (the first order given); pairs whose stored prior came from another source dropped
+// unless `overwrite`.
+NamedPairs PairsToWrite(const NamedPairs& named_pairs, const colmap::Database& database, bool overwrite,
+                        RotationPriorEstimationSummary* summary) {
+  std::set<std::pair<std::string, std::string>> seen;
+  NamedPairs kept;
+  for (const auto& [name1, name2] : named_pairs) {
+    if (!seen.insert(std::minmax(name1, name2)).second) {
+      ++summary->num_duplicate_pairs;
+      continue;
+    }
+    if (!overwrite && database.ExistsImageWithName(name1) && database.ExistsImageWithName(name2)) {
+      const colmap::image_t id1 = database.ReadImageWithName(name1).ImageId();
+      const colmap::image_t id2 = database.ReadImageWithName(name2).ImageId();
+      if (id1 != id2 && database.ExistsRotationPrior(id1, id2) &&
+          database.ReadRotationPrior(id1, id2).source.rfind(kNetworkPriorSourcePrefix, 0) != 0) {
+        ++summary->num_kept_trusted_priors;
+        continue;
+      }
+    }
+    kept.emplace_back(name1, name2);
+  }
+  return kept;
+}
+
 }  // namespace
 
 void RotationPriorEstimationOptions::Check() const { CheckOptionPositive("PriorEstimation.batch_size", batch_size); }
@@ -71,21 +99,24 @@ RotationPriorEstimationSummary EstimateRotationPriors(const std::string& databas
                                                       const RotationPriorEstimationOptions& options) {
   torch::set_num_threads(EffectiveNumThreads(options.num_threads));
   RequireExistingDatabase(database_path);
-  const NamedPairs named_pairs = PairsToEstimate(database_path, models_path, pairs_path, selection);
-  if (named_pairs.empty()) return {};
-  RotationEstimator estimator(ResolveWeightsPath(options.weights));
+  RotationPriorEstimationSummary summary;
   colmap::Database database(database_path);
+  const NamedPairs named_pairs = PairsToWrite(PairsToEstimate(database_path, models_path, pairs_path, selection),
+                                              database, options.overwrite, &summary);
+  if (named_pairs.empty()) return summary;
+  RotationEstimator estimator(ResolveWeightsPath(options.weights));
   const auto ids = EmbedImagesOfPairs(named_pairs, database, database_path, image_path,
                                       pairs_path.empty() ? database_path : pairs_path, &estimator);
   std::cout << "Embedded " << estimator.num_embeddings_computed() << " images for " << named_pairs.size() << " pairs"
             << std::endl;
   const std::vector<RotationEstimate> estimates = estimator.EstimatePairs(named_pairs, options.batch_size);
-  const RotationPriorEstimationSummary summary{estimates.size(), "rotation_network:" + estimator.weights_id()};
+  summary.num_priors = estimates.size();
+  summary.source = kNetworkPriorSourcePrefix + estimator.weights_id();
   colmap::DatabaseTransaction transaction(&database);
   for (size_t k = 0; k < estimates.size(); ++k) {
     colmap::RotationPrior prior;
-    prior.qvec = estimates[k].cam2_from_cam1;
-    prior.sigma = DegToRad(estimates[k].sigma_deg);
+    prior.qvec = ValidPriorQuaternion(estimates[k].cam2_from_cam1);
+    prior.sigma = ValidPriorSigmaRad(DegToRad(estimates[k].sigma_deg));
     prior.score = estimates[k].swap_disagreement_deg;
     prior.source = summary.source;
     database.WriteRotationPrior(ids[k].first, ids[k].second, prior);

@@ -1,7 +1,9 @@
 // Rotation priors from the network for image pairs of a COLMAP database: a pair list (prior_pair_selector's),
 // or the selection computed from the sparse models. Every estimate goes into the rotation_priors table in
-// one transaction, with the weights' id as source; each image is embedded once. Running it again with the
-// same weights writes the same rows with the same values.
+// one transaction, with the weights' id as source; each image is embedded once, each pair (in either
+// order) estimated once. Running it again with the same weights writes the same rows with the same values.
+// A stored prior from any other source (imported, surveyed) is more trusted than the network's and is
+// kept unless `overwrite`.
 #pragma once
 
 #include <string>
@@ -14,6 +16,7 @@ struct RotationPriorEstimationOptions {
   std::string weights;  // empty: the shipped weights
   int batch_size = 32;  // pairs per forward pass
   int num_threads = 2;  // LibTorch threads; <= 0: all
+  bool overwrite = false;  // replace stored priors of other sources too
 
   // Throws std::invalid_argument naming the first bad value.
   void Check() const;
@@ -22,7 +25,12 @@ struct RotationPriorEstimationOptions {
 struct RotationPriorEstimationSummary {
   size_t num_priors = 0;  // 0 when no pair needs a prior: the database is then unchanged
   std::string source;     // "rotation_network:PRESET:DIGEST"
+  size_t num_duplicate_pairs = 0;       // given more than once (either order): estimated once
+  size_t num_kept_trusted_priors = 0;   // pairs whose stored prior of another source was kept
 };
+
+// The source prefix of the network's priors: a stored prior with another source is not replaced.
+inline constexpr const char* kNetworkPriorSourcePrefix = "rotation_network:";
 
 // `pairs_path` empty: the pairs SelectPriorPairs picks from the models under `models_path`. Validates every
 // name and reads every image before the database is written. Throws std::runtime_error naming the bad file.

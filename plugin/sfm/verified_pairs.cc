@@ -9,18 +9,18 @@
 
 namespace colmapx {
 
-bool IsGeometricConfiguration(int config) {
-  using Geometry = colmap::TwoViewGeometry;
-  return config == Geometry::CALIBRATED || config == Geometry::UNCALIBRATED || config == Geometry::PLANAR ||
-         config == Geometry::PANORAMIC || config == Geometry::PLANAR_OR_PANORAMIC;
+bool IsVerifiedConfiguration(int config) {
+  return config != colmap::TwoViewGeometry::UNDEFINED && config != colmap::TwoViewGeometry::DEGENERATE;
 }
 
 bool HasMetricRotation(int config) {
-  return IsGeometricConfiguration(config) && config != colmap::TwoViewGeometry::UNCALIBRATED;
+  using Geometry = colmap::TwoViewGeometry;
+  return config == Geometry::CALIBRATED || config == Geometry::PLANAR || config == Geometry::PANORAMIC ||
+         config == Geometry::PLANAR_OR_PANORAMIC;
 }
 
 bool IsVerifiedPair(const TwoViewPair& pair, int min_num_inliers) {
-  return IsGeometricConfiguration(pair.config) && pair.num_inliers >= min_num_inliers;
+  return IsVerifiedConfiguration(pair.config) && pair.num_inliers >= min_num_inliers;
 }
 
 std::vector<TwoViewPair> ReadTwoViewPairs(const std::string& database_path) {

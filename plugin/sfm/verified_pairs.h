@@ -1,7 +1,8 @@
 // The one definition of a verified image pair, shared by the view graph, view_graph_analyzer and
-// prior_pair_selector: a two-view geometry that COLMAP's verification found geometrically consistent
-// (CALIBRATED, UNCALIBRATED, PLANAR, PANORAMIC or PLANAR_OR_PANORAMIC — not DEGENERATE, WATERMARK or
-// MULTIPLE) with at least the mapper's minimum number of inlier matches.
+// prior_pair_selector: what COLMAP's mapper links images with (its DatabaseCache with the default
+// Mapper.ignore_watermarks 0) — a two-view geometry whose verification found a model (any configuration
+// but UNDEFINED and DEGENERATE, WATERMARK and MULTIPLE included) with at least the mapper's minimum number of
+// inlier matches. The view graph uses the verified pairs that also have a metric rotation.
 #pragma once
 
 #include <string>
@@ -17,8 +18,8 @@ struct TwoViewPair {
   int config = 0;  // COLMAP's TwoViewGeometry::ConfigurationType
 };
 
-bool IsGeometricConfiguration(int config);
-// A relative rotation with metric meaning: every geometric configuration but UNCALIBRATED.
+bool IsVerifiedConfiguration(int config);
+// A relative rotation with metric meaning: CALIBRATED, PLANAR, PANORAMIC or PLANAR_OR_PANORAMIC.
 bool HasMetricRotation(int config);
 bool IsVerifiedPair(const TwoViewPair& pair, int min_num_inliers);
 

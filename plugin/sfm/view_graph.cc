@@ -10,6 +10,7 @@
 #include "common/rotation_conventions.h"
 #include "common/units.h"
 #include "plugin/sfm/verified_pairs.h"
+#include "priors/prior_validation.h"
 
 namespace colmapx {
 namespace {
@@ -109,14 +110,13 @@ void AddPriorEdges(const colmap::Database& database, const std::string& database
       throw std::runtime_error(where + " names an image that is not in the database");
     }
     const colmap::RotationPrior& prior = priors[k];
-    if (!prior.qvec.allFinite() || prior.qvec.norm() < 1e-6) {
-      throw std::runtime_error(where + " has a non-finite or zero quaternion");
+    try {
+      edge.cam2_from_cam1 = RotationMatrixFromQuaternion(ValidPriorQuaternion(prior.qvec));
+      const double sigma = ValidPriorSigmaRad(IsotropicSigmaRad(prior));
+      edge.sigma_rad = std::isnan(sigma) ? DegToRad(options.default_prior_sigma_deg) : sigma;
+    } catch (const std::invalid_argument& error) {
+      throw std::runtime_error(where + " is not valid: " + error.what());
     }
-    edge.cam2_from_cam1 = RotationMatrixFromQuaternion(prior.qvec);
-    double sigma = IsotropicSigmaRad(prior);
-    if (std::isnan(sigma)) sigma = DegToRad(options.default_prior_sigma_deg);
-    if (!(std::isfinite(sigma) && sigma > 0.0)) throw std::runtime_error(where + " has a non-positive sigma");
-    edge.sigma_rad = sigma;
     edge.source = EdgeSource::kRotationPrior;
     graph->edges.push_back(edge);
   }

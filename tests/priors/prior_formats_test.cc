@@ -172,5 +172,58 @@ TEST(PriorFormats, BadInputNamesTheFileAndLine) {
                "rotation_priors.json");
 }
 
+// prior_validation.h's one definition, in every reader and the writer: garbage is refused, not stored as a
+// plausible rotation.
+TEST(PriorFormats, InvalidPriorsAreRefusedByEveryReaderAndTheWriter) {
+  const auto expect_error = [](PriorFormat format, const PriorFiles& files, const std::string& expected) {
+    try {
+      ReadPriorFiles(format, Reader(files));
+      ADD_FAILURE() << "no error for " << expected;
+    } catch (const std::runtime_error& error) {
+      EXPECT_NE(std::string(error.what()).find(expected), std::string::npos) << error.what();
+    }
+  };
+  const PriorFiles list = {{"list.txt", "a.png\nb.png\n"}};
+  const auto one_dsfm = [&](const std::string& edge) {
+    PriorFiles files = list;
+    files["EGs.txt"] = edge;
+    return files;
+  };
+  expect_error(PriorFormat::kOneDsfm, one_dsfm("0 1 0 0 0 0 0 0 0 0 0 0 0 0\n"), "EGs.txt:1: rotation matrix");
+  expect_error(PriorFormat::kOneDsfm, one_dsfm("0 1 0 0 0 0 0 0 0 0 0 0 0 0\n"), "not orthonormal");
+  expect_error(PriorFormat::kOneDsfm, one_dsfm("0 1 1 0 0 0 1 0 0 0 -1 0 0 0\n"), "reflection");
+  expect_error(PriorFormat::kGlomap, {{"relative_poses.txt", "a.png b.png 1e308 1e308 1e308 1e308 0 0 0\n"}},
+               "overflows");
+  expect_error(PriorFormat::kGlomap, {{"relative_poses.txt", "a.png b.png 0 0 0 0 0 0 0\n"}}, "is zero");
+  expect_error(PriorFormat::kGlomap, {{"relative_poses.txt", "a.png b.png 1 0 0 0 0 0 0 5x\n"}},
+               "sigma '5x' is not a number");
+  expect_error(PriorFormat::kGlomap, {{"relative_poses.txt", "a.png b.png 1 0 0 0 0 0 0 -2\n"}}, "finite and positive");
+  expect_error(PriorFormat::kGlomap, {{"relative_poses.txt", "a.png b.png 1 0 0 0 0 0 0\nb.png a.png 1 0 0 0 0 0 0\n"}},
+               "the pair a.png b.png has two priors (entries 1 and 2)");
+  expect_error(PriorFormat::kJson,
+               {{"rotation_priors.json", "{\"priors\": [{\"image1\": \"a\", \"image2\": \"b\", \"qvec\": [1, 0, 0, 0], "
+                                         "\"sigma_deg\": 0}]}"}},
+               "rotation_priors.json:1: sigma");
+
+  // Finite non-unit quaternions are normalised; a proper matrix printed with 6 digits is accepted.
+  const std::vector<NamedRotationPrior> read = ReadPriorFiles(
+      PriorFormat::kGlomap, Reader({{"relative_poses.txt", "a.png b.png 2 0 0 0 0 0 0\n"}}));
+  ASSERT_EQ(read.size(), 1u);
+  EXPECT_DOUBLE_EQ(read[0].cam2_from_cam1(0), 1.0);
+  EXPECT_EQ(ReadPriorFiles(PriorFormat::kOneDsfm, Reader(one_dsfm("0 1 0.866025 -0.5 0 0.5 0.866025 0 0 0 1 0 0 0\n")))
+                .size(),
+            1u);
+
+  NamedRotationPrior zero = TiltPrior();
+  zero.cam2_from_cam1.setZero();
+  NamedRotationPrior negative_sigma = TiltPrior();
+  negative_sigma.sigma_rad = -0.1;
+  for (const NamedRotationPrior& bad : {zero, negative_sigma}) {
+    for (const PriorFormat format : {PriorFormat::kGlomap, PriorFormat::kOneDsfm, PriorFormat::kG2o, PriorFormat::kJson}) {
+      EXPECT_THROW(WritePriorFiles(format, {bad}, 0.1), std::invalid_argument);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace colmapx

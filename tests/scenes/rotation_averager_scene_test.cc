@@ -107,7 +107,7 @@ TEST_F(RoomTurnRotationAveraging, InfinitePriorFailsAndWritesNothing) {
   const auto run = RunCommand(testing::ColmapExtended() + " rotation_averager --database_path " + database_ +
                               " --output_path " + (folder_ / "averaged").string());
   EXPECT_NE(run.exit_code, 0);
-  EXPECT_NE(run.output.find("non-finite"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("is not finite"), std::string::npos) << run.output;
   EXPECT_NE(run.output.find(database_), std::string::npos) << run.output;
   EXPECT_FALSE(fs::exists(folder_ / "averaged"));
 }

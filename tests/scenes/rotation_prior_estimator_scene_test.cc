@@ -1,6 +1,8 @@
 // rotation_prior_estimator through colmap-extended on the room_turn workspace with the real network: it
 // writes one prior per selected pair with the weights' id as source, re-running leaves the table the same,
-// and a pair list naming an unknown image fails without writing anything.
+// each pair is estimated once whatever the list repeats, priors of other sources are kept, and a pair
+// list naming an unknown image fails without writing anything.
+#include <cmath>
 #include <fstream>
 
 #include <gtest/gtest.h>
@@ -67,6 +69,41 @@ TEST_F(RoomTurnPriorEstimation, UnknownImageInThePairListWritesNothing) {
   EXPECT_NE(run.exit_code, 0);
   EXPECT_NE(run.output.find("no_such_image.png is not in"), std::string::npos) << run.output;
   EXPECT_TRUE(Priors().empty());
+}
+
+TEST_F(RoomTurnPriorEstimation, EachPairOnceInEitherOrder) {
+  const std::string pairs = (folder_ / "pairs.txt").string();
+  std::ofstream(pairs) << "010_A.png 013_B.png\n013_B.png 010_A.png\n010_A.png 013_B.png\n011_A.png 013_B.png\n";
+  const auto run = Estimate("--pairs_path " + pairs);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_EQ(Priors().size(), 2u);
+  EXPECT_NE(run.output.find("estimated once: 2"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("Wrote 2 rotation priors"), std::string::npos) << run.output;
+}
+
+// A surveyed prior is more trusted than the network's guess: kept unless --PriorEstimation.overwrite 1.
+TEST_F(RoomTurnPriorEstimation, PriorsOfOtherSourcesAreKeptUnlessOverwriteIsAsked) {
+  colmap::RotationPrior surveyed;
+  surveyed.qvec = Eigen::Vector4d(0.5, 0.0, 0.8660254037844386, 0.0);
+  surveyed.sigma = 0.5 * M_PI / 180.0;
+  surveyed.source = "surveyed_ground_truth";
+  colmap::image_t id1, id2;
+  {
+    colmap::Database database(database_);
+    id1 = database.ReadImageWithName("012_A.png").ImageId();
+    id2 = database.ReadImageWithName("013_B.png").ImageId();
+    database.WriteRotationPrior(id1, id2, surveyed);
+  }
+  const std::string pairs = (folder_ / "pairs.txt").string();
+  std::ofstream(pairs) << "012_A.png 013_B.png\n011_A.png 013_B.png\n";
+  const auto run = Estimate("--pairs_path " + pairs);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("was kept"), std::string::npos) << run.output;
+  EXPECT_EQ(colmap::Database(database_).ReadRotationPrior(id1, id2).source, "surveyed_ground_truth");
+  EXPECT_EQ(Priors().size(), 2u);
+
+  ASSERT_EQ(Estimate("--pairs_path " + pairs + " --PriorEstimation.overwrite 1").exit_code, 0);
+  EXPECT_EQ(colmap::Database(database_).ReadRotationPrior(id1, id2).source.rfind("rotation_network:", 0), 0u);
 }
 
 }  // namespace
