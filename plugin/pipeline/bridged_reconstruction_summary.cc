@@ -124,7 +124,8 @@ std::string SummaryMarkdown(const nlohmann::json& summary) {
     out << "\n";
   }
   out << "Rotation priors written: " << summary["num_rotation_priors"]
-      << "\n\n| part | images | decision | pairs across | agreeing | sigma° | reason |\n|---|---:|---|---:|---:|---:|---|\n";
+      << "\n\n| part | images | decision | pairs across | agreeing | sigma° | reason "
+         "|\n|---|---:|---|---:|---:|---:|---|\n";
   for (const auto& decision : summary["decisions"]) {
     const bool has_consensus = decision.contains("consensus");
     out << "| " << decision["what"].get<std::string>() << " | " << decision["num_images"] << " | "

@@ -67,10 +67,12 @@ void CollectCrossPairs(const ViewGraph& graph, const std::unordered_map<ImageId,
     if (!forward && !backward) continue;
     const ImageId bridged = forward ? edge.image_id1 : edge.image_id2;
     const ImageId other = forward ? edge.image_id2 : edge.image_id1;
-    const Eigen::Matrix3d other_from_bridged = forward ? edge.cam2_from_cam1 : Eigen::Matrix3d(edge.cam2_from_cam1.transpose());
-    pairs->push_back({bridged, other,
-                      ModelToModelRotation(cam_from_bridged.at(bridged), other_from_bridged, group.cam_from_group.at(other)),
-                      edge.sigma_rad, edge.source});
+    const Eigen::Matrix3d other_from_bridged =
+        forward ? edge.cam2_from_cam1 : Eigen::Matrix3d(edge.cam2_from_cam1.transpose());
+    pairs->push_back(
+        {bridged, other,
+         ModelToModelRotation(cam_from_bridged.at(bridged), other_from_bridged, group.cam_from_group.at(other)),
+         edge.sigma_rad, edge.source});
     edges->push_back(static_cast<int>(e));
   }
 }
@@ -85,15 +87,14 @@ std::string RefusalReason(const BridgeRotationConsensus& consensus, const Bridge
   std::vector<std::string> parts;
   if (consensus.sigma_deg > options.max_rotation_sigma_deg) {
     reason << "the rotation across the bridge is too uncertain: sigma " << consensus.sigma_deg << " deg > "
-           << options.max_rotation_sigma_deg << " (--Bridging.max_rotation_sigma_deg), from "
-           << consensus.num_inliers << " agreeing pairs over " << consensus.num_images_a << " and "
-           << consensus.num_images_b << " images";
+           << options.max_rotation_sigma_deg << " (--Bridging.max_rotation_sigma_deg), from " << consensus.num_inliers
+           << " agreeing pairs over " << consensus.num_images_a << " and " << consensus.num_images_b << " images";
   }
   if (consensus.inlier_fraction() < options.min_inlier_fraction) {
     if (!reason.str().empty()) reason << "; ";
     reason << "the pairs across the bridge disagree: " << consensus.num_inliers << " of " << consensus.num_pairs
-           << " agree (" << 100.0 * consensus.inlier_fraction() << " % < "
-           << 100.0 * options.min_inlier_fraction << " %, --Bridging.min_inlier_fraction)";
+           << " agree (" << 100.0 * consensus.inlier_fraction() << " % < " << 100.0 * options.min_inlier_fraction
+           << " %, --Bridging.min_inlier_fraction)";
   }
   return reason.str();
 }

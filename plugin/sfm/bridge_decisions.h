@@ -36,9 +36,9 @@ struct BridgeDecisionOptions {
 };
 
 struct CameraGroup {
-  std::string subject;                // the model's path, or a description of the images
+  std::string subject;                 // the model's path, or a description of the images
   const SparseModel* model = nullptr;  // null for images no model registered
-  std::vector<ImageId> image_ids;     // sorted
+  std::vector<ImageId> image_ids;      // sorted
   std::unordered_map<ImageId, Eigen::Matrix3d> cam_from_group;
 };
 
@@ -51,11 +51,11 @@ inline bool IsInBridgedModel(BridgeVerdict verdict) {
 
 struct BridgeDecision {
   BridgeVerdict verdict = BridgeVerdict::kNoEvidence;
-  int order = -1;  // position in the bridging sequence (0: the reference); -1 when not bridged
+  int order = -1;                     // position in the bridging sequence (0: the reference); -1 when not bridged
   BridgeRotationConsensus consensus;  // against the part bridged before it (empty for the reference)
   std::vector<int> pair_edges;        // the view graph's edge of each consensus pair
   Eigen::Matrix3d bridged_from_group = Eigen::Matrix3d::Identity();  // x_bridged = R * x_group
-  std::string reason;                 // why it was refused or forced; empty otherwise
+  std::string reason;                                                // why it was refused or forced; empty otherwise
 };
 
 struct BridgeDecisions {

@@ -147,8 +147,8 @@ void PlaceUnregisteredImages(BridgePlacementState* state) {
     const BridgeEdge bridge =
         state->BestBridgeEdge([&](ImageId id) { return bridged_without_model.count(id) && !state->IsPlaced(id); });
     if (bridge.edge < 0) break;
-    state->PlaceImage(bridge.candidate_image, {state->BridgedRotation(bridge.candidate_image),
-                                               state->placed().at(bridge.placed_image).center});
+    state->PlaceImage(bridge.candidate_image,
+                      {state->BridgedRotation(bridge.candidate_image), state->placed().at(bridge.placed_image).center});
     BridgePlacement placement;
     placement.subject = result.graph.image_names.at(bridge.candidate_image);
     placement.image_ids = {bridge.candidate_image};

@@ -27,9 +27,8 @@ PageFrame FrameOf(const CameraLayout& layout) {
   Eigen::Vector3d up = Eigen::Vector3d::Zero();
   for (const Eigen::Matrix3d& R : layout.cam_from_world) up -= R.row(1).transpose();  // image y points down
   up = up.norm() > 1e-9 ? up.normalized() : Eigen::Vector3d::UnitZ();
-  const int first_part = *std::min_element(layout.parts.begin(), layout.parts.end(), [](int a, int b) {
-    return (a < 0 ? 1 << 30 : a) < (b < 0 ? 1 << 30 : b);
-  });
+  const int first_part = *std::min_element(layout.parts.begin(), layout.parts.end(),
+                                           [](int a, int b) { return (a < 0 ? 1 << 30 : a) < (b < 0 ? 1 << 30 : b); });
   Eigen::Vector3d forward = Eigen::Vector3d::Zero();
   for (size_t k = 0; k < layout.cam_from_world.size(); ++k) {
     if (layout.parts[k] == first_part) forward += layout.cam_from_world[k].row(2).transpose();

@@ -187,8 +187,7 @@ std::string BridgingVerdict(const BridgingResult& result) {
   }
   if (!forced.empty()) return "bridged by force: " + join(forced);
   if (bridges.groups.size() <= 1) return "nothing to bridge: the images form one part";
-  return "bridged: " + parts + " into one model of " + std::to_string(result.reconstruction.NumRegImages()) +
-         " images";
+  return "bridged: " + parts + " into one model of " + std::to_string(result.reconstruction.NumRegImages()) + " images";
 }
 
 void PrintPlacements(const BridgingResult& result, std::ostream& out) {
@@ -201,7 +200,7 @@ void PrintPlacements(const BridgingResult& result, std::ostream& out) {
         << decision.consensus.num_pairs << " | " << std::setw(5) << decision.consensus.num_inliers << " | "
         << std::setw(9) << std::fixed << std::setprecision(2)
         << (decision.verdict == BridgeVerdict::kReference || decision.pair_edges.empty() ? 0.0
-                                                                                          : decision.consensus.sigma_deg)
+                                                                                         : decision.consensus.sigma_deg)
         << " | " << result.bridges.groups[g].subject << "\n";
   }
   out << "Bridged model: " << result.reconstruction.NumRegImages() << " images\n";

@@ -30,8 +30,9 @@ std::map<ImagePair, int> VerifiedInlierCounts(const std::vector<TwoViewPair>& pa
   return inliers;
 }
 
-// Components: models joined when they share images, and images joined by verified pairs (verified_pairs.h) (a pure-rotation capture has no model but its groups are connected that way). An image linked to
-// nothing is on its own: "unregistered".
+// Components: models joined when they share images, and images joined by verified pairs (verified_pairs.h) (a
+// pure-rotation capture has no model but its groups are connected that way). An image linked to nothing is on its own:
+// "unregistered".
 class LinkedComponents {
  public:
   LinkedComponents(const std::map<ImageId, std::string>& names, const std::vector<SparseModel>& models,

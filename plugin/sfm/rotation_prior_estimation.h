@@ -13,9 +13,9 @@
 namespace colmapx {
 
 struct RotationPriorEstimationOptions {
-  std::string weights;  // empty: the shipped weights
-  int batch_size = 32;  // pairs per forward pass
-  int num_threads = 2;  // LibTorch threads; <= 0: all
+  std::string weights;     // empty: the shipped weights
+  int batch_size = 32;     // pairs per forward pass
+  int num_threads = 2;     // LibTorch threads; <= 0: all
   bool overwrite = false;  // replace stored priors of other sources too
 
   // Throws std::invalid_argument naming the first bad value.
@@ -23,10 +23,10 @@ struct RotationPriorEstimationOptions {
 };
 
 struct RotationPriorEstimationSummary {
-  size_t num_priors = 0;  // 0 when no pair needs a prior: the database is then unchanged
-  std::string source;     // "rotation_network:PRESET:DIGEST"
-  size_t num_duplicate_pairs = 0;       // given more than once (either order): estimated once
-  size_t num_kept_trusted_priors = 0;   // pairs whose stored prior of another source was kept
+  size_t num_priors = 0;               // 0 when no pair needs a prior: the database is then unchanged
+  std::string source;                  // "rotation_network:PRESET:DIGEST"
+  size_t num_duplicate_pairs = 0;      // given more than once (either order): estimated once
+  size_t num_kept_trusted_priors = 0;  // pairs whose stored prior of another source was kept
 };
 
 // The source prefix of the network's priors: a stored prior with another source is not replaced.

@@ -32,8 +32,8 @@ std::vector<TwoViewPair> ReadTwoViewPairs(const std::string& database_path) {
   }
   const std::unique_ptr<sqlite3, int (*)(sqlite3*)> database(handle, sqlite3_close);
   sqlite3_stmt* statement = nullptr;
-  if (sqlite3_prepare_v2(handle, "SELECT pair_id, rows, config FROM two_view_geometries;", -1, &statement,
-                         nullptr) != SQLITE_OK) {
+  if (sqlite3_prepare_v2(handle, "SELECT pair_id, rows, config FROM two_view_geometries;", -1, &statement, nullptr) !=
+      SQLITE_OK) {
     throw std::runtime_error(database_path + ": no two_view_geometries table (" + sqlite3_errmsg(handle) + ")");
   }
   const std::unique_ptr<sqlite3_stmt, int (*)(sqlite3_stmt*)> finalize(statement, sqlite3_finalize);

@@ -34,7 +34,7 @@ struct ViewGraphReport {
   std::string models_path;
   int min_num_inliers = 0;
   std::map<ImageId, std::string> image_names;  // every image of the database
-  std::vector<TwoViewPair> verified_pairs;    // IsTwoViewPair (verified_pairs.h)
+  std::vector<TwoViewPair> verified_pairs;     // IsTwoViewPair (verified_pairs.h)
   ConnectedComponents pair_graph;              // all images, joined by verified pairs
   std::vector<ModelSummary> models;
   ConnectedComponents model_components;  // registered images, joined by shared models

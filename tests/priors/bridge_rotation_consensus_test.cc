@@ -90,7 +90,8 @@ TEST(BridgeRotationConsensus, SigmaIsNeverOverconfident) {
       if (shared_errors) {
         std::mt19937 rng(1000 + seed);
         std::vector<Eigen::Matrix3d> error_of_image_a;
-        for (int i = 0; i < 4; ++i) error_of_image_a.push_back(Perturb(Eigen::Matrix3d::Identity(), DegToRad(5.0), &rng));
+        for (int i = 0; i < 4; ++i)
+          error_of_image_a.push_back(Perturb(Eigen::Matrix3d::Identity(), DegToRad(5.0), &rng));
         for (CrossPairRotation& pair : bridge.pairs) pair.b_from_a = pair.b_from_a * error_of_image_a[pair.image_a - 1];
       }
       const BridgeRotationConsensus consensus = CombineCrossPairRotations(bridge.pairs, {});

@@ -149,65 +149,63 @@ TEST(PriorFormats, EveryFormatRoundTrips) {
   }
 }
 
+// Reading `files` fails with a message that contains `expected`.
+void ExpectReadError(PriorFormat format, const PriorFiles& files, const std::string& expected) {
+  try {
+    ReadPriorFiles(format, Reader(files));
+    ADD_FAILURE() << "no error for " << expected;
+  } catch (const std::runtime_error& error) {
+    EXPECT_NE(std::string(error.what()).find(expected), std::string::npos) << error.what();
+  }
+}
+
 TEST(PriorFormats, BadInputNamesTheFileAndLine) {
   EXPECT_THROW(PriorFormatFromName("bal"), std::invalid_argument);
   NamedRotationPrior spaced = TiltPrior();
   spaced.image_name1 = "my image.png";
   EXPECT_THROW(WritePriorFiles(PriorFormat::kGlomap, {spaced}, 0.1), std::invalid_argument);
 
-  const auto expect_error = [](PriorFormat format, const PriorFiles& files, const std::string& expected) {
-    try {
-      ReadPriorFiles(format, Reader(files));
-      ADD_FAILURE() << "no error for " << expected;
-    } catch (const std::runtime_error& error) {
-      EXPECT_NE(std::string(error.what()).find(expected), std::string::npos) << error.what();
-    }
-  };
-  expect_error(PriorFormat::kGlomap, {{"relative_poses.txt", "# header\na.png b.png 1 0 0\n"}}, "relative_poses.txt:2");
-  expect_error(PriorFormat::kGlomap, {{"relative_poses.txt", "a.png b.png nan 0 0 0 0 0 0\n"}}, "not finite");
-  expect_error(PriorFormat::kOneDsfm, {{"list.txt", "a.png\n"}, {"EGs.txt", "0 5 1 0 0 0 1 0 0 0 1 0 0 0\n"}},
-               "image index 5");
-  expect_error(PriorFormat::kG2o, {{"names.txt", "a.png\nb.png\n"}}, "priors.g2o: cannot read");
-  expect_error(PriorFormat::kJson, {{"rotation_priors.json", "{\"priors\": [{\"image1\": \"a\"}]}"}},
-               "rotation_priors.json");
+  ExpectReadError(PriorFormat::kGlomap, {{"relative_poses.txt", "# header\na.png b.png 1 0 0\n"}},
+                  "relative_poses.txt:2");
+  ExpectReadError(PriorFormat::kGlomap, {{"relative_poses.txt", "a.png b.png nan 0 0 0 0 0 0\n"}}, "not finite");
+  ExpectReadError(PriorFormat::kOneDsfm, {{"list.txt", "a.png\n"}, {"EGs.txt", "0 5 1 0 0 0 1 0 0 0 1 0 0 0\n"}},
+                  "image index 5");
+  ExpectReadError(PriorFormat::kG2o, {{"names.txt", "a.png\nb.png\n"}}, "priors.g2o: cannot read");
+  ExpectReadError(PriorFormat::kJson, {{"rotation_priors.json", "{\"priors\": [{\"image1\": \"a\"}]}"}},
+                  "rotation_priors.json");
 }
 
 // prior_validation.h's one definition, in every reader and the writer: garbage is refused, not stored as a
 // plausible rotation.
 TEST(PriorFormats, InvalidPriorsAreRefusedByEveryReaderAndTheWriter) {
-  const auto expect_error = [](PriorFormat format, const PriorFiles& files, const std::string& expected) {
-    try {
-      ReadPriorFiles(format, Reader(files));
-      ADD_FAILURE() << "no error for " << expected;
-    } catch (const std::runtime_error& error) {
-      EXPECT_NE(std::string(error.what()).find(expected), std::string::npos) << error.what();
-    }
-  };
   const PriorFiles list = {{"list.txt", "a.png\nb.png\n"}};
   const auto one_dsfm = [&](const std::string& edge) {
     PriorFiles files = list;
     files["EGs.txt"] = edge;
     return files;
   };
-  expect_error(PriorFormat::kOneDsfm, one_dsfm("0 1 0 0 0 0 0 0 0 0 0 0 0 0\n"), "EGs.txt:1: rotation matrix");
-  expect_error(PriorFormat::kOneDsfm, one_dsfm("0 1 0 0 0 0 0 0 0 0 0 0 0 0\n"), "not orthonormal");
-  expect_error(PriorFormat::kOneDsfm, one_dsfm("0 1 1 0 0 0 1 0 0 0 -1 0 0 0\n"), "reflection");
-  expect_error(PriorFormat::kGlomap, {{"relative_poses.txt", "a.png b.png 1e308 1e308 1e308 1e308 0 0 0\n"}},
-               "overflows");
-  expect_error(PriorFormat::kGlomap, {{"relative_poses.txt", "a.png b.png 0 0 0 0 0 0 0\n"}}, "is zero");
-  expect_error(PriorFormat::kGlomap, {{"relative_poses.txt", "a.png b.png 1 0 0 0 0 0 0 5x\n"}},
-               "sigma '5x' is not a number");
-  expect_error(PriorFormat::kGlomap, {{"relative_poses.txt", "a.png b.png 1 0 0 0 0 0 0 -2\n"}}, "finite and positive");
-  expect_error(PriorFormat::kGlomap, {{"relative_poses.txt", "a.png b.png 1 0 0 0 0 0 0\nb.png a.png 1 0 0 0 0 0 0\n"}},
-               "the pair a.png b.png has two priors (entries 1 and 2)");
-  expect_error(PriorFormat::kJson,
-               {{"rotation_priors.json", "{\"priors\": [{\"image1\": \"a\", \"image2\": \"b\", \"qvec\": [1, 0, 0, 0], "
-                                         "\"sigma_deg\": 0}]}"}},
-               "rotation_priors.json:1: sigma");
+  ExpectReadError(PriorFormat::kOneDsfm, one_dsfm("0 1 0 0 0 0 0 0 0 0 0 0 0 0\n"), "EGs.txt:1: rotation matrix");
+  ExpectReadError(PriorFormat::kOneDsfm, one_dsfm("0 1 0 0 0 0 0 0 0 0 0 0 0 0\n"), "not orthonormal");
+  ExpectReadError(PriorFormat::kOneDsfm, one_dsfm("0 1 1 0 0 0 1 0 0 0 -1 0 0 0\n"), "reflection");
+  ExpectReadError(PriorFormat::kGlomap, {{"relative_poses.txt", "a.png b.png 1e308 1e308 1e308 1e308 0 0 0\n"}},
+                  "overflows");
+  ExpectReadError(PriorFormat::kGlomap, {{"relative_poses.txt", "a.png b.png 0 0 0 0 0 0 0\n"}}, "is zero");
+  ExpectReadError(PriorFormat::kGlomap, {{"relative_poses.txt", "a.png b.png 1 0 0 0 0 0 0 5x\n"}},
+                  "sigma '5x' is not a number");
+  ExpectReadError(PriorFormat::kGlomap, {{"relative_poses.txt", "a.png b.png 1 0 0 0 0 0 0 -2\n"}},
+                  "finite and positive");
+  ExpectReadError(PriorFormat::kGlomap,
+                  {{"relative_poses.txt", "a.png b.png 1 0 0 0 0 0 0\nb.png a.png 1 0 0 0 0 0 0\n"}},
+                  "the pair a.png b.png has two priors (entries 1 and 2)");
+  ExpectReadError(PriorFormat::kJson,
+                  {{"rotation_priors.json",
+                    "{\"priors\": [{\"image1\": \"a\", \"image2\": \"b\", \"qvec\": [1, 0, 0, 0], "
+                    "\"sigma_deg\": 0}]}"}},
+                  "rotation_priors.json:1: sigma");
 
   // Finite non-unit quaternions are normalised; a proper matrix printed with 6 digits is accepted.
-  const std::vector<NamedRotationPrior> read = ReadPriorFiles(
-      PriorFormat::kGlomap, Reader({{"relative_poses.txt", "a.png b.png 2 0 0 0 0 0 0\n"}}));
+  const std::vector<NamedRotationPrior> read =
+      ReadPriorFiles(PriorFormat::kGlomap, Reader({{"relative_poses.txt", "a.png b.png 2 0 0 0 0 0 0\n"}}));
   ASSERT_EQ(read.size(), 1u);
   EXPECT_DOUBLE_EQ(read[0].cam2_from_cam1(0), 1.0);
   EXPECT_EQ(ReadPriorFiles(PriorFormat::kOneDsfm, Reader(one_dsfm("0 1 0.866025 -0.5 0 0.5 0.866025 0 0 0 1 0 0 0\n")))
@@ -219,7 +217,8 @@ TEST(PriorFormats, InvalidPriorsAreRefusedByEveryReaderAndTheWriter) {
   NamedRotationPrior negative_sigma = TiltPrior();
   negative_sigma.sigma_rad = -0.1;
   for (const NamedRotationPrior& bad : {zero, negative_sigma}) {
-    for (const PriorFormat format : {PriorFormat::kGlomap, PriorFormat::kOneDsfm, PriorFormat::kG2o, PriorFormat::kJson}) {
+    for (const PriorFormat format :
+         {PriorFormat::kGlomap, PriorFormat::kOneDsfm, PriorFormat::kG2o, PriorFormat::kJson}) {
       EXPECT_THROW(WritePriorFiles(format, {bad}, 0.1), std::invalid_argument);
     }
   }

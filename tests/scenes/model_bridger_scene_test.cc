@@ -31,9 +31,7 @@ class RoomTurnBridging : public testing::RoomTurnWorkspaceTest {
                       (folder_ / "bridged").string() + " " + extra_options);
   }
 
-  nlohmann::json Bridges() const {
-    return nlohmann::json::parse(std::ifstream(folder_ / "bridged" / "bridges.json"));
-  }
+  nlohmann::json Bridges() const { return nlohmann::json::parse(std::ifstream(folder_ / "bridged" / "bridges.json")); }
 
   // The largest relative-rotation error against the ground truth over pairs with one image of each group
   // (A before the turn, B after); NaN when the bridged model lacks either group.

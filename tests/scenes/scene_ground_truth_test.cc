@@ -147,7 +147,8 @@ TEST_P(SceneGroundTruth, MarkersLandWhereTheGroundTruthProjectsThem) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, SceneGroundTruth,
-                         ::testing::Values("room_turn", "tripod", "room_turn_90", "room_uturn", "room_turn_with_frames"));
+                         ::testing::Values("room_turn", "tripod", "room_turn_90", "room_uturn",
+                                           "room_turn_with_frames"));
 
 }  // namespace
 }  // namespace colmapx
