@@ -78,10 +78,22 @@ TEST(TripodRotationAveraging, RecoversEveryRotationWhereStockMappingMakesNoModel
   colmap::Reconstruction bridged;
   bridged.Read((workspace / "bridged").string());
   EXPECT_EQ(bridged.NumRegImages(), 36u);
+  // Each group is bridged with the consensus of the same priors (bridge_rotation_consensus.h) instead of the
+  // averaged rotations: the same bound against the ground truth.
+  double worst_bridged = 0.0;
   for (const colmap::image_t id : bridged.RegImageIds()) {
     EXPECT_LT(bridged.Image(id).ProjectionCenter().norm(), 1e-9);
-    EXPECT_LT(GeodesicErrorDeg(bridged.Image(id).RotationMatrix(), averaged.at(bridged.Image(id).Name())), 1e-3);
+    for (const colmap::image_t other : bridged.RegImageIds()) {
+      const colmap::Image &image = bridged.Image(id), &other_image = bridged.Image(other);
+      worst_bridged = std::max(
+          worst_bridged,
+          GeodesicErrorDeg(RelativeRotation(image.RotationMatrix(), other_image.RotationMatrix()),
+                           RelativeRotation(ground_truth.FindImageWithName(image.Name())->RotationMatrix(),
+                                            ground_truth.FindImageWithName(other_image.Name())->RotationMatrix())));
+    }
   }
+  std::cout << "tripod bridged: worst relative-rotation error " << worst_bridged << " deg\n";
+  EXPECT_LT(worst_bridged, 7.0);
   const auto analyzed =
       RunCommand(testing::DebianColmap() + " model_analyzer --path " + (workspace / "bridged").string());
   ASSERT_EQ(analyzed.exit_code, 0) << analyzed.output;
