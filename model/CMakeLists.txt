@@ -9,6 +9,7 @@ add_library(colmapx_model
   image_pair_rotation.cc
   memory_reuse.cc
   method_comparison.cc
+  mixed_precision.cc
   network_input.cc
   pair_manifest.cc
   panorama_crops.cc
@@ -28,7 +29,8 @@ add_library(colmapx_model
   rotation_weights.cc
   shipped_weights.cc
   sift_rotation_baseline.cc
-  training_run.cc)
+  training_run.cc
+  yaw_pitch_bins.cc)
 target_include_directories(colmapx_model PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(colmapx_model PRIVATE COLMAPX_WEIGHTS_FOLDER="${PROJECT_SOURCE_DIR}/model/weights")
 target_link_libraries(colmapx_model PUBLIC colmapx_common ${TORCH_LIBRARIES} ${OpenCV_LIBS} nlohmann_json::nlohmann_json)

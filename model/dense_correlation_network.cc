@@ -3,7 +3,6 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "model/panorama_pairs.h"
 
 namespace colmapx {
 namespace {
@@ -114,31 +113,6 @@ torch::Tensor DenseCorrVolNetworkImpl::PairLogits(const torch::Tensor& features1
   const torch::Tensor volume =
       torch::bmm(f2.transpose(1, 2), f1).div(std::sqrt(static_cast<double>(channels))).view({batch, -1, size, size});
   return torch::stack({yaw_difference(volume), pitch1(volume), pitch2(volume)}, 1);
-}
-
-torch::Tensor DenseCorrVolLabels(const torch::Tensor& views_deg, int bins) {
-  const torch::Tensor v = views_deg.to(torch::kDouble);
-  const torch::Tensor yaw_difference = torch::remainder(v.select(1, 2) - v.select(1, 0) + 180.0, 360.0) - 180.0;
-  const torch::Tensor angles = torch::stack({yaw_difference, v.select(1, 1), v.select(1, 3)}, 1);
-  return torch::remainder(torch::floor((angles + 180.0) * (bins / 360.0)), bins).to(torch::kLong);
-}
-
-torch::Tensor DenseCorrVolLoss(const torch::Tensor& logits, const torch::Tensor& views_deg) {
-  const int64_t bins = logits.size(2);
-  const torch::Tensor labels = DenseCorrVolLabels(views_deg, static_cast<int>(bins));
-  return torch::nn::functional::cross_entropy(logits.reshape({-1, bins}), labels.reshape({-1})) * 3.0;
-}
-
-torch::Tensor DecodeDenseCorrVol(const torch::Tensor& logits) {
-  const int64_t bins = logits.size(2);
-  const torch::Tensor angles = (logits.argmax(2).to(torch::kDouble) + 0.5) * (360.0 / bins) - 180.0;
-  const auto a = angles.accessor<double, 2>();
-  torch::Tensor quaternions = torch::empty({logits.size(0), 4}, torch::kFloat32);
-  for (int64_t k = 0; k < logits.size(0); ++k) {
-    const QuaternionWxyz q = CropPairRotation(CropView{0.0, a[k][1]}, CropView{a[k][0], a[k][2]});
-    for (int c = 0; c < 4; ++c) quaternions[k][c] = static_cast<float>(q(c));
-  }
-  return quaternions;
 }
 
 void DenseCorrVolConfig::Check() const {

@@ -2,8 +2,8 @@
 // baseline of the cascaded-attention paper: the same Siamese ResUNet (C = 32) -> 4-D correlation volume
 // laid out as (image-2 pixel) channels x (image-1 pixel) spatial -> three independent classification heads
 // of 360 one-degree bins for (yaw2 - yaw1, pitch1, pitch2) -> cross-entropy. Decoding takes each head's
-// most likely bin (its centre; Cai's code takes the lower edge, a 0.5 deg bias) and composes the crop
-// rotations: R = CamFromWorld(dyaw, pitch2) CamFromWorld(0, pitch1)^T, model/panorama_pairs.h.
+// most likely bin refined within its neighbours (Cai's code takes the lower edge, a 0.5 deg bias) and composes the crop
+// rotations: R = CamFromWorld(dyaw, pitch2) CamFromWorld(0, pitch1)^T (model/yaw_pitch_bins.h).
 #pragma once
 
 #include <array>
@@ -14,6 +14,7 @@
 
 #include "model/resunet_backbone.h"
 #include "model/rotation_network_config.h"
+#include "model/yaw_pitch_bins.h"
 
 namespace colmapx {
 
@@ -63,15 +64,5 @@ struct DenseCorrVolNetworkImpl : torch::nn::Module {
   AngleClassificationHead yaw_difference{nullptr}, pitch1{nullptr}, pitch2{nullptr};
 };
 TORCH_MODULE(DenseCorrVolNetwork);
-
-// Class labels (B, 3) of (yaw2 - yaw1 wrapped to [-180, 180), pitch1, pitch2) from views (B, 4) in degrees
-// (yaw1, pitch1, yaw2, pitch2): bin k covers [k - 180, k - 179) degrees.
-torch::Tensor DenseCorrVolLabels(const torch::Tensor& views_deg, int bins);
-
-// Summed cross-entropy of the three heads.
-torch::Tensor DenseCorrVolLoss(const torch::Tensor& logits, const torch::Tensor& views_deg);
-
-// (B, 3, bins) logits -> (B, 4) cam2_from_cam1 quaternions (w, x, y, z).
-torch::Tensor DecodeDenseCorrVol(const torch::Tensor& logits);
 
 }  // namespace colmapx

@@ -43,7 +43,7 @@ torch::Tensor RotationEstimator::Embed(const torch::Tensor& normalized_images) {
 
 torch::Tensor RotationEstimator::PairQuaternions(const torch::Tensor& embeddings1, const torch::Tensor& embeddings2) {
   if (network_) return network_->PairHead(embeddings1, embeddings2).contiguous();
-  return DecodeDenseCorrVol(densecorrvol_->PairLogits(embeddings1, embeddings2));
+  return DecodeYawPitchBins(densecorrvol_->PairLogits(embeddings1, embeddings2));
 }
 
 void RotationEstimator::AddImage(const std::string& key, const cv::Mat& crop_bgr) {

@@ -1,5 +1,7 @@
 #include "model/rotation_network.h"
 
+#include "model/yaw_pitch_bins.h"
+
 namespace colmapx {
 namespace {
 
@@ -29,7 +31,8 @@ RotationNetworkImpl::RotationNetworkImpl(const RotationNetworkConfig& network_co
   decoder1 = register_module("decoder1", Decoder(config, config.cascade_layers));
   decoder2 = register_module("decoder2", Decoder(config, config.cascade_layers));
   head1 = register_module("head1", torch::nn::Linear(config.model_dim, config.head_hidden_dim));
-  head2 = register_module("head2", torch::nn::Linear(config.head_hidden_dim, 4));
+  head2 = register_module("head2", torch::nn::Linear(config.head_hidden_dim,
+                                                     config.UsesYawPitchBins() ? 3 * config.angle_bins : 4));
 }
 
 torch::Tensor RotationNetworkImpl::Embed(const torch::Tensor& images) {
@@ -46,6 +49,12 @@ std::pair<torch::Tensor, torch::Tensor> RotationNetworkImpl::DecodeAgainstEachOt
 
 torch::Tensor RotationNetworkImpl::PairHead(const torch::Tensor& tokens1, const torch::Tensor& tokens2,
                                             bool masked_encoder) {
+  const torch::Tensor output = PairOutput(tokens1, tokens2, masked_encoder);
+  return config.UsesYawPitchBins() ? DecodeYawPitchBins(output) : output;
+}
+
+torch::Tensor RotationNetworkImpl::PairOutput(const torch::Tensor& tokens1, const torch::Tensor& tokens2,
+                                              bool masked_encoder) {
   const auto [decoded1, decoded2] = DecodeAgainstEachOther(tokens1, tokens2);
   torch::Tensor encoded;
   if (masked_encoder) {
@@ -59,7 +68,12 @@ torch::Tensor RotationNetworkImpl::PairHead(const torch::Tensor& tokens1, const 
   const torch::Tensor refined_tokens = decoder1(encoded, query);
   const torch::Tensor refined_query = decoder2(query, refined_tokens).squeeze(0);
   const torch::Tensor raw = head2(torch::relu(head1(refined_query)));
+  if (config.UsesYawPitchBins()) return raw.view({batch, 3, config.angle_bins});
   return raw / raw.norm(2, 1, true).clamp_min(1e-12);
+}
+
+torch::Tensor RotationNetworkImpl::ForwardOutput(const torch::Tensor& images1, const torch::Tensor& images2) {
+  return PairOutput(Embed(images1), Embed(images2));
 }
 
 torch::Tensor RotationNetworkImpl::forward(const torch::Tensor& images1, const torch::Tensor& images2) {

@@ -24,10 +24,15 @@ struct RotationNetworkImpl : torch::nn::Module {
   // Per image, computed once and reusable for every pair: backbone, projection, positional encoding.
   // (B, 3, S, S) ImageNet-normalized -> (N, B, D) tokens.
   torch::Tensor Embed(const torch::Tensor& images);
-  // The pair head on two images' embeddings -> (B, 4) unit quaternions. `masked_encoder` computes the
-  // encoder in its plain masked 2N x 2N form (same result, for tests and benchmarks).
+  // The pair head on two images' embeddings -> (B, 4) unit quaternions, decoded from the bins with head
+  // "yaw_pitch_bins". `masked_encoder` computes the encoder in its plain masked 2N x 2N form (same result,
+  // for tests and benchmarks).
   torch::Tensor PairHead(const torch::Tensor& tokens1, const torch::Tensor& tokens2, bool masked_encoder = false);
-  torch::Tensor forward(const torch::Tensor& images1, const torch::Tensor& images2);
+  // What the head computes before decoding, as the loss takes it: (B, 4) unit quaternions, or (B, 3,
+  // angle_bins) logits of (yaw2 - yaw1, pitch1, pitch2).
+  torch::Tensor PairOutput(const torch::Tensor& tokens1, const torch::Tensor& tokens2, bool masked_encoder = false);
+  torch::Tensor ForwardOutput(const torch::Tensor& images1, const torch::Tensor& images2);
+  torch::Tensor forward(const torch::Tensor& images1, const torch::Tensor& images2);  // (B, 4) quaternions
   // Decoder-0 in both directions plus the image identities: the tokens the encoder reads, (N, B, D) each.
   std::pair<torch::Tensor, torch::Tensor> DecodeAgainstEachOther(const torch::Tensor& tokens1,
                                                                  const torch::Tensor& tokens2);

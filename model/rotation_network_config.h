@@ -32,7 +32,14 @@ struct RotationNetworkConfig {
   int encoder_layers = 2;  // cross-image Transformer encoder (within-image attention masked)
   int encoder_ffn_dim = 768;
   int cascade_layers = 4;     // Decoder-1 (tokens refined by the query) and Decoder-2 (query refined by tokens)
-  int head_hidden_dim = 128;  // 2-layer MLP -> 4 -> normalize
+  int head_hidden_dim = 128;  // 2-layer MLP -> 4 -> normalize, or -> 3 x angle_bins
+  // "quaternion" (the paper's: a unit quaternion, the sign-invariant L2 loss) or "yaw_pitch_bins" (Cai et
+  // al.'s gravity-factored output, model/yaw_pitch_bins.h: angle_bins classes each of the yaw difference and
+  // the two pitches, cross-entropy).
+  std::string head = "quaternion";
+  int angle_bins = 72;
+
+  bool UsesYawPitchBins() const { return head == "yaw_pitch_bins"; }
 
   int FeatureSize() const { return image_size * (1 << upsampling_stages) / 16; }  // tokens per side
   int TokensPerImage() const { return FeatureSize() * FeatureSize(); }

@@ -2,6 +2,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <algorithm>
+#include <cmath>
 #include <iomanip>
 #include <sstream>
 
@@ -10,8 +12,10 @@
 #include "common/rotation_conventions.h"
 #include "common/statistics.h"
 #include "model/image_io.h"
+#include "model/mixed_precision.h"
 #include "model/network_input.h"
 #include "model/quaternion_loss.h"
+#include "model/yaw_pitch_bins.h"
 #include "model/rotation_weights.h"
 
 namespace colmapx {
@@ -40,7 +44,7 @@ void SaveCheckpoint(TrainableNetwork& network, torch::optim::Adam& optimizer, co
 
 // The validation loss is the quaternion loss of the predictions for every network, so runs compare.
 std::string ValidationSummary(TrainableNetwork& network, const PairDataset& val, std::ofstream& log_csv, int64_t step,
-                              double train_loss) {
+                              double train_loss, double ms_per_pair) {
   const torch::Tensor predicted = PredictPairs(network, val);
   const double val_loss = SignInvariantQuaternionLoss(predicted, val.cam2_from_cam1).item<double>();
   const std::vector<double> errors = GeodesicErrorsDeg(predicted, val.cam2_from_cam1);
@@ -53,10 +57,14 @@ std::string ValidationSummary(TrainableNetwork& network, const PairDataset& val,
       if (val.overlap[k] == c) of_class.push_back(errors[k]);
     }
     const double median = Median(of_class);
-    text << " | " << OverlapClassName(c) << " median " << median << " deg";
-    log_csv << "," << median;
+    const auto share_within = [&](double limit_deg) {
+      const auto count = std::count_if(of_class.begin(), of_class.end(), [&](double e) { return e <= limit_deg; });
+      return of_class.empty() ? 0.0 : 100.0 * count / of_class.size();
+    };
+    text << " | " << OverlapClassName(c) << " median " << median << " deg, " << share_within(10.0) << " % <= 10";
+    log_csv << "," << median << "," << share_within(10.0) << "," << share_within(30.0);
   }
-  log_csv << std::endl;
+  log_csv << "," << ms_per_pair << std::endl;
   return text.str();
 }
 
@@ -146,7 +154,13 @@ int64_t ResumeFromCheckpoint(TrainableNetwork& network, torch::optim::Adam& opti
   }
   const bool new_log = !fs::exists(folder / "log.csv");
   log_csv->open(folder / "log.csv", std::ios::app);
-  if (new_log) *log_csv << "step,train_loss,val_loss,val_median_large_deg,val_median_small_deg,val_median_none_deg\n";
+  if (new_log) {
+    *log_csv << "step,train_loss,val_loss";
+    for (const char* c : {"large", "small", "none"}) {
+      *log_csv << ",val_median_" << c << "_deg,val_within10_" << c << "_percent,val_within30_" << c << "_percent";
+    }
+    *log_csv << ",ms_per_pair\n";
+  }
   return first_step;
 }
 
@@ -177,6 +191,11 @@ class BatchSampler {
     const torch::Tensor index = order_.slice(0, first, first + batch_);
     TrainingBatch b{train_.images1.index_select(0, index), train_.images2.index_select(0, index),
                     train_.cam2_from_cam1.index_select(0, index), train_.views_deg.index_select(0, index)};
+    if (options_.appearance_augmentation) {
+      torch::Generator generator = at::detail::createCPUGenerator(options_.seed * 104729 + step);
+      b.images1 = AugmentAppearance(b.images1, generator);
+      b.images2 = AugmentAppearance(b.images2, generator);
+    }
     if (!options_.swap_augmentation) return b;
     torch::Generator generator = at::detail::createCPUGenerator(options_.seed * 7919 + step);
     const torch::Tensor swap = torch::rand({batch_}, generator) < 0.5;
@@ -196,37 +215,71 @@ class BatchSampler {
   int64_t order_epoch_ = -1;
 };
 
-// Linear decay from learning_rate at step 0 to learning_rate * final_lr_fraction at the last step.
 void SetLearningRate(torch::optim::Adam& optimizer, const TrainingOptions& options, int64_t step) {
-  const double progress = options.steps > 1 ? static_cast<double>(step) / (options.steps - 1) : 0.0;
   for (auto& group : optimizer.param_groups()) {
-    static_cast<torch::optim::AdamOptions&>(group.options())
-        .lr(options.learning_rate * (1.0 - progress * (1.0 - options.final_lr_fraction)));
+    static_cast<torch::optim::AdamOptions&>(group.options()).lr(LearningRateAt(options, step));
   }
 }
 
+// Photometric changes of a uint8 batch (B, 3, S, S) -> float in [0, 1] (TrainingOptions::appearance_augmentation).
+torch::Tensor AugmentAppearance(const torch::Tensor& images, torch::Generator& generator) {
+  const int64_t batch = images.size(0);
+  torch::Tensor x = images.to(torch::kFloat32).div(255.0);
+  const auto uniform = [&](std::vector<int64_t> shape, double low, double high) {
+    return torch::rand(shape, generator) * (high - low) + low;
+  };
+  x = x * torch::exp(uniform({batch, 1, 1, 1}, std::log(0.6), std::log(1.5)));
+  x = x * uniform({batch, 3, 1, 1}, 0.85, 1.15);
+  const torch::Tensor blur_kernel = torch::full({3, 1, 3, 3}, 1.0 / 9.0);
+  const torch::Tensor blurred = torch::conv2d(torch::replication_pad2d(x, {1, 1, 1, 1}), blur_kernel, {}, 1, 0, 1, 3);
+  x = torch::where(torch::rand({batch, 1, 1, 1}, generator) < 0.25, blurred, x);
+  x = x + torch::randn(x.sizes(), generator) * uniform({batch, 1, 1, 1}, 0.0, 0.03);
+  return x.clamp(0.0, 1.0).mul(255.0);
+}
+
 }  // namespace
+
+double LearningRateAt(const TrainingOptions& options, int64_t step) {
+  if (step < options.warmup_steps) return options.learning_rate * (step + 1) / options.warmup_steps;
+  const double decay_start = std::max<double>(options.warmup_steps, options.decay_start_fraction * options.steps);
+  const double decay_length = options.steps - 1 - decay_start;
+  const double progress = decay_length > 0 ? std::clamp((step - decay_start) / decay_length, 0.0, 1.0) : 0.0;
+  return options.learning_rate * (1.0 - progress * (1.0 - options.final_lr_fraction));
+}
 
 TrainingResult TrainNetwork(TrainableNetwork& network, const PairDataset& train, const PairDataset& val,
                             const TrainingOptions& options) {
   options.Check();
   if (train.size() == 0) throw std::invalid_argument("no training pairs");
+  const Precision precision = PrecisionFromName(options.precision);
+  if (options.channels_last) ToChannelsLast(network.Module());
   torch::optim::Adam optimizer(network.Module().parameters(),
                                torch::optim::AdamOptions(options.learning_rate).betas({0.9, 0.999}).eps(1e-10));
   TrainingResult result;
   std::ofstream log_csv;
   result.first_step = ResumeFromCheckpoint(network, optimizer, options, &log_csv);
+  if (val.size() > 0 && result.first_step == 0) {
+    // Where a new run starts (its init weights, or random): the first point of the learning curve.
+    std::ofstream no_log;
+    const double none = std::nan("");
+    options.log(ValidationSummary(network, val, log_csv.is_open() ? log_csv : no_log, 0, none, none));
+  }
   network.Module().train();
   BatchSampler sampler(train, options);
-  double running_loss = 0.0;
+  double running_loss = 0.0, ms_per_pair = 0.0;
   int64_t running_count = 0;
   const auto start_time = std::chrono::steady_clock::now();
   for (int64_t step = result.first_step; step < options.steps; ++step) {
     const TrainingBatch batch = sampler.Batch(step);
     SetLearningRate(optimizer, options, step);
     optimizer.zero_grad();
-    const torch::Tensor loss =
-        network.Loss(NormalizeForNetwork(batch.images1), NormalizeForNetwork(batch.images2), batch.target, batch.views);
+    torch::Tensor loss;
+    {
+      const AutocastGuard autocast(precision);
+      loss = network.Loss(InMemoryFormat(NormalizeForNetwork(batch.images1), options.channels_last),
+                          InMemoryFormat(NormalizeForNetwork(batch.images2), options.channels_last), batch.target,
+                          batch.views);
+    }
     loss.backward();
     optimizer.step();
     running_loss += loss.item<double>();
@@ -236,10 +289,10 @@ TrainingResult TrainNetwork(TrainableNetwork& network, const PairDataset& train,
     if ((step + 1) % options.log_every == 0 || last) {
       result.last_train_loss = running_loss / running_count;
       const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
+      ms_per_pair = 1000.0 * seconds / (step + 1 - result.first_step) / sampler.batch_size();
       std::ostringstream line;
       line << std::fixed << std::setprecision(4) << "step " << step + 1 << "/" << options.steps << " train loss "
-           << result.last_train_loss << std::setprecision(1) << " ("
-           << 1000.0 * seconds / (step + 1 - result.first_step) / sampler.batch_size() << " ms/pair)";
+           << result.last_train_loss << std::setprecision(1) << " (" << ms_per_pair << " ms/pair)";
       options.log(line.str());
       running_loss = 0.0;
       running_count = 0;
@@ -247,7 +300,8 @@ TrainingResult TrainNetwork(TrainableNetwork& network, const PairDataset& train,
     if (val.size() > 0 && ((step + 1) % options.validate_every == 0 || last)) {
       std::ofstream no_log;
       options.log(
-          ValidationSummary(network, val, log_csv.is_open() ? log_csv : no_log, step + 1, result.last_train_loss));
+          ValidationSummary(network, val, log_csv.is_open() ? log_csv : no_log, step + 1, result.last_train_loss,
+                            ms_per_pair));
     }
     if (!options.checkpoint_dir.empty() && ((step + 1) % options.checkpoint_every == 0 || last)) {
       SaveCheckpoint(network, optimizer, options.checkpoint_dir, step + 1, options.sidecar);
@@ -268,8 +322,10 @@ torch::Tensor PredictPairs(RotationNetwork& network, const PairDataset& data, in
 }
 
 torch::Tensor CascadedAttentionTrainee::Loss(const torch::Tensor& images1, const torch::Tensor& images2,
-                                             const torch::Tensor& cam2_from_cam1, const torch::Tensor&) {
-  return SignInvariantQuaternionLoss(network_(images1, images2), cam2_from_cam1);
+                                             const torch::Tensor& cam2_from_cam1, const torch::Tensor& views_deg) {
+  const torch::Tensor output = network_->ForwardOutput(images1, images2);
+  if (network_->config.UsesYawPitchBins()) return YawPitchBinsLoss(output, views_deg);
+  return SignInvariantQuaternionLoss(output, cam2_from_cam1);
 }
 
 torch::Tensor CascadedAttentionTrainee::Predict(const torch::Tensor& images1, const torch::Tensor& images2) {
@@ -282,11 +338,11 @@ void CascadedAttentionTrainee::Save(const std::string& weights_path, const nlohm
 
 torch::Tensor DenseCorrVolTrainee::Loss(const torch::Tensor& images1, const torch::Tensor& images2,
                                         const torch::Tensor&, const torch::Tensor& views_deg) {
-  return DenseCorrVolLoss(network_(images1, images2), views_deg);
+  return YawPitchBinsLoss(network_(images1, images2), views_deg);
 }
 
 torch::Tensor DenseCorrVolTrainee::Predict(const torch::Tensor& images1, const torch::Tensor& images2) {
-  return DecodeDenseCorrVol(network_(images1, images2));
+  return DecodeYawPitchBins(network_(images1, images2));
 }
 
 void DenseCorrVolTrainee::Save(const std::string& weights_path, const nlohmann::json& sidecar) {
@@ -298,6 +354,9 @@ void TrainingOptions::Check() const {
   CheckOptionPositive("batch_size", batch_size);
   CheckOptionPositive("learning_rate", learning_rate);
   CheckOptionInRange("final_lr_fraction", final_lr_fraction, 0.0, 1.0);
+  CheckOptionNonNegative("warmup_steps", warmup_steps);
+  CheckOptionInRange("decay_start_fraction", decay_start_fraction, 0.0, 1.0);
+  PrecisionFromName(precision);
   CheckOptionPositive("checkpoint_every", checkpoint_every);
   CheckOptionPositive("validate_every", validate_every);
   CheckOptionPositive("log_every", log_every);

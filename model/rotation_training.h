@@ -1,7 +1,8 @@
 // Training a relative-rotation network on a pair manifest: Adam (lr 5e-4, betas 0.9 / 0.999, eps 1e-10),
 // batch 20; checkpoints every N steps and resumes from the last one. The cascaded-attention network trains
-// with the sign-invariant quaternion L2 loss, the DenseCorrVol baseline with its three cross-entropies, by
-// the same loop (TrainableNetwork).
+// with the sign-invariant quaternion L2 loss (head "quaternion") or the yaw / pitch cross-entropies (head
+// "yaw_pitch_bins"), the DenseCorrVol baseline with the latter, by the same loop (TrainableNetwork),
+// optionally in bf16 with channels-last tensors (model/mixed_precision.h).
 #pragma once
 
 #include <functional>
@@ -35,16 +36,26 @@ struct TrainingOptions {
   int64_t steps = 1000;
   int batch_size = 20;
   double learning_rate = 5e-4;
-  // Linear decay of the learning rate from learning_rate at step 0 to learning_rate * final_lr_fraction at
-  // the last step; 1 keeps it constant (the paper's setting). A function of the step only, so resuming
-  // continues the same schedule.
+  // The learning rate: a linear warm-up from 0 over warmup_steps, flat until decay_start_fraction of the
+  // steps, then a linear decay to learning_rate * final_lr_fraction at the last step (1 keeps it constant,
+  // the paper's setting; Cai et al. decay from about a quarter of the run). A function of the step only,
+  // so resuming continues the same schedule.
   double final_lr_fraction = 1.0;
+  int64_t warmup_steps = 0;
+  double decay_start_fraction = 0.0;
   int64_t checkpoint_every = 500;
   int64_t validate_every = 500;
   int64_t log_every = 50;
   uint64_t seed = 1;
   // Each sample is presented in swapped order (images exchanged, ground truth inverted) with probability 1/2.
   bool swap_augmentation = true;
+  // Each image independently: exposure x [0.6, 1.5], white balance x [0.85, 1.15] per channel, a 3x3 blur
+  // with probability 1/4 and Gaussian noise up to 3 % of the range, so that real photographs look less
+  // foreign than rendered crops. A function of (seed, step), as the batch order.
+  bool appearance_augmentation = false;
+  // "fp32", or "bf16": forward passes under bf16 autocast, weights, loss and Adam in fp32.
+  std::string precision = "fp32";
+  bool channels_last = false;  // convolution weights and input batches in channels-last memory format
   // Folder of last.pt (+ .json), last.optimizer.pt and log.csv; empty: no checkpoints. When it holds a
   // checkpoint, training resumes from its step.
   std::string checkpoint_dir;
@@ -113,6 +124,9 @@ TrainingResult TrainNetwork(TrainableNetwork& network, const PairDataset& train,
                             const TrainingOptions& options);
 TrainingResult TrainRotationNetwork(RotationNetwork& network, const PairDataset& train, const PairDataset& val,
                                     const TrainingOptions& options);
+
+// The learning rate of `step` (TrainingOptions: warm-up, flat, linear decay).
+double LearningRateAt(const TrainingOptions& options, int64_t step);
 
 // Eval-mode predictions (B, 4) of every pair, in batches.
 torch::Tensor PredictPairs(TrainableNetwork& network, const PairDataset& data, int batch_size = 32);

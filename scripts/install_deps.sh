@@ -59,6 +59,8 @@ readonly PACKAGES=(
   libopencv-dev libtorch-dev libopenblas0-pthread libgtest-dev libgmock-dev nlohmann-json3-dev
   # test scenes and independent reader
   povray povray-includes colmap sqlite3 python3 python3-numpy
+  # training data (textures downscaled once before rendering) and learning-curve plots
+  python3-pil python3-matplotlib
   # benchmark only: the network in PyTorch-Python eager mode beside ours (scripts/bench_rotation_network.sh)
   python3-torch
 )

@@ -40,6 +40,7 @@ add_executable(fast_tests
   model/rotation_weights_test.cc
   model/sift_rotation_baseline_test.cc
   model/training_run_test.cc
+  model/yaw_pitch_bins_test.cc
   plugin/command_line_test.cc
   plugin/linked_libraries_test.cc
   plugin/option_checks_test.cc
@@ -121,5 +122,7 @@ target_link_libraries(bench_rotation_averaging PRIVATE colmapx_test_support)
 
 add_executable(bench_rotation_network bench/bench_rotation_network.cc)
 target_link_libraries(bench_rotation_network PRIVATE colmapx_model)
+add_executable(bench_training_precision bench/bench_training_precision.cc)
+target_link_libraries(bench_training_precision PRIVATE colmapx_model)
 add_executable(bench_python_comparison bench/bench_python_comparison.cc)
 target_link_libraries(bench_python_comparison PRIVATE colmapx_model)

@@ -186,11 +186,18 @@ void AddTrainingRunOptions(colmap::OptionManager& options, TrainingRunOptions* t
   options.AddDefaultOption("learning_rate", &training->training.learning_rate);
   options.AddDefaultOption("final_lr_fraction", &training->training.final_lr_fraction,
                            "linear decay to lr * this; 1: constant");
+  options.AddDefaultOption("warmup_steps", &training->training.warmup_steps, "linear warm-up from 0");
+  options.AddDefaultOption("decay_start_fraction", &training->training.decay_start_fraction,
+                           "flat learning rate until this fraction of the steps, then the decay");
   options.AddDefaultOption("checkpoint_every", &training->training.checkpoint_every, "steps");
   options.AddDefaultOption("validate_every", &training->training.validate_every, "steps");
   options.AddDefaultOption("log_every", &training->training.log_every, "steps");
   options.AddDefaultOption("max_val_pairs", &training->max_val_pairs);
   options.AddDefaultOption("swap_augmentation", &training->training.swap_augmentation);
+  options.AddDefaultOption("appearance_augmentation", &training->training.appearance_augmentation,
+                           "exposure, white balance, blur and noise per image");
+  options.AddDefaultOption("precision", &training->training.precision, "fp32, or bf16 (autocast, fp32 weights)");
+  options.AddDefaultOption("channels_last", &training->training.channels_last, "channels-last tensors");
   options.AddDefaultOption("seed", &training->seed);
   options.AddDefaultOption("num_threads", &training->num_threads, "LibTorch threads; -1: all");
 }

@@ -38,6 +38,10 @@ WALLPAPERS = "usr/share/wallpapers/*/contents/images/800x600.jpg"
 KINDS = ["room", "room", "corridor", "hall", "courtyard", "street"]
 MAX_OFFSET = 3.0  # metres between view 0 and any other view of a scene
 RENDER_FLAGS = ["+A0.3", "+AM1", "+R2", "-J", "-D", "+FN8", "-V", "+WT1"]
+# Textures are decoded by POV-Ray for every panorama: at their sizes (up to 2048 x 2048) decoding takes 90 % of
+# a render. A 512-pixel panorama shows a wall over at most ~200 pixels, so a copy at most this wide loses
+# nothing the crops can see (and aliases less).
+TEXTURE_MAX_SIDE = 256
 
 
 def texture_pool(root):
@@ -48,6 +52,29 @@ def texture_pool(root):
     if len(surfaces) < 20 or len(posters) < 10:
         raise FileNotFoundError(f"too few texture files under {root} (run scripts/install_deps.sh)")
     return surfaces, posters
+
+
+def downscaled_texture_root(root, cache, max_side):
+    """A mirror of the texture pool's files under `cache`, each at most max_side pixels wide (same format)."""
+    try:
+        from PIL import Image
+    except ImportError as error:
+        raise FileNotFoundError("downscaling textures needs Debian's python3-pil: run this script with "
+                                "/usr/bin/python3 (scripts/install_deps.sh installs it)") from error
+
+    surfaces, posters = texture_pool(root)
+    for path in surfaces + posters:
+        target = cache / path
+        if target.exists():
+            continue
+        target.parent.mkdir(parents=True, exist_ok=True)
+        with Image.open(root / path) as image:
+            image = image.convert("RGB")
+            image.thumbnail((max_side, max_side), Image.LANCZOS)
+            partial = target.with_name(target.name + ".partial")
+            image.save(partial, format="PNG" if path.endswith(".png") else "JPEG", quality=92)
+            os.replace(partial, target)
+    return cache
 
 
 def vec(v):
@@ -226,8 +253,13 @@ def main():
     parser.add_argument("--seed", type=int, default=1)
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     parser.add_argument("--texture-root", type=Path, default=cache_default / "texture-packages")
+    parser.add_argument("--texture-max-side", type=int, default=TEXTURE_MAX_SIDE,
+                        help="textures are rendered from copies at most this wide; 0: the originals")
     args = parser.parse_args()
     try:
+        if args.texture_max_side > 0:
+            args.texture_root = downscaled_texture_root(
+                args.texture_root, args.output / f"textures_{args.texture_max_side}", args.texture_max_side)
         surfaces, posters = texture_pool(args.texture_root)
     except FileNotFoundError as error:
         print(f"render_panoramas.py: {error}", file=sys.stderr)

@@ -162,7 +162,7 @@ int main(int argc, char** argv) {
     network->train();
     memory_rows.push_back(CompareMemoryReuse("DenseCorrVol compact", batch, [&] {
       optimizer.zero_grad();
-      colmapx::DenseCorrVolLoss(network(images1, images2), views).backward();
+      colmapx::YawPitchBinsLoss(network(images1, images2), views).backward();
       optimizer.step();
     }));
   }

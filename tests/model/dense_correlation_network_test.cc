@@ -33,28 +33,6 @@ TEST(DenseCorrVol, PaperPresetHasCaisShapes) {
             torch::IntArrayRef({2, 3, 360}));
 }
 
-TEST(DenseCorrVol, LabelsDecodeToTheGroundTruthWithinTheBinSize) {
-  std::mt19937 random(3);
-  std::uniform_real_distribution<double> yaw(-180.0, 180.0), pitch(-45.0, 45.0);
-  for (int k = 0; k < 50; ++k) {
-    const CropView view1{yaw(random), pitch(random)}, view2{yaw(random), pitch(random)};
-    const torch::Tensor views =
-        torch::tensor({view1.yaw_deg, view1.pitch_deg, view2.yaw_deg, view2.pitch_deg}, torch::kDouble).view({1, 4});
-    const torch::Tensor labels = DenseCorrVolLabels(views, 360);
-    // One-hot logits on the labels decode to the bins' centres: within half a degree per angle.
-    const torch::Tensor logits = torch::zeros({1, 3, 360}).scatter_(2, labels.view({1, 3, 1}), 1.0);
-    const torch::Tensor q = DecodeDenseCorrVol(logits).to(torch::kDouble);
-    const QuaternionWxyz decoded(q[0][0].item<double>(), q[0][1].item<double>(), q[0][2].item<double>(),
-                                 q[0][3].item<double>());
-    EXPECT_LT(GeodesicErrorDeg(decoded, CropPairRotation(view1, view2)), 1.5) << view1.yaw_deg << " " << view2.yaw_deg;
-  }
-  // Bin edges: -180 is bin 0, 179.5 is bin 359, a yaw difference of +190 wraps to -170 (bin 10).
-  const torch::Tensor edges = DenseCorrVolLabels(torch::tensor({{0.0, -180.0, 190.0, 179.5}}), 360);
-  EXPECT_EQ(edges[0][0].item<int64_t>(), 10);
-  EXPECT_EQ(edges[0][1].item<int64_t>(), 0);
-  EXPECT_EQ(edges[0][2].item<int64_t>(), 359);
-}
-
 TEST(DenseCorrVol, WeightsRoundTripAndAreNotTakenForTheRotationNetwork) {
   torch::manual_seed(1);
   DenseCorrVolNetwork network(DenseCorrVolConfig::Compact());
@@ -134,8 +112,8 @@ TEST(DenseCorrVol, RotationEstimatorRunsItFromCachedFeatures) {
       const auto a = q.accessor<float, 2>();
       return QuaternionWxyz(a[0][0], a[0][1], a[0][2], a[0][3]);
     };
-    const QuaternionWxyz forward = row(DecodeDenseCorrVol(network(a, b)));
-    const QuaternionWxyz backward_inverse = InverseQuaternion(row(DecodeDenseCorrVol(network(b, a))));
+    const QuaternionWxyz forward = row(DecodeYawPitchBins(network(a, b)));
+    const QuaternionWxyz backward_inverse = InverseQuaternion(row(DecodeYawPitchBins(network(b, a))));
     const double disagreement = GeodesicErrorDeg(forward, backward_inverse);
     EXPECT_NEAR(estimates[k].swap_disagreement_deg, disagreement, 1e-3) << "pair " << k;
     EXPECT_NEAR(GeodesicErrorDeg(estimates[k].cam2_from_cam1, forward), disagreement / 2.0, 1e-3) << "pair " << k;

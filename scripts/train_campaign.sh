@@ -1,0 +1,83 @@
+#!/usr/bin/env bash
+# The training campaign of the rotation networks, continued from the weights committed in the repository:
+# every run is one stage that starts from model/weights/campaign/NETWORK.pt (weights only: Adam re-warms),
+# trains STEPS steps of batch 20 and, when it ends, replaces those weights and appends its validation
+# curve to docs/training/NETWORK.csv (commit both). A fresh clone continues the campaign with the same
+# command once the data exist (scripts/data/make_training_data.sh). Interrupted, the same command resumes
+# the stage from its last checkpoint (in the machine's cache); `publish` ends the stage at that
+# checkpoint instead, so that what it learned can be committed.
+#   scripts/train_campaign.sh NETWORK STEPS [THREADS]   (default 1 thread; runs in the foreground)
+#   scripts/train_campaign.sh NETWORK publish
+# NETWORK: cascade_bins (compact, yaw/pitch bins), cascade_quaternion (compact, the paper's quaternion
+# head), densecorrvol (compact). The first stage of a network trains on Large + Small pairs only
+# (overlap first, as Cai et al.); later stages on all classes. Learning rate 5e-4, 200 warm-up steps,
+# flat for half the stage, then a linear decay to 5 %; appearance and swap augmentation; bf16 autocast
+# with channels-last tensors.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+usage() { echo "usage: $0 cascade_bins|cascade_quaternion|densecorrvol STEPS|publish [THREADS]" >&2; exit 2; }
+[[ $# -ge 2 ]] || usage
+network=$1 steps=$2 threads=${3:-1}
+case $network in
+  cascade_bins) model=(--architecture cascaded_attention --preset compact:head=yaw_pitch_bins,angle_bins=72) ;;
+  cascade_quaternion) model=(--architecture cascaded_attention --preset compact) ;;
+  densecorrvol) model=(--architecture densecorrvol --preset compact) ;;
+  *) usage ;;
+esac
+[[ $steps == publish || $steps =~ ^[1-9][0-9]*$ ]] || usage
+[[ $threads =~ ^[1-9][0-9]*$ ]] || usage
+X=${COLMAPX_BINARY:-build/plugin/colmap-extended}
+C=${COLMAP_EXTENDED_CACHE:-/var/cache/colmap-extended}
+P=$C/data/pairs
+scenes=${CAMPAIGN_SCENES:-1000}
+weights=model/weights/campaign/$network.pt
+curve=docs/training/$network.csv
+[[ -x $X ]] || { echo "$X: not built; run scripts/test.sh fast" >&2; exit 1; }
+for f in "$P/r${scenes}_train/pairs.csv" "$P/r${scenes}_val/pairs.csv" "$P/real_train/pairs.csv"; do
+  [[ -f $f ]] || { echo "$f: missing; run scripts/data/make_training_data.sh $scenes" >&2; exit 1; }
+done
+
+# The stage number: one more than the stages the committed weights have seen.
+stage=1
+if [[ -f $weights.json ]]; then
+  stage=$(( $(/usr/bin/python3 -c 'import json,sys; print(len(json.load(open(sys.argv[1]))["training_stages"]))' "$weights.json") + 1 ))
+fi
+T=$C/training/campaign/$network/stage$stage
+mkdir -p "$T"
+
+publish() {  # weights file of the stage's end -> the committed weights and curve
+  local from=$1
+  /usr/bin/python3 scripts/training_curve.py append "$T/out.pt.checkpoints/log.csv" "$curve" --stage "$stage" --batch 20
+  cp "$from" "$weights.tmp" && mv "$weights.tmp" "$weights"
+  cp "$from.json" "$weights.json.tmp" && mv "$weights.json.tmp" "$weights.json"
+  /usr/bin/python3 scripts/training_curve.py plot "$curve" "${curve%.csv}.png"
+  echo "[train_campaign] $network stage $stage published: $weights, $curve; commit them"
+}
+
+if [[ $steps == publish ]]; then
+  [[ -f $T/out.pt.checkpoints/last.pt ]] || { echo "$T: no checkpoint of stage $stage to publish" >&2; exit 1; }
+  # The checkpoint's sidecar records this stage as planned; the steps it ran are its "step".
+  /usr/bin/python3 - "$T/out.pt.checkpoints/last.pt.json" <<'PY'
+import json, sys
+path = sys.argv[1]
+sidecar = json.load(open(path))
+sidecar["training_stages"][-1]["steps_used"] = sidecar["step"]
+json.dump(sidecar, open(path, "w"), indent=2)
+PY
+  publish "$T/out.pt.checkpoints/last.pt"
+  exit 0
+fi
+
+init=()
+[[ -f $weights ]] && init=(--init_weights "$weights")
+classes=all
+[[ $stage == 1 ]] && classes=Large,Small
+echo "[train_campaign] $network stage $stage: $steps steps on $classes pairs (log: $T/train.log)"
+OMP_NUM_THREADS=$threads OMP_WAIT_POLICY=passive nice -n 5 "$X" rotation_model_trainer "${model[@]}" "${init[@]}" \
+  --train_manifest "$P/r${scenes}_train/pairs.csv,$P/real_train/pairs.csv" \
+  --val_manifest "$P/r${scenes}_val/pairs.csv" --max_val_pairs 600 \
+  --overlap_classes "$classes" --steps "$steps" --learning_rate 5e-4 --warmup_steps 200 \
+  --decay_start_fraction 0.5 --final_lr_fraction 0.05 --appearance_augmentation 1 --precision bf16 \
+  --channels_last 1 --checkpoint_every 250 --validate_every 500 --log_every 50 --seed "$stage" \
+  --num_threads "$threads" --output_path "$T/out.pt" >>"$T/train.log" 2>&1
+publish "$T/out.pt"
