@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <iomanip>
+#include <random>
 #include <sstream>
 #include <stdexcept>
 
@@ -15,6 +16,7 @@
 #include "common/threads.h"
 #include "model/image_io.h"
 #include "model/panorama_crops.h"
+#include "model/panorama_pairs.h"
 #include "model/rotation_calibration.h"
 #include "model/rotation_estimator.h"
 #include "model/rotation_training.h"
@@ -67,14 +69,40 @@ std::vector<MethodPredictions> PredictWithEveryMethod(const std::vector<PairReco
           PredictWithDenseCorrVol(ResolveWeightsPath(options.densecorrvol_weights, "densecorrvol_compact.pt"), pairs));
     } else if (name == "identity") {
       methods.push_back(PredictIdentity(pairs));
+    } else if (IsReferenceMethod(name)) {
+      methods.push_back(PredictReference(name, pairs));
     } else {
-      throw std::invalid_argument("unknown comparison method '" + name + "' (available: sift, densecorrvol, identity)");
+      throw std::invalid_argument("unknown comparison method '" + name + "' (available: " + kComparisonMethodNames +
+                                  ")");
     }
   }
   return methods;
 }
 
-// The reliability of the network's sigma, after fitting and recording the calibration when asked to.
+// Before any work: the calibrated copy goes to a new path, never over the weights or their sidecar, and
+// is fitted on enough pairs.
+void RequireCalibrationTarget(const std::string& weights_path, const std::string& target, size_t num_pairs) {
+  const auto same = [](const std::string& a, const std::string& b) {
+    return fs::weakly_canonical(fs::absolute(a)) == fs::weakly_canonical(fs::absolute(b));
+  };
+  if (same(target, weights_path) || same(target, SidecarPath(weights_path)) ||
+      same(SidecarPath(target), SidecarPath(weights_path))) {
+    throw std::invalid_argument("--calibrated_weights_path " + target + " is the input weights " + weights_path +
+                                " (or their sidecar): the calibrated copy must go to a new path");
+  }
+  if (num_pairs < kMinCalibrationPairs) {
+    throw std::invalid_argument("--calibrate needs at least " + std::to_string(kMinCalibrationPairs) +
+                                " validation pairs, the manifest gives " + std::to_string(num_pairs));
+  }
+}
+
+// The weights file copied (through a temporary) and the sidecar with the calibration beside it.
+void WriteCalibratedWeights(const std::string& weights_path, const std::string& target, const nlohmann::json& sidecar) {
+  WriteThroughTemporary(target, [&](const std::string& temporary) { fs::copy_file(weights_path, temporary); });
+  WriteRotationSidecar(target, sidecar);
+}
+
+// The reliability of the network's sigma, after fitting the calibration when asked to.
 std::string SigmaCalibrationMarkdown(MethodPredictions& network, const std::string& weights_path,
                                      const std::string& manifest_path, const MethodComparisonOptions& options) {
   std::vector<double> errors;
@@ -86,8 +114,9 @@ std::string SigmaCalibrationMarkdown(MethodPredictions& network, const std::stri
   if (options.calibrate) {
     network.sidecar["sigma_calibration"] = calibration.ToJson();
     network.sidecar["sigma_calibration"]["manifest_digest"] = FileDigest(manifest_path);
-    WriteRotationSidecar(weights_path, network.sidecar);
-    markdown = "\nσ calibration (fitted on these pairs, written to " + SidecarPath(weights_path) + "): scale " +
+    network.sidecar["sigma_calibration"]["weights_digest"] = FileDigest(weights_path);
+    markdown = "\nσ calibration (fitted on these pairs, written with the weights to " +
+               options.calibrated_weights_path + "): scale " +
                std::to_string(calibration.scale) + ", offset " + std::to_string(calibration.offset_deg) + "°\n\n";
   } else {
     markdown =
@@ -102,6 +131,19 @@ void MethodComparisonOptions::Check() const {
   CheckOptionNonNegative("max_pairs", max_pairs);
   if (!(crop_fov_deg > 0.0 && crop_fov_deg < 180.0)) ThrowInvalidOption("fov_deg", "in (0, 180)", crop_fov_deg);
   if (calibrate && !network) throw std::invalid_argument("--calibrate needs the network (--network 1)");
+  if (calibrate && calibrated_weights_path.empty()) {
+    throw std::invalid_argument("--calibrate needs --calibrated_weights_path (the calibrated copy of the weights)");
+  }
+  if (!calibrate && !calibrated_weights_path.empty()) {
+    throw std::invalid_argument("--calibrated_weights_path is only written with --calibrate 1");
+  }
+  std::stringstream names(comparison_methods);
+  for (std::string name; std::getline(names, name, ',');) {
+    if (name != "sift" && name != "densecorrvol" && name != "identity" && !IsReferenceMethod(name)) {
+      throw std::invalid_argument("--baselines: unknown comparison method '" + name + "' (available: " +
+                                  kComparisonMethodNames + ")");
+    }
+  }
   if (!network && comparison_methods.empty()) {
     throw std::invalid_argument("nothing to evaluate (--network 0 and no --baselines)");
   }
@@ -156,6 +198,24 @@ MethodPredictions PredictWithDenseCorrVol(const std::string& weights_path, const
   return method;
 }
 
+bool IsReferenceMethod(const std::string& name) {
+  return name == "true_pitch_zero_yaw" || name == "true_pitch_random_yaw" || name == "true_pitch_yaw_180";
+}
+
+MethodPredictions PredictReference(const std::string& name, const std::vector<PairRecord>& pairs, uint64_t seed) {
+  if (!IsReferenceMethod(name)) throw std::invalid_argument("not a reference method: '" + name + "'");
+  MethodPredictions method{name, {}, {}, {}, {}, nullptr};
+  std::mt19937_64 random(seed);
+  std::uniform_real_distribution<double> yaw(-180.0, 180.0);
+  for (const PairRecord& pair : pairs) {
+    const double yaw_difference = name == "true_pitch_zero_yaw" ? 0.0 : name == "true_pitch_yaw_180" ? 180.0 : yaw(random);
+    AddPrediction(pair, true,
+                  CropPairRotation(CropView{0.0, pair.view1.pitch_deg}, CropView{yaw_difference, pair.view2.pitch_deg}),
+                  &method);
+  }
+  return method;
+}
+
 MethodPredictions PredictIdentity(const std::vector<PairRecord>& pairs) {
   MethodPredictions method{"identity", {}, {}, {}, {}, nullptr};
   for (const PairRecord& pair : pairs) AddPrediction(pair, true, QuaternionWxyz(1, 0, 0, 0), &method);
@@ -177,6 +237,7 @@ std::string CompareRotationMethods(const std::string& manifest_path, const std::
   if (all_pairs.empty()) throw std::runtime_error(manifest_path + ": no pairs");
   const std::vector<PairRecord> pairs = EvenlySpacedPairs(all_pairs, options.max_pairs);
   const std::string network_weights = options.network ? ResolveWeightsPath(options.weights) : "";
+  if (options.calibrate) RequireCalibrationTarget(network_weights, options.calibrated_weights_path, pairs.size());
   std::vector<MethodPredictions> methods = PredictWithEveryMethod(pairs, network_weights, options);
   std::vector<ErrorTableRow> rows;
   for (const MethodPredictions& m : methods) {
@@ -190,6 +251,7 @@ std::string CompareRotationMethods(const std::string& manifest_path, const std::
   WriteFileAtomically((fs::path(output_path) / "table.md").string(), markdown);
   WriteFileAtomically((fs::path(output_path) / "table.csv").string(), ErrorTableCsv(rows));
   WriteFileAtomically((fs::path(output_path) / "predictions.csv").string(), PredictionsCsv(pairs, methods));
+  if (options.calibrate) WriteCalibratedWeights(network_weights, options.calibrated_weights_path, methods[0].sidecar);
   return markdown;
 }
 

@@ -12,17 +12,14 @@ Precision PrecisionFromName(const std::string& name) {
 
 std::string PrecisionName(Precision precision) { return precision == Precision::kBFloat16 ? "bf16" : "fp32"; }
 
-AutocastGuard::AutocastGuard(Precision precision) : enabled_(precision == Precision::kBFloat16) {
-  if (!enabled_) return;
-  previous_enabled_ = at::autocast::is_cpu_enabled();
-  previous_dtype_ = at::autocast::get_autocast_cpu_dtype();
-  at::autocast::set_cpu_enabled(true);
+AutocastGuard::AutocastGuard(Precision precision)
+    : previous_enabled_(at::autocast::is_cpu_enabled()), previous_dtype_(at::autocast::get_autocast_cpu_dtype()) {
+  at::autocast::set_cpu_enabled(precision == Precision::kBFloat16);
   at::autocast::set_autocast_cpu_dtype(at::kBFloat16);
   at::autocast::increment_nesting();
 }
 
 AutocastGuard::~AutocastGuard() {
-  if (!enabled_) return;
   if (at::autocast::decrement_nesting() == 0) at::autocast::clear_cache();
   at::autocast::set_cpu_enabled(previous_enabled_);
   at::autocast::set_autocast_cpu_dtype(previous_dtype_);

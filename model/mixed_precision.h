@@ -15,9 +15,11 @@ enum class Precision { kFloat32, kBFloat16 };
 Precision PrecisionFromName(const std::string& name);
 std::string PrecisionName(Precision precision);
 
-// CPU autocast to bfloat16 for the lifetime of the guard when `precision` is kBFloat16 (a no-op for fp32):
-// convolutions, linear layers and matrix products run in bf16, reductions and losses in fp32. Nested guards
-// are fine; the last one out clears autocast's cache of cast weights, as Python's torch.autocast does.
+// The precision of a scope, as Python's `with torch.autocast("cpu", dtype=..., enabled=...)`: kBFloat16
+// turns CPU autocast to bfloat16 on (convolutions, linear layers and matrix products in bf16, reductions
+// and losses in fp32), kFloat32 turns it off (for parts that have no bf16 kernel, whose inputs must then be
+// cast to float). The previous state comes back at the end; the last guard out clears autocast's cache of
+// cast weights.
 class AutocastGuard {
  public:
   explicit AutocastGuard(Precision precision);
@@ -26,7 +28,6 @@ class AutocastGuard {
   AutocastGuard& operator=(const AutocastGuard&) = delete;
 
  private:
-  bool enabled_ = false;
   bool previous_enabled_ = false;
   at::ScalarType previous_dtype_ = at::kBFloat16;
 };

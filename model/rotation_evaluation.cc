@@ -24,13 +24,15 @@ ErrorTableRow Summarize(const std::string& method, const std::string& overlap,
   const size_t n = errors.size();
   row.median_deg = Median(errors);
   double sum = 0.0;
-  int within = 0;
+  int within10 = 0, within30 = 0;
   for (const double e : errors) {
     sum += e;
-    within += e <= 10.0;
+    within10 += e <= 10.0;
+    within30 += e <= 30.0;
   }
   row.mean_deg = sum / n;
-  row.percent_within_10_deg = 100.0 * within / n;
+  row.percent_within_10_deg = 100.0 * within10 / n;
+  row.percent_within_30_deg = 100.0 * within30 / n;
   return row;
 }
 
@@ -50,22 +52,25 @@ std::vector<ErrorTableRow> SummarizeErrors(const std::string& method, const std:
 
 std::string ErrorTableMarkdown(const std::vector<ErrorTableRow>& rows) {
   std::ostringstream out;
-  out << "| method | overlap | pairs | estimated | Avg° | Med° | % ≤ 10° |\n|---|---|---:|---:|---:|---:|---:|\n"
+  out << "| method | overlap | pairs | estimated | Avg° | Med° | % ≤ 10° | % ≤ 30° |\n"
+      << "|---|---|---:|---:|---:|---:|---:|---:|\n"
       << std::fixed << std::setprecision(2);
   for (const ErrorTableRow& r : rows) {
     out << "| " << r.method << " | " << r.overlap << " | " << r.num_pairs << " | " << std::setprecision(1)
         << 100.0 * r.num_estimated / std::max(1, r.num_pairs) << "% | " << std::setprecision(2) << r.mean_deg << " | "
-        << r.median_deg << " | " << std::setprecision(1) << r.percent_within_10_deg << " |\n";
+        << r.median_deg << " | " << std::setprecision(1) << r.percent_within_10_deg << " | "
+        << r.percent_within_30_deg << " |\n";
   }
   return out.str();
 }
 
 std::string ErrorTableCsv(const std::vector<ErrorTableRow>& rows) {
   std::ostringstream out;
-  out << "method,overlap,pairs,estimated,mean_deg,median_deg,percent_within_10_deg\n" << std::setprecision(8);
+  out << "method,overlap,pairs,estimated,mean_deg,median_deg,percent_within_10_deg,percent_within_30_deg\n"
+      << std::setprecision(8);
   for (const ErrorTableRow& r : rows) {
     out << r.method << "," << r.overlap << "," << r.num_pairs << "," << r.num_estimated << "," << r.mean_deg << ","
-        << r.median_deg << "," << r.percent_within_10_deg << "\n";
+        << r.median_deg << "," << r.percent_within_10_deg << "," << r.percent_within_30_deg << "\n";
   }
   return out.str();
 }

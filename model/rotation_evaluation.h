@@ -1,4 +1,5 @@
-// The seed paper's Table 1: Avg, Med and % <= 10 deg of the geodesic error per overlap class and overall.
+// The seed paper's Table 1: Avg, Med and % <= 10 deg of the geodesic error per overlap class and overall,
+// and % <= 30 deg (a progress signal where few pairs are within 10 deg yet).
 // A method without an estimate for some pairs (SIFT) is summarized over the pairs it estimated, with the
 // share of pairs estimated beside it, as the paper reports it.
 #pragma once
@@ -21,7 +22,8 @@ struct ErrorTableRow {
   std::string overlap;  // Large, Small, None or all
   int num_pairs = 0;
   int num_estimated = 0;
-  double mean_deg = 0.0, median_deg = 0.0, percent_within_10_deg = 0.0;  // over the estimated pairs
+  double mean_deg = 0.0, median_deg = 0.0;  // over the estimated pairs
+  double percent_within_10_deg = 0.0, percent_within_30_deg = 0.0;
 };
 
 // Rows Large, Small, None, all (classes without pairs are left out; "all" always present).

@@ -1,5 +1,6 @@
 #include "model/rotation_network.h"
 
+#include "model/mixed_precision.h"
 #include "model/yaw_pitch_bins.h"
 
 namespace colmapx {
@@ -53,8 +54,12 @@ torch::Tensor RotationNetworkImpl::PairHead(const torch::Tensor& tokens1, const 
   return config.UsesYawPitchBins() ? DecodeYawPitchBins(output) : output;
 }
 
-torch::Tensor RotationNetworkImpl::PairOutput(const torch::Tensor& tokens1, const torch::Tensor& tokens2,
+torch::Tensor RotationNetworkImpl::PairOutput(const torch::Tensor& input_tokens1, const torch::Tensor& input_tokens2,
                                               bool masked_encoder) {
+  // LibTorch 1.13's CPU LayerNorm has no kernel for bf16 input with fp32 weights, and autocast does not cast
+  // for it: under bf16 autocast only the backbone (most of the cost) runs in bf16, the attention in fp32.
+  const AutocastGuard fp32(Precision::kFloat32);
+  const torch::Tensor tokens1 = input_tokens1.to(torch::kFloat32), tokens2 = input_tokens2.to(torch::kFloat32);
   const auto [decoded1, decoded2] = DecodeAgainstEachOther(tokens1, tokens2);
   torch::Tensor encoded;
   if (masked_encoder) {

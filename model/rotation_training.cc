@@ -164,6 +164,23 @@ int64_t ResumeFromCheckpoint(TrainableNetwork& network, torch::optim::Adam& opti
   return first_step;
 }
 
+// Photometric changes of a uint8 batch (B, 3, S, S) -> float in [0, 1] (TrainingOptions::appearance_augmentation).
+torch::Tensor AugmentAppearance(const torch::Tensor& images, torch::Generator& generator) {
+  const int64_t batch = images.size(0);
+  torch::Tensor x = images.to(torch::kFloat32).div(255.0);
+  const auto uniform = [&](std::vector<int64_t> shape, double low, double high) {
+    return torch::rand(shape, generator) * (high - low) + low;
+  };
+  x = x * torch::exp(uniform({batch, 1, 1, 1}, std::log(0.6), std::log(1.5)));
+  x = x * uniform({batch, 3, 1, 1}, 0.85, 1.15);
+  const torch::Tensor blur_kernel = torch::full({3, 1, 3, 3}, 1.0 / 9.0);
+  const torch::Tensor blurred = torch::nn::functional::conv2d(torch::replication_pad2d(x, {1, 1, 1, 1}), blur_kernel,
+                                                              torch::nn::functional::Conv2dFuncOptions().groups(3));
+  x = torch::where(torch::rand({batch, 1, 1, 1}, generator) < 0.25, blurred, x);
+  x = x + torch::randn(x.sizes(), generator) * uniform({batch, 1, 1, 1}, 0.0, 0.03);
+  return x.clamp(0.0, 1.0).mul(255.0);
+}
+
 struct TrainingBatch {
   torch::Tensor images1, images2, target, views;
 };
@@ -219,22 +236,6 @@ void SetLearningRate(torch::optim::Adam& optimizer, const TrainingOptions& optio
   for (auto& group : optimizer.param_groups()) {
     static_cast<torch::optim::AdamOptions&>(group.options()).lr(LearningRateAt(options, step));
   }
-}
-
-// Photometric changes of a uint8 batch (B, 3, S, S) -> float in [0, 1] (TrainingOptions::appearance_augmentation).
-torch::Tensor AugmentAppearance(const torch::Tensor& images, torch::Generator& generator) {
-  const int64_t batch = images.size(0);
-  torch::Tensor x = images.to(torch::kFloat32).div(255.0);
-  const auto uniform = [&](std::vector<int64_t> shape, double low, double high) {
-    return torch::rand(shape, generator) * (high - low) + low;
-  };
-  x = x * torch::exp(uniform({batch, 1, 1, 1}, std::log(0.6), std::log(1.5)));
-  x = x * uniform({batch, 3, 1, 1}, 0.85, 1.15);
-  const torch::Tensor blur_kernel = torch::full({3, 1, 3, 3}, 1.0 / 9.0);
-  const torch::Tensor blurred = torch::conv2d(torch::replication_pad2d(x, {1, 1, 1, 1}), blur_kernel, {}, 1, 0, 1, 3);
-  x = torch::where(torch::rand({batch, 1, 1, 1}, generator) < 0.25, blurred, x);
-  x = x + torch::randn(x.sizes(), generator) * uniform({batch, 1, 1, 1}, 0.0, 0.03);
-  return x.clamp(0.0, 1.0).mul(255.0);
 }
 
 }  // namespace

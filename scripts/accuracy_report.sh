@@ -4,8 +4,11 @@
 # rendered test split, its -T variant and the real-panorama test split, with the sigma reliability curve.
 # Expects the data of scripts/data/README.md under $COLMAP_EXTENDED_CACHE/data (default
 # /var/cache/colmap-extended/data) and a built colmap-extended.
+# The reference rows use each crop's true pitch with a relative yaw of 0, random or 180 deg: what a network
+# that learned only the horizons would score.
 #   scripts/accuracy_report.sh [WEIGHTS [DENSECORRVOL_WEIGHTS]]
-#   (defaults: model/weights/compact.pt, model/weights/densecorrvol_compact.pt)
+#   (defaults: model/weights/compact.pt, model/weights/densecorrvol_compact.pt; the splits of
+#   scripts/data/make_training_data.sh with ${ACCURACY_SCENES:-1000} scenes)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 weights=${1:-model/weights/compact.pt}
@@ -15,15 +18,17 @@ bin=build/plugin/colmap-extended
 out=build/accuracy
 rm -rf "$out"
 # split folder -> heading; a split whose pairs are missing is skipped (and said so in the report)
-splits=(rendered_test rendered_test_T real_test)
+scenes=${ACCURACY_SCENES:-1000}
+splits=("r${scenes}_test" "r${scenes}_test_T" real_test)
 declare -A heading=(
-  [rendered_test]="Rendered test split (scenes never seen in training; both crops from one panorama)"
-  [rendered_test_T]="Rendered -T test split (crop 2 from a second viewpoint up to 3 m away)"
+  ["r${scenes}_test"]="Rendered test split (scenes never seen in training; both crops from one panorama)"
+  ["r${scenes}_test_T"]="Rendered -T test split (crop 2 from a second viewpoint up to 3 m away)"
   [real_test]="Real-panorama test split (6 held-out HDRIs: pmndrs lobby, workshop, city, forest; open3d konzerthaus, pillars)")
 for split in "${splits[@]}"; do
   [ -f "$data/$split/pairs.csv" ] || continue
   "$bin" rotation_model_evaluator --manifest "$data/$split/pairs.csv" --weights "$weights" \
-    --baselines densecorrvol,sift,identity --densecorrvol_weights "$densecorrvol" --output_path "$out/$split" >/dev/null
+    --baselines densecorrvol,sift,identity,true_pitch_zero_yaw,true_pitch_random_yaw,true_pitch_yaw_180 \
+    --densecorrvol_weights "$densecorrvol" --output_path "$out/$split" >/dev/null
   # DenseCorrVol as the SfM side runs it (rotation_estimator.h): both orders averaged, calibrated sigma
   "$bin" rotation_model_evaluator --manifest "$data/$split/pairs.csv" --weights "$densecorrvol" \
     --output_path "$out/$split/estimator" >/dev/null
@@ -60,7 +65,7 @@ mkdir -p docs
 } >docs/accuracy.md.partial
 mv docs/accuracy.md.partial docs/accuracy.md
 {
-  echo "split,method,overlap,pairs,estimated,mean_deg,median_deg,percent_within_10_deg"
+  echo "split,method,overlap,pairs,estimated,mean_deg,median_deg,percent_within_10_deg,percent_within_30_deg"
   for split in "${splits[@]}"; do
     [ -f "$out/$split/table.csv" ] && tail -n +2 "$out/$split/table.csv" | sed "s/^/$split,/"
     [ -f "$out/$split/estimator/table.csv" ] && tail -n +2 "$out/$split/estimator/table.csv" | sed "s/^/$split,/"

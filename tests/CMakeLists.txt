@@ -39,6 +39,7 @@ add_executable(fast_tests
   model/rotation_training_test.cc
   model/rotation_weights_test.cc
   model/sift_rotation_baseline_test.cc
+  model/sigma_calibration_command_test.cc
   model/training_run_test.cc
   model/yaw_pitch_bins_test.cc
   plugin/command_line_test.cc

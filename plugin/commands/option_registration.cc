@@ -148,13 +148,16 @@ void AddMethodComparisonOptions(colmap::OptionManager& options, MethodComparison
   options.AddDefaultOption("weights", &comparison->weights, "default: the shipped weights");
   options.AddDefaultOption("network", &comparison->network, "0: comparison methods only");
   options.AddDefaultOption("baselines", &comparison->comparison_methods,
-                           "comparison methods, comma-separated: sift, densecorrvol, identity");
+                           "comparison methods, comma-separated: sift, densecorrvol, identity, and the reference rows "
+                           "true_pitch_zero_yaw, true_pitch_random_yaw, true_pitch_yaw_180");
   options.AddDefaultOption("densecorrvol_weights", &comparison->densecorrvol_weights,
                            "default: the shipped DenseCorrVol weights");
   options.AddDefaultOption("max_pairs", &comparison->max_pairs, "evenly spaced over the manifest; 0: all");
   options.AddDefaultOption("fov_deg", &comparison->crop_fov_deg, "field of view of the manifest's crops, degrees");
   options.AddDefaultOption("calibrate", &comparison->calibrate,
-                           "fit the sigma calibration on these pairs, store it in the sidecar");
+                           "fit the sigma calibration on these pairs (>= 100 validation pairs)");
+  options.AddDefaultOption("calibrated_weights_path", &comparison->calibrated_weights_path,
+                           "with --calibrate: a copy of the weights with the calibration in its sidecar");
   options.AddDefaultOption("num_threads", &comparison->num_threads, "LibTorch threads; -1: all");
 }
 

@@ -1,9 +1,12 @@
 // The evaluator's pieces that need no network: the identity method's error is each pair's own angle, the
 // pairs spread evenly over the classes, and the options are checked.
+#include <random>
+
 #include <gtest/gtest.h>
 
 #include "common/rotation_conventions.h"
 #include "model/method_comparison.h"
+#include "model/panorama_pairs.h"
 #include "tests/support/test_support.h"
 
 namespace colmapx {
@@ -28,15 +31,44 @@ TEST(MethodComparison, IdentityErrorIsThePairsAngleAndPairsSpreadEvenly) {
   EXPECT_EQ(EvenlySpacedPairs(pairs, 0).size(), pairs.size());
 }
 
+TEST(MethodComparison, ReferenceRowsUseTheCropsTruePitches) {
+  std::vector<PairRecord> pairs;
+  std::mt19937_64 random(7);
+  for (int k = 0; k < 200; ++k) {
+    PairRecord pair;
+    pair.pair_id = "p" + std::to_string(k);
+    std::tie(pair.view1, pair.view2) = SampleViewPair(OverlapClass::kNone, 30.0, random);
+    pair.cam2_from_cam1 = CropPairRotation(pair.view1, pair.view2);
+    pair.overlap = OverlapClass::kNone;
+    pairs.push_back(pair);
+  }
+  const auto median_error = [&](const std::string& name) {
+    return SummarizeErrors(name, PredictReference(name, pairs).evaluated)[0].median_deg;
+  };
+  // Each row errs by about its yaw error (the pitches are the truth).
+  EXPECT_GT(median_error("true_pitch_zero_yaw"), 90.0);  // None pairs are mostly a large turn of yaw
+  EXPECT_LT(median_error("true_pitch_yaw_180"), 90.0);
+  EXPECT_NEAR(median_error("true_pitch_random_yaw"), 90.0, 15.0);
+  EXPECT_THROW(PredictReference("true_pitch_yaw_90", pairs), std::invalid_argument);
+}
+
 TEST(MethodComparison, OptionsCheck) {
   MethodComparisonOptions options;
   EXPECT_NO_THROW(options.Check());
   options.network = false;
   testing::ExpectErrorMentions([&] { options.Check(); }, {"nothing to evaluate"});
-  options.comparison_methods = "identity";
+  options.comparison_methods = "identity,sifft";
+  testing::ExpectErrorMentions([&] { options.Check(); }, {"sifft", "true_pitch_zero_yaw"});
+  options.comparison_methods = "identity,true_pitch_random_yaw";
   EXPECT_NO_THROW(options.Check());
   options.calibrate = true;
   testing::ExpectErrorMentions([&] { options.Check(); }, {"--calibrate"});
+  options.network = true;
+  testing::ExpectErrorMentions([&] { options.Check(); }, {"--calibrated_weights_path"});
+  options.calibrated_weights_path = "calibrated.pt";
+  EXPECT_NO_THROW(options.Check());
+  options.calibrate = false;
+  testing::ExpectErrorMentions([&] { options.Check(); }, {"--calibrated_weights_path", "--calibrate 1"});
 }
 
 }  // namespace

@@ -20,6 +20,7 @@ TEST(RotationEvaluation, TableMatchesAHandComputedExample) {
   EXPECT_DOUBLE_EQ(rows[0].mean_deg, 8.0);
   EXPECT_DOUBLE_EQ(rows[0].median_deg, 3.0);
   EXPECT_NEAR(rows[0].percent_within_10_deg, 200.0 / 3.0, 1e-12);
+  EXPECT_GE(rows[0].percent_within_30_deg, rows[0].percent_within_10_deg);
   EXPECT_EQ(rows[1].num_pairs, 2);
   EXPECT_EQ(rows[1].num_estimated, 1);
   EXPECT_DOUBLE_EQ(rows[1].median_deg, 100.0);

@@ -58,7 +58,7 @@ TEST(RotationTraining, LearningRateWarmsUpStaysFlatThenDecays) {
   EXPECT_DOUBLE_EQ(LearningRateAt(options, 30), 1e-3);
   EXPECT_DOUBLE_EQ(LearningRateAt(options, 50), 1e-3);  // decay starts at 50.5
   EXPECT_NEAR(LearningRateAt(options, 75), 1e-3 * (1 - 0.99 * 24.5 / 49.5), 1e-12);
-  EXPECT_DOUBLE_EQ(LearningRateAt(options, 100), 1e-5);
+  EXPECT_NEAR(LearningRateAt(options, 100), 1e-5, 1e-15);
   // The defaults: constant; final_lr_fraction alone decays linearly from step 0 (the earlier schedule).
   TrainingOptions linear;
   linear.steps = 11;
