@@ -7,6 +7,7 @@
 
 #include <torch/torch.h>
 
+#include "common/file_checks.h"
 #include "common/file_digest.h"
 #include "common/option_checks.h"
 #include "common/threads.h"
@@ -86,6 +87,21 @@ nlohmann::json TrainingStages(const nlohmann::json& init_sidecar, const std::str
   return stages;
 }
 
+// Every file the stage reads: the manifests, the initial weights and their sidecars.
+std::vector<std::string> TrainingInputs(const std::string& train_manifest, const TrainingRunOptions& options) {
+  std::vector<std::string> inputs;
+  for (const std::string& list : {train_manifest, options.val_manifest}) {
+    std::stringstream paths(list);
+    for (std::string path; std::getline(paths, path, ',');) inputs.push_back(path);
+  }
+  for (const std::string& weights : {options.init_weights, options.init_backbone_weights}) {
+    if (weights.empty()) continue;
+    inputs.push_back(weights);
+    inputs.push_back(SidecarPath(weights));
+  }
+  return inputs;
+}
+
 }  // namespace
 
 void TrainingRunOptions::Check() const {
@@ -134,6 +150,8 @@ Trainee MakeTrainee(const TrainingRunOptions& options) {
 
 TrainingResult RunTrainingStage(const std::string& train_manifest, const std::string& output_path,
                                 const std::string& command_line, const TrainingRunOptions& options) {
+  RequireOutputApartFromInputs(output_path, TrainingInputs(train_manifest, options));
+  RequireOutputApartFromInputs(SidecarPath(output_path), TrainingInputs(train_manifest, options));
   torch::set_num_threads(EffectiveNumThreads(options.num_threads));
   torch::manual_seed(options.seed);
   TrainingOptions training = options.training;

@@ -41,6 +41,21 @@ TEST(TrainingRun, ManifestsConcatenateAndClassesFilter) {
   EXPECT_THROW(KeepOverlapClasses(all, "Large,Huge"), std::invalid_argument);
 }
 
+TEST(TrainingRun, AnOutputThatIsAnInputIsRefusedAndTheInputKept) {
+  const std::filesystem::path folder = testing::ScratchFolder("training_run_output_is_input");
+  const std::string manifest = (folder / "pairs.csv").string(), weights = (folder / "init.pt").string();
+  for (const std::string& path : {manifest, weights, weights + ".json"}) std::ofstream(path) << "user data\n";
+  TrainingRunOptions options;
+  options.init_weights = weights;
+  for (const std::string& output : {manifest, weights, weights + ".json", folder.string()}) {
+    testing::ExpectErrorMentions([&] { RunTrainingStage(manifest, output, "", options); }, {"is or holds the input"});
+  }
+  for (const std::string& path : {manifest, weights, weights + ".json"}) {
+    std::ifstream stream(path);
+    EXPECT_EQ(std::string(std::istreambuf_iterator<char>(stream), {}), "user data\n") << path;
+  }
+}
+
 TEST(TrainingRun, OptionsAreCheckedBeforeAnyFileIsRead) {
   TrainingRunOptions options;
   EXPECT_NO_THROW(options.Check());
