@@ -71,7 +71,8 @@ def plot(curve_path, png_path):
     axes[0].set_yscale("log")
     axes[0].legend(title="overlap")
     name = os.path.splitext(os.path.basename(curve_path))[0]
-    figure.suptitle(f"{name}: {x[-1]:.0f}k pair-steps in {int(rows[-1]['stage'])} stages", fontsize=11)
+    stages = int(rows[-1]["stage"])
+    figure.suptitle(f"{name}: {x[-1]:.0f}k pair-steps in {stages} stage{'s' if stages > 1 else ''}", fontsize=11)
     figure.tight_layout()
     partial = png_path + ".tmp.png"
     figure.savefig(partial, dpi=90)
