@@ -19,6 +19,7 @@ out=build/accuracy
 rm -rf "$out"
 # split folder -> heading; a split whose pairs are missing is skipped (and said so in the report)
 scenes=${ACCURACY_SCENES:-1000}
+threads=${ACCURACY_THREADS:-2}  # LibTorch threads of each evaluation
 splits=("r${scenes}_test" "r${scenes}_test_T" real_test)
 declare -A heading=(
   ["r${scenes}_test"]="Rendered test split (scenes never seen in training; both crops from one panorama)"
@@ -28,9 +29,9 @@ for split in "${splits[@]}"; do
   [ -f "$data/$split/pairs.csv" ] || continue
   "$bin" rotation_model_evaluator --manifest "$data/$split/pairs.csv" --weights "$weights" \
     --baselines densecorrvol,sift,identity,true_pitch_zero_yaw,true_pitch_random_yaw,true_pitch_yaw_180 \
-    --densecorrvol_weights "$densecorrvol" --output_path "$out/$split" >/dev/null
+    --densecorrvol_weights "$densecorrvol" --num_threads "$threads" --output_path "$out/$split" >/dev/null
   # DenseCorrVol as the SfM side runs it (rotation_estimator.h): both orders averaged, calibrated sigma
-  "$bin" rotation_model_evaluator --manifest "$data/$split/pairs.csv" --weights "$densecorrvol" \
+  "$bin" rotation_model_evaluator --manifest "$data/$split/pairs.csv" --weights "$densecorrvol" --num_threads "$threads" \
     --output_path "$out/$split/estimator" >/dev/null
 done
 mkdir -p docs
@@ -46,7 +47,7 @@ mkdir -p docs
   echo "For scale only, Cai et al.'s published DenseCorrVol medians (Med° / % ≤ 10°) on their data, GPU-trained for 20 epochs:"
   echo "StreetLearn Large 1.12 / 100, Small 1.41 / 98.3, None 1.65 / 96.6; InteriorNet Large 0.88 / 98.8, Small 1.16 / 96.6,"
   echo "None 3.15 / 62.0. Our networks saw 2000 steps of 20 pairs (40k pair-steps, a small fraction of theirs) on 2 CPU cores;"
-  echo "see model/README.md for what that means and what would close the gap."
+  echo "see model/README.md for what that means, and docs/training.md for the training campaign that continues them (its weights in model/weights/campaign/, with their test-split numbers)."
   echo
   for split in "${splits[@]}"; do
     echo "## ${heading[$split]}"
