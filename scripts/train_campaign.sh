@@ -2,7 +2,8 @@
 # The training campaign of the rotation networks, continued from the weights committed in the repository:
 # every run is one stage that starts from model/weights/campaign/NETWORK.pt (weights only: Adam re-warms),
 # trains STEPS steps of batch 20 and, when it ends, replaces those weights and appends its validation
-# curve to docs/training/NETWORK.csv (commit both). A fresh clone continues the campaign with the same
+# curve to docs/training/NETWORK.csv, with the sigma calibration fitted on the validation pairs in
+# the sidecar (commit both). A fresh clone continues the campaign with the same
 # command once the data exist (scripts/data/make_training_data.sh). Interrupted, the same command resumes
 # the stage from its last checkpoint (in the machine's cache); `publish` ends the stage at that
 # checkpoint instead, so that what it learned can be committed.
@@ -50,6 +51,12 @@ publish() {  # weights file of the stage's end -> the committed weights and curv
   /usr/bin/python3 scripts/training_curve.py append "$T/out.pt.checkpoints/log.csv" "$curve" --stage "$stage" --batch 20
   cp "$from" "$weights.tmp" && mv "$weights.tmp" "$weights"
   cp "$from.json" "$weights.json.tmp" && mv "$weights.json.tmp" "$weights.json"
+  # The sigma calibration of the new weights (rotation_estimator.h), fitted on the validation pairs.
+  rm -rf "$T/calibration"
+  OMP_WAIT_POLICY=passive "$X" rotation_model_evaluator --manifest "$P/r${scenes}_val/pairs.csv" --weights "$weights" \
+    --num_threads "$threads" --calibrate 1 --calibrated_weights_path "$T/calibrated.pt" \
+    --output_path "$T/calibration" >/dev/null
+  mv "$T/calibrated.pt.json" "$weights.json"
   /usr/bin/python3 scripts/training_curve.py plot "$curve" "${curve%.csv}.png"
   echo "[train_campaign] $network stage $stage published: $weights, $curve; commit them"
 }
