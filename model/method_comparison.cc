@@ -116,8 +116,8 @@ std::string SigmaCalibrationMarkdown(MethodPredictions& network, const std::stri
     network.sidecar["sigma_calibration"]["manifest_digest"] = FileDigest(manifest_path);
     network.sidecar["sigma_calibration"]["weights_digest"] = FileDigest(weights_path);
     markdown = "\nσ calibration (fitted on these pairs, written with the weights to " +
-               options.calibrated_weights_path + "): scale " +
-               std::to_string(calibration.scale) + ", offset " + std::to_string(calibration.offset_deg) + "°\n\n";
+               options.calibrated_weights_path + "): scale " + std::to_string(calibration.scale) + ", offset " +
+               std::to_string(calibration.offset_deg) + "°\n\n";
   } else {
     markdown =
         std::string("\nReliability of σ (") + (calibration.calibrated ? "calibrated" : "uncalibrated") + "):\n\n";
@@ -140,8 +140,8 @@ void MethodComparisonOptions::Check() const {
   std::stringstream names(comparison_methods);
   for (std::string name; std::getline(names, name, ',');) {
     if (name != "sift" && name != "densecorrvol" && name != "identity" && !IsReferenceMethod(name)) {
-      throw std::invalid_argument("--baselines: unknown comparison method '" + name + "' (available: " +
-                                  kComparisonMethodNames + ")");
+      throw std::invalid_argument("--baselines: unknown comparison method '" + name +
+                                  "' (available: " + kComparisonMethodNames + ")");
     }
   }
   if (!network && comparison_methods.empty()) {
@@ -208,7 +208,9 @@ MethodPredictions PredictReference(const std::string& name, const std::vector<Pa
   std::mt19937_64 random(seed);
   std::uniform_real_distribution<double> yaw(-180.0, 180.0);
   for (const PairRecord& pair : pairs) {
-    const double yaw_difference = name == "true_pitch_zero_yaw" ? 0.0 : name == "true_pitch_yaw_180" ? 180.0 : yaw(random);
+    double yaw_difference = yaw(random);
+    if (name == "true_pitch_zero_yaw") yaw_difference = 0.0;
+    if (name == "true_pitch_yaw_180") yaw_difference = 180.0;
     AddPrediction(pair, true,
                   CropPairRotation(CropView{0.0, pair.view1.pitch_deg}, CropView{yaw_difference, pair.view2.pitch_deg}),
                   &method);

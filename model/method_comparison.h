@@ -32,7 +32,7 @@ struct MethodComparisonOptions {
   double crop_fov_deg = kNetworkFovDeg;  // field of view of the manifest's crops (for SIFT's focal length)
   bool calibrate = false;
   std::string calibrated_weights_path;  // required with calibrate; must not be the input weights
-  int num_threads = 2;  // LibTorch threads; <= 0: all
+  int num_threads = 2;                  // LibTorch threads; <= 0: all
 
   // Throws std::invalid_argument naming the first bad value.
   void Check() const;

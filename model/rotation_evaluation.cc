@@ -58,8 +58,8 @@ std::string ErrorTableMarkdown(const std::vector<ErrorTableRow>& rows) {
   for (const ErrorTableRow& r : rows) {
     out << "| " << r.method << " | " << r.overlap << " | " << r.num_pairs << " | " << std::setprecision(1)
         << 100.0 * r.num_estimated / std::max(1, r.num_pairs) << "% | " << std::setprecision(2) << r.mean_deg << " | "
-        << r.median_deg << " | " << std::setprecision(1) << r.percent_within_10_deg << " | "
-        << r.percent_within_30_deg << " |\n";
+        << r.median_deg << " | " << std::setprecision(1) << r.percent_within_10_deg << " | " << r.percent_within_30_deg
+        << " |\n";
   }
   return out.str();
 }

@@ -32,8 +32,8 @@ RotationNetworkImpl::RotationNetworkImpl(const RotationNetworkConfig& network_co
   decoder1 = register_module("decoder1", Decoder(config, config.cascade_layers));
   decoder2 = register_module("decoder2", Decoder(config, config.cascade_layers));
   head1 = register_module("head1", torch::nn::Linear(config.model_dim, config.head_hidden_dim));
-  head2 = register_module("head2", torch::nn::Linear(config.head_hidden_dim,
-                                                     config.UsesYawPitchBins() ? 3 * config.angle_bins : 4));
+  head2 = register_module(
+      "head2", torch::nn::Linear(config.head_hidden_dim, config.UsesYawPitchBins() ? 3 * config.angle_bins : 4));
 }
 
 torch::Tensor RotationNetworkImpl::Embed(const torch::Tensor& images) {

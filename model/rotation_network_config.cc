@@ -46,7 +46,8 @@ void RotationNetworkConfig::Check() const {
   require(decoder0_layers > 0 && encoder_layers > 0 && cascade_layers > 0, "layer counts must be positive");
   for (int k = 0; k < 3; ++k) require(stage_planes[k] > 0 && stage_blocks[k] > 0, "stage sizes must be positive");
   require(upsampling_stages >= 0 && upsampling_stages <= 2, "upsampling_stages must be 0, 1 or 2");
-  require(head == "quaternion" || head == "yaw_pitch_bins", "head must be quaternion or yaw_pitch_bins, not '" + head + "'");
+  require(head == "quaternion" || head == "yaw_pitch_bins",
+          "head must be quaternion or yaw_pitch_bins, not '" + head + "'");
   require(angle_bins >= 2 * kYawPitchRefinementHalfWindow + 1 && angle_bins <= 3600,
           "angle_bins must be in [" + std::to_string(2 * kYawPitchRefinementHalfWindow + 1) + ", 3600]");
 }

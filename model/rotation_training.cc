@@ -1,9 +1,9 @@
 #include "model/rotation_training.h"
 
-#include <filesystem>
-#include <fstream>
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <sstream>
 
@@ -15,8 +15,8 @@
 #include "model/mixed_precision.h"
 #include "model/network_input.h"
 #include "model/quaternion_loss.h"
-#include "model/yaw_pitch_bins.h"
 #include "model/rotation_weights.h"
+#include "model/yaw_pitch_bins.h"
 
 namespace colmapx {
 namespace {
@@ -300,9 +300,8 @@ TrainingResult TrainNetwork(TrainableNetwork& network, const PairDataset& train,
     }
     if (val.size() > 0 && ((step + 1) % options.validate_every == 0 || last)) {
       std::ofstream no_log;
-      options.log(
-          ValidationSummary(network, val, log_csv.is_open() ? log_csv : no_log, step + 1, result.last_train_loss,
-                            ms_per_pair));
+      options.log(ValidationSummary(network, val, log_csv.is_open() ? log_csv : no_log, step + 1,
+                                    result.last_train_loss, ms_per_pair));
     }
     if (!options.checkpoint_dir.empty() && ((step + 1) % options.checkpoint_every == 0 || last)) {
       SaveCheckpoint(network, optimizer, options.checkpoint_dir, step + 1, options.sidecar);

@@ -44,8 +44,8 @@ Timing Measure(const std::string& spec, Precision precision, bool channels_last,
   if (channels_last) colmapx::ToChannelsLast(network->Module());
   const torch::Tensor images1 = colmapx::InMemoryFormat(torch::randn({batch, 3, 128, 128}), channels_last);
   const torch::Tensor images2 = colmapx::InMemoryFormat(torch::randn({batch, 3, 128, 128}), channels_last);
-  const torch::Tensor target = torch::nn::functional::normalize(torch::randn({batch, 4}),
-                                                                torch::nn::functional::NormalizeFuncOptions().dim(1));
+  const torch::Tensor target =
+      torch::nn::functional::normalize(torch::randn({batch, 4}), torch::nn::functional::NormalizeFuncOptions().dim(1));
   const torch::Tensor views = torch::rand({batch, 4}) * 60.0 - 30.0;
   torch::optim::Adam optimizer(network->Module().parameters(), torch::optim::AdamOptions(5e-4).eps(1e-10));
   network->Module().train();

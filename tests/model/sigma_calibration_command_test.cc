@@ -42,8 +42,8 @@ TEST(SigmaCalibrationCommand, WritesACalibratedCopyAndNeverTheInputWeights) {
            {weights, "", "new path"},
            {SidecarPath(weights), "", "new path"},
            {(folder / "calibrated.pt").string(), " --max_pairs 9", "at least 100"}}) {
-    const auto refused = RunCommand(evaluate + (folder / "refused").string() + " --calibrated_weights_path " +
-                                    target + extra);
+    const auto refused =
+        RunCommand(evaluate + (folder / "refused").string() + " --calibrated_weights_path " + target + extra);
     EXPECT_NE(refused.exit_code, 0) << target;
     EXPECT_NE(refused.output.find(words), std::string::npos) << refused.output;
     EXPECT_FALSE(fs::exists(folder / "refused"));

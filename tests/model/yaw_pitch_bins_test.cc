@@ -22,8 +22,7 @@ torch::Tensor ViewsTensor(const CropView& view1, const CropView& view2) {
 
 QuaternionWxyz Row(const torch::Tensor& q, int64_t k = 0) {
   const torch::Tensor d = q.to(torch::kDouble);
-  return QuaternionWxyz(d[k][0].item<double>(), d[k][1].item<double>(), d[k][2].item<double>(),
-                        d[k][3].item<double>());
+  return QuaternionWxyz(d[k][0].item<double>(), d[k][1].item<double>(), d[k][2].item<double>(), d[k][3].item<double>());
 }
 
 double WrappedDifferenceDeg(double a, double b) { return std::remainder(a - b, 360.0); }
@@ -121,8 +120,8 @@ TEST(YawPitchBins, TheCascadeWithBinsLearnsAFewPairs) {
   {
     torch::NoGradGuard no_grad;
     network->eval();
-    first_loss = trainee.Loss(NormalizeForNetwork(data.images1), NormalizeForNetwork(data.images2),
-                              data.cam2_from_cam1, data.views_deg);
+    first_loss = trainee.Loss(NormalizeForNetwork(data.images1), NormalizeForNetwork(data.images2), data.cam2_from_cam1,
+                              data.views_deg);
   }
   const TrainingResult result = TrainNetwork(trainee, data, PairDataset(), options);
   EXPECT_LT(result.last_train_loss, 0.5 * first_loss.item<double>());
