@@ -139,7 +139,7 @@ void MethodComparisonOptions::Check() const {
   }
   std::stringstream names(comparison_methods);
   for (std::string name; std::getline(names, name, ',');) {
-    if (name != "sift" && name != "densecorrvol" && name != "identity" && !IsReferenceMethod(name)) {
+    if (!IsComparisonMethod(name)) {
       throw std::invalid_argument("--baselines: unknown comparison method '" + name +
                                   "' (available: " + kComparisonMethodNames + ")");
     }
@@ -200,6 +200,10 @@ MethodPredictions PredictWithDenseCorrVol(const std::string& weights_path, const
 
 bool IsReferenceMethod(const std::string& name) {
   return name == "true_pitch_zero_yaw" || name == "true_pitch_random_yaw" || name == "true_pitch_yaw_180";
+}
+
+bool IsComparisonMethod(const std::string& name) {
+  return name == "sift" || name == "densecorrvol" || name == "identity" || IsReferenceMethod(name);
 }
 
 MethodPredictions PredictReference(const std::string& name, const std::vector<PairRecord>& pairs, uint64_t seed) {

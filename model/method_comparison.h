@@ -56,6 +56,8 @@ MethodPredictions PredictIdentity(const std::vector<PairRecord>& pairs);
 // learned the horizons and no yaw), of 180 deg ("true_pitch_yaw_180"), or uniformly random
 // ("true_pitch_random_yaw", seeded).
 bool IsReferenceMethod(const std::string& name);
+// A name --baselines takes (kComparisonMethodNames).
+bool IsComparisonMethod(const std::string& name);
 MethodPredictions PredictReference(const std::string& name, const std::vector<PairRecord>& pairs, uint64_t seed = 1);
 
 // `max_pairs` pairs evenly spaced over `pairs` (the manifest is sorted by class); all when max_pairs <= 0.

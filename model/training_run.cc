@@ -91,8 +91,7 @@ nlohmann::json TrainingStages(const nlohmann::json& init_sidecar, const std::str
 std::vector<std::string> TrainingInputs(const std::string& train_manifest, const TrainingRunOptions& options) {
   std::vector<std::string> inputs;
   for (const std::string& list : {train_manifest, options.val_manifest}) {
-    std::stringstream paths(list);
-    for (std::string path; std::getline(paths, path, ',');) inputs.push_back(path);
+    for (const std::string& path : SplitCommas(list)) inputs.push_back(path);
   }
   for (const std::string& weights : {options.init_weights, options.init_backbone_weights}) {
     if (weights.empty()) continue;
@@ -150,8 +149,9 @@ Trainee MakeTrainee(const TrainingRunOptions& options) {
 
 TrainingResult RunTrainingStage(const std::string& train_manifest, const std::string& output_path,
                                 const std::string& command_line, const TrainingRunOptions& options) {
-  RequireOutputApartFromInputs(output_path, TrainingInputs(train_manifest, options));
-  RequireOutputApartFromInputs(SidecarPath(output_path), TrainingInputs(train_manifest, options));
+  const std::vector<std::string> inputs = TrainingInputs(train_manifest, options);
+  RequireOutputApartFromInputs(output_path, inputs);
+  RequireOutputApartFromInputs(SidecarPath(output_path), inputs);
   torch::set_num_threads(EffectiveNumThreads(options.num_threads));
   torch::manual_seed(options.seed);
   TrainingOptions training = options.training;
