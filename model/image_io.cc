@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <stdexcept>
 #include <vector>
 
@@ -16,8 +18,21 @@
 namespace colmapx {
 namespace {
 
+// libjpeg decodes a JPEG cut short with a warning and grey rows below the cut: such a file must end with the
+// end-of-image marker FF D9 (after any padding zeros).
+void RequireCompleteJpeg(const std::string& path) {
+  std::ifstream file(path, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  if (bytes.size() < 3 || bytes.compare(0, 3, "\xFF\xD8\xFF") != 0) return;
+  const size_t end = bytes.find_last_not_of('\0');
+  if (end == std::string::npos || end < 1 || bytes.compare(end - 1, 2, "\xFF\xD9") != 0) {
+    throw std::runtime_error(path + ": truncated JPEG (no end-of-image marker)");
+  }
+}
+
 cv::Mat ReadUnchanged(const std::string& path) {
   if (!std::filesystem::is_regular_file(path)) throw std::runtime_error(path + ": no such image file");
+  RequireCompleteJpeg(path);
   // OpenCV 4.6 reads EXR only when this is set before the first EXR is decoded.
   setenv("OPENCV_IO_ENABLE_OPENEXR", "1", /*overwrite=*/0);
   const cv::Mat image = cv::imread(path, cv::IMREAD_UNCHANGED);
@@ -37,14 +52,14 @@ cv::Mat ReadColorImage(const std::string& path, int min_size) {
     throw std::runtime_error(path + ": " + std::to_string(8 * image.elemSize1()) +
                              "-bit image; the rotation network reads 8-bit colour images");
   }
-  if (image.channels() == 1)
-    throw std::runtime_error(path + ": grayscale image; the rotation network needs colour (RGB)");
   if (image.cols < min_size || image.rows < min_size) {
     throw std::runtime_error(path + ": image is " + std::to_string(image.cols) + "x" + std::to_string(image.rows) +
                              " pixels, smaller than " + std::to_string(min_size) + "x" + std::to_string(min_size));
   }
   cv::Mat bgr;
-  if (image.channels() == 4) {
+  if (image.channels() == 1) {
+    cv::cvtColor(image, bgr, cv::COLOR_GRAY2BGR);  // a grey camera's photo: the same value in every channel
+  } else if (image.channels() == 4) {
     cv::cvtColor(image, bgr, cv::COLOR_BGRA2BGR);
   } else {
     bgr = image;

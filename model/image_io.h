@@ -7,8 +7,9 @@
 
 namespace colmapx {
 
-// An 8-bit, 3-channel (BGR) image of at least `min_size` pixels per side. Throws std::runtime_error naming
-// the file when it is missing or unreadable, grayscale, not 8-bit (e.g. 16-bit PNG) or too small.
+// An 8-bit, 3-channel (BGR) image of at least `min_size` pixels per side (a grayscale image with its value in
+// every channel). Throws std::runtime_error naming the file when it is missing, unreadable, a truncated
+// JPEG, not 8-bit (e.g. 16-bit PNG) or too small.
 cv::Mat ReadColorImage(const std::string& path, int min_size = 16);
 
 // An equirectangular panorama (width = 2 x height) as 8-bit BGR. PNG and JPEG as they are; EXR (and other

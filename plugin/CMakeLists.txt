@@ -4,6 +4,7 @@
 add_library(colmapx_plugin
   commands/attention_map_renderer_command.cc
   commands/bridged_reconstructor_command.cc
+  commands/bundle_adjuster_command.cc
   commands/command_registry.cc
   commands/command_support.cc
   commands/model_bridger_command.cc
@@ -25,11 +26,15 @@ add_library(colmapx_plugin
   sfm/bridge_placement_strategies.cc
   sfm/bridged_model_refinement.cc
   sfm/camera_layout_drawing.cc
+  sfm/colmap_database.cc
   sfm/model_bridging.cc
+  sfm/prior_bundle_adjustment.cc
   sfm/prior_pair_selection.cc
   sfm/rotation_prior_estimation.cc
   sfm/rotation_prior_io.cc
+  sfm/sparse_model_files.cc
   sfm/sparse_models.cc
+  sfm/stored_rotation_priors.cc
   sfm/verified_pairs.cc
   sfm/view_graph.cc
   sfm/view_graph_analysis.cc

@@ -31,9 +31,12 @@ const char* const kJsonFile = "rotation_priors.json";
 // Bundler camera axes (x right, y up, z backwards) from COLMAP's (x right, y down, z forward).
 const Eigen::Matrix3d kBundlerFromColmap = Eigen::Vector3d(1, -1, -1).asDiagonal();
 
-void CheckName(const std::string& name) {
-  if (name.empty() || name.find_first_of(" \t\r\n") != std::string::npos) {
-    throw std::invalid_argument("image name '" + name + "' is empty or has whitespace; no prior format can hold it");
+// The text formats separate fields by whitespace; JSON holds any name.
+void CheckName(const std::string& name, PriorFormat format) {
+  if (name.empty()) throw std::invalid_argument("an image name is empty");
+  if (format != PriorFormat::kJson && name.find_first_of(" \t\r\n") != std::string::npos) {
+    throw std::invalid_argument("image name '" + name +
+                                "' has whitespace, which this format cannot hold; export as json");
   }
 }
 
@@ -330,8 +333,8 @@ PriorFormat PriorFormatFromName(const std::string& name) {
 PriorFiles WritePriorFiles(PriorFormat format, const std::vector<NamedRotationPrior>& priors,
                            double default_sigma_rad) {
   for (const NamedRotationPrior& prior : priors) {
-    CheckName(prior.image_name1);
-    CheckName(prior.image_name2);
+    CheckName(prior.image_name1, format);
+    CheckName(prior.image_name2, format);
     try {
       ValidPriorQuaternion(prior.cam2_from_cam1);
       ValidPriorSigmaRad(prior.sigma_rad);

@@ -60,7 +60,7 @@ readonly PACKAGES=(
   # test scenes and independent reader
   povray povray-includes colmap sqlite3 python3 python3-numpy
   # training data (textures downscaled once before rendering) and learning-curve plots
-  python3-pil python3-matplotlib
+  python3-pil python3-matplotlib clang
   # benchmark only: the network in PyTorch-Python eager mode beside ours (scripts/bench_rotation_network.sh)
   python3-torch
 )

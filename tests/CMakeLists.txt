@@ -16,6 +16,7 @@ target_compile_definitions(colmapx_test_support PUBLIC
 
 # Unit and component tests: seconds each, no rendered scenes. One file per module, mirroring the source tree.
 add_executable(fast_tests
+  bad_input/bad_input_test.cc
   common/atomic_file_test.cc
   common/name_order_test.cc
   common/rotation_conventions_test.cc
@@ -93,6 +94,7 @@ gtest_discover_tests(tripod_tests PROPERTIES LABELS full FIXTURES_REQUIRED rende
 
 add_executable(room_turn_workspace_tests
   scenes/bundle_adjuster_priors_test.cc
+  scenes/kill_test.cc
   scenes/model_bridger_scene_test.cc
   scenes/rotation_averager_scene_test.cc
   scenes/rotation_prior_estimator_scene_test.cc)

@@ -17,6 +17,7 @@ int WithFreedMemoryReuse(int argc, char** argv) {
 
 void RegisterPluginCommands() {
   colmap::RegisterCommand("bridged_reconstructor", &RunBridgedReconstructor);
+  colmap::RegisterCommand("bundle_adjuster", &RunBundleAdjuster);
   colmap::RegisterCommand("model_bridger", &RunModelBridger);
   colmap::RegisterCommand("panorama_pair_generator", &RunPanoramaPairGenerator);
   colmap::RegisterCommand("prior_pair_selector", &RunPriorPairSelector);

@@ -4,10 +4,12 @@
 
 namespace colmapx {
 
-// Adds every plugin command to COLMAP's command table (colmap_patches/0001).
+// Adds every plugin command to COLMAP's command table (colmap_patches/0001); `bundle_adjuster` replaces the
+// stock one (same options, plus rotation priors).
 void RegisterPluginCommands();
 
 int RunBridgedReconstructor(int argc, char** argv);
+int RunBundleAdjuster(int argc, char** argv);
 int RunModelBridger(int argc, char** argv);
 int RunPanoramaPairGenerator(int argc, char** argv);
 int RunPriorPairSelector(int argc, char** argv);

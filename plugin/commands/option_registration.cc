@@ -19,6 +19,8 @@ void AddViewGraphOptions(colmap::OptionManager& options, ViewGraphOptions* view_
   options.AddDefaultOption("ViewGraph.use_two_view_geometries", &view_graph->use_two_view_geometries);
   options.AddDefaultOption("ViewGraph.use_models", &view_graph->use_models);
   options.AddDefaultOption("ViewGraph.use_rotation_priors", &view_graph->use_rotation_priors);
+  options.AddDefaultOption("ViewGraph.drop_contradicted_priors", &view_graph->drop_contradicted_priors,
+                           "leave out network priors claiming an overlap that failed matching contradicts");
 }
 
 void AddRotationAveragingOptions(colmap::OptionManager& options, RotationAveragingOptions* averaging) {

@@ -14,6 +14,7 @@
 #include "plugin/pipeline/stock_stages.h"
 #include "plugin/sfm/bridged_model_refinement.h"
 #include "plugin/sfm/camera_layout_drawing.h"
+#include "plugin/sfm/sparse_model_files.h"
 #include "plugin/sfm/view_graph_drawing.h"
 
 namespace colmapx {
@@ -38,6 +39,13 @@ void RunStage(const std::string& name, bool stock, const std::function<int()>& r
 WorkspacePaths PrepareWorkspace(const std::string& image_path, const std::string& workspace_path) {
   const fs::path root(workspace_path);
   if (!fs::is_directory(image_path)) throw std::runtime_error(image_path + ": no such image folder");
+  // COLMAP's image reader reads every file below the folder and aborts when there is none.
+  size_t num_files = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(image_path)) num_files += entry.is_regular_file();
+  if (num_files < 2) {
+    throw std::runtime_error(image_path + ": holds " + std::to_string(num_files) +
+                             " files; a reconstruction needs at least two images");
+  }
   if (fs::exists(root / "database.db")) {
     throw std::runtime_error((root / "database.db").string() + ": exists; give a new workspace folder");
   }
@@ -137,9 +145,7 @@ std::string DrawCameraLayoutPicture(const WorkspacePaths& paths, const std::vect
   layouts.push_back(LayoutOf("bridged: " + std::to_string(bridging.reconstruction.NumRegImages()) + " images",
                              bridging.reconstruction, part_of_name));
   if (!ground_truth_path.empty()) {
-    colmap::Reconstruction truth;
-    truth.Read(ground_truth_path);
-    layouts.push_back(LayoutOf("ground truth", truth, part_of_name));
+    layouts.push_back(LayoutOf("ground truth", ReadSparseModel(ground_truth_path), part_of_name));
   }
   const std::string picture = (paths.root / "cameras_top_down.png").string();
   cv::imwrite(picture, DrawCameraLayouts(layouts));
@@ -157,6 +163,7 @@ void BridgedReconstructionOptions::Check() const {
 BridgedReconstruction RunBridgedReconstruction(const std::string& image_path, const std::string& workspace_path,
                                                const colmap::OptionManager& stock_options,
                                                const BridgedReconstructionOptions& options) {
+  if (!options.ground_truth_path.empty()) CheckSparseModelFiles(options.ground_truth_path);
   const WorkspacePaths paths = PrepareWorkspace(image_path, workspace_path);
   const StockStageOptions stock = ResolveStockStageOptions(image_path, paths, stock_options, options);
   std::vector<StageTiming> stages;

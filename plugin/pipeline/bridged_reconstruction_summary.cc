@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "common/rotation_conventions.h"
+#include "plugin/sfm/sparse_model_files.h"
 
 namespace colmapx {
 namespace {
@@ -27,8 +28,7 @@ std::map<ImageId, int> ModelOfImage(const std::vector<SparseModel>& models) {
 
 nlohmann::json RotationErrorsAgainst(const colmap::Reconstruction& reconstruction, const std::string& ground_truth_path,
                                      const std::unordered_map<ImageId, int>& group_of_image) {
-  colmap::Reconstruction truth;
-  truth.Read(ground_truth_path);
+  const colmap::Reconstruction truth = ReadSparseModel(ground_truth_path);
   struct Pose {
     ImageId id;
     Eigen::Matrix3d estimated, true_rotation;
@@ -85,6 +85,7 @@ nlohmann::json BuildReconstructionSummary(const std::string& image_path, size_t 
   for (const RelativeRotationEdge& edge : bridging.graph.edges) num_priors += edge.source == EdgeSource::kRotationPrior;
   summary["num_rotation_priors"] = num_priors;
   const nlohmann::json bridges = BridgesToJson(bridging);
+  summary["contradicted_network_priors"] = bridges["contradicted_network_priors"];
   summary["verdict"] = bridges["verdict"];
   summary["all_bridged"] = bridges["all_bridged"];
   summary["decisions"] = bridges["decisions"];
@@ -123,8 +124,13 @@ std::string SummaryMarkdown(const nlohmann::json& summary) {
     }
     out << "\n";
   }
-  out << "Rotation priors written: " << summary["num_rotation_priors"]
-      << "\n\n| part | images | decision | pairs across | agreeing | sigma° | reason "
+  out << "Rotation priors used: " << summary["num_rotation_priors"];
+  if (!summary["contradicted_network_priors"].empty()) {
+    out << " (left out: " << summary["contradicted_network_priors"].size()
+        << " network priors that claim the images overlap by half or more, where exhaustive matching found no "
+           "verified geometry)";
+  }
+  out << "\n\n| part | images | decision | pairs across | agreeing | sigma° | reason "
          "|\n|---|---:|---|---:|---:|---:|---|\n";
   for (const auto& decision : summary["decisions"]) {
     const bool has_consensus = decision.contains("consensus");

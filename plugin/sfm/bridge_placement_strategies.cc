@@ -4,6 +4,7 @@
 #include <unordered_map>
 
 #include "base/database.h"
+#include "plugin/sfm/colmap_database.h"
 
 namespace colmapx {
 namespace {
@@ -92,7 +93,7 @@ void PlaceRotationOnly(BridgePlacementState* state) {
 }
 
 bool PlaceByPosePriors(const std::string& database_path, int min_pose_priors_per_model, BridgePlacementState* state) {
-  const colmap::Database database(database_path);
+  const colmap::Database database = OpenDatabaseForReading(database_path);
   std::vector<PlacedModelFrame> frames;
   for (const SparseModel& model : state->models()) {
     if (!state->IsBridged(model)) continue;
@@ -119,7 +120,7 @@ void PlaceRemainingModels(const std::string& database_path, const ModelBridgingO
   const SparseModel& reference = state->models().front();
   state->PlaceModel(reference, {&reference, Eigen::Matrix3d::Identity(), 1.0, Eigen::Vector3d::Zero()},
                     BridgePlacement());
-  const colmap::Database database(database_path);
+  const colmap::Database database = OpenDatabaseForReading(database_path);
   while (true) {
     std::unordered_map<ImageId, const SparseModel*> unplaced_model_of;
     std::vector<const SparseModel*> unplaced;

@@ -68,6 +68,7 @@ BridgingResult BridgeModelsIntoFolder(const std::string& database_path, const st
                                       const ModelBridgingOptions& options,
                                       const colmap::IncrementalMapperOptions& mapper_options,
                                       const colmap::BundleAdjustmentOptions& bundle_adjustment_options) {
+  if (!fs::is_directory(image_path)) throw std::runtime_error(image_path + ": no such image folder");
   RequireOutputApartFromInputs(output_path, {database_path, image_path, models_path});
   RequireOutputOutside(output_path, models_path);
   RequireReplaceableOutputFolder(output_path, {"cameras.bin", "images.bin", "points3D.bin", "cameras.txt", "images.txt",

@@ -11,6 +11,7 @@
 #include "common/units.h"
 #include "feature/utils.h"
 #include "plugin/sfm/bridge_placement_strategies.h"
+#include "plugin/sfm/colmap_database.h"
 
 namespace colmapx {
 namespace {
@@ -39,7 +40,7 @@ colmap::Camera BestCamera(colmap::camera_t camera_id, const std::vector<SparseMo
 
 // The placed cameras, with the database's keypoints, as a reconstruction without points.
 void BuildReconstruction(const std::string& database_path, const BridgePlacementState& state, BridgingResult* result) {
-  const colmap::Database database(database_path);
+  const colmap::Database database = OpenDatabaseForReading(database_path);
   colmap::Reconstruction& reconstruction = result->reconstruction;
   std::vector<ImageId> ids;
   for (const auto& [id, pose] : state.placed()) ids.push_back(id);
@@ -157,7 +158,16 @@ nlohmann::json BridgesToJson(const BridgingResult& result) {
     }
     placements.push_back(entry);
   }
+  nlohmann::json contradicted = nlohmann::json::array();
+  for (const ContradictedPrior& prior : result.graph.contradicted_priors) {
+    contradicted.push_back({{"image1", result.graph.image_names.at(prior.image_id1)},
+                            {"image2", result.graph.image_names.at(prior.image_id2)},
+                            {"axis_angle_deg", prior.axis_angle_deg},
+                            {"half_fov_deg", prior.half_fov_deg},
+                            {"verified_inliers", prior.num_inliers}});
+  }
   return {{"verdict", BridgingVerdict(result)},
+          {"contradicted_network_priors", contradicted},
           {"all_bridged", result.bridges.AllBridged()},
           {"num_images", result.reconstruction.NumRegImages()},
           {"decisions", BridgeDecisionsToJson(result.bridges, result.graph)},

@@ -17,6 +17,7 @@
 #include "model/network_input.h"
 #include "model/rotation_estimator.h"
 #include "model/shipped_weights.h"
+#include "plugin/sfm/colmap_database.h"
 #include "plugin/sfm/sparse_models.h"
 #include "priors/image_pair_list.h"
 #include "priors/prior_validation.h"
@@ -98,20 +99,23 @@ RotationPriorEstimationSummary EstimateRotationPriors(const std::string& databas
                                                       const PriorPairSelectionOptions& selection,
                                                       const RotationPriorEstimationOptions& options) {
   torch::set_num_threads(EffectiveNumThreads(options.num_threads));
-  RequireExistingDatabase(database_path);
   RotationPriorEstimationSummary summary;
-  colmap::Database database(database_path);
+  // Everything is read and estimated through a read-only connection: a run that fails before its
+  // transaction leaves the database's bytes as they were.
+  colmap::Database reading = OpenDatabaseForReading(database_path);
   const NamedPairs named_pairs = PairsToWrite(PairsToEstimate(database_path, models_path, pairs_path, selection),
-                                              database, options.overwrite, &summary);
+                                              reading, options.overwrite, &summary);
   if (named_pairs.empty()) return summary;
   RotationEstimator estimator(ResolveWeightsPath(options.weights));
-  const auto ids = EmbedImagesOfPairs(named_pairs, database, database_path, image_path,
+  const auto ids = EmbedImagesOfPairs(named_pairs, reading, database_path, image_path,
                                       pairs_path.empty() ? database_path : pairs_path, &estimator);
   std::cout << "Embedded " << estimator.num_embeddings_computed() << " images for " << named_pairs.size() << " pairs"
             << std::endl;
   const std::vector<RotationEstimate> estimates = estimator.EstimatePairs(named_pairs, options.batch_size);
   summary.num_priors = estimates.size();
   summary.source = kNetworkPriorSourcePrefix + estimator.weights_id();
+  reading.Close();
+  colmap::Database database = OpenDatabaseForWriting(database_path);
   colmap::DatabaseTransaction transaction(&database);
   for (size_t k = 0; k < estimates.size(); ++k) {
     colmap::RotationPrior prior;

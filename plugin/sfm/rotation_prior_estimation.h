@@ -8,6 +8,7 @@
 
 #include <string>
 
+#include "common/defaults.h"
 #include "plugin/sfm/prior_pair_selection.h"
 
 namespace colmapx {
@@ -28,9 +29,6 @@ struct RotationPriorEstimationSummary {
   size_t num_duplicate_pairs = 0;      // given more than once (either order): estimated once
   size_t num_kept_trusted_priors = 0;  // pairs whose stored prior of another source was kept
 };
-
-// The source prefix of the network's priors: a stored prior with another source is not replaced.
-inline constexpr const char* kNetworkPriorSourcePrefix = "rotation_network:";
 
 // `pairs_path` empty: the pairs SelectPriorPairs picks from the models under `models_path`. Validates every
 // name and reads every image before the database is written. Throws std::runtime_error naming the bad file.

@@ -10,7 +10,8 @@
 #include "common/file_checks.h"
 #include "common/option_checks.h"
 #include "common/units.h"
-#include "plugin/sfm/view_graph.h"
+#include "plugin/sfm/colmap_database.h"
+#include "plugin/sfm/stored_rotation_priors.h"
 #include "priors/prior_formats.h"
 
 namespace colmapx {
@@ -18,21 +19,16 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::vector<NamedRotationPrior> ReadDatabasePriors(const colmap::Database& database) {
-  std::vector<colmap::image_pair_t> pair_ids;
-  std::vector<colmap::RotationPrior> priors;
-  database.ReadAllRotationPriors(&pair_ids, &priors);
+std::vector<NamedRotationPrior> ReadDatabasePriors(const colmap::Database& database, const std::string& database_path) {
   std::vector<NamedRotationPrior> named;
-  for (size_t k = 0; k < pair_ids.size(); ++k) {
-    colmap::image_t id1, id2;
-    colmap::Database::PairIdToImagePair(pair_ids[k], &id1, &id2);
+  for (const StoredRotationPrior& stored : ReadStoredRotationPriors(database, database_path)) {
     NamedRotationPrior prior;
-    prior.image_name1 = database.ReadImage(id1).Name();
-    prior.image_name2 = database.ReadImage(id2).Name();
-    prior.cam2_from_cam1 = priors[k].qvec;
-    prior.sigma_rad = IsotropicSigmaRad(priors[k]);
-    prior.source = priors[k].source;
-    prior.score = priors[k].score;
+    prior.image_name1 = database.ReadImage(stored.image_id1).Name();
+    prior.image_name2 = database.ReadImage(stored.image_id2).Name();
+    prior.cam2_from_cam1 = stored.cam2_from_cam1;
+    prior.sigma_rad = stored.sigma_rad;
+    prior.source = stored.source;
+    prior.score = stored.score;
     named.push_back(prior);
   }
   return named;
@@ -58,9 +54,9 @@ void RotationPriorImportOptions::Check() const { PriorFormatFromName(format); }
 ExportedRotationPriors ExportRotationPriors(const std::string& database_path, const std::string& output_path,
                                             const RotationPriorExportOptions& options) {
   const PriorFormat format = PriorFormatFromName(options.format);
-  RequireExistingDatabase(database_path);
   RequireFolderOrAbsent(output_path);
-  const std::vector<NamedRotationPrior> priors = ReadDatabasePriors(colmap::Database(database_path));
+  const std::vector<NamedRotationPrior> priors =
+      ReadDatabasePriors(OpenDatabaseForReading(database_path), database_path);
   const PriorFiles files = WritePriorFiles(format, priors, DegToRad(options.default_sigma_deg));
   fs::create_directories(output_path);
   ExportedRotationPriors exported{priors.size(), {}};
@@ -74,10 +70,10 @@ ExportedRotationPriors ExportRotationPriors(const std::string& database_path, co
 size_t ImportRotationPriors(const std::string& database_path, const std::string& input_path,
                             const RotationPriorImportOptions& options) {
   const PriorFormat format = PriorFormatFromName(options.format);
-  RequireExistingDatabase(database_path);
+  RequireColmapDatabase(database_path);
   const std::vector<NamedRotationPrior> priors =
       ReadPriorFiles(format, [&](const std::string& name) { return ReadWholeFile(fs::path(input_path) / name); });
-  colmap::Database database(database_path);
+  colmap::Database database = OpenDatabaseForWriting(database_path);
   std::vector<std::pair<colmap::image_t, colmap::image_t>> ids;
   for (const NamedRotationPrior& prior : priors) {
     for (const std::string* name : {&prior.image_name1, &prior.image_name2}) {

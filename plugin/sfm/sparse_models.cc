@@ -5,6 +5,8 @@
 
 #include "base/database.h"
 #include "common/file_checks.h"
+#include "plugin/sfm/colmap_database.h"
+#include "plugin/sfm/sparse_model_files.h"
 
 namespace colmapx {
 namespace {
@@ -18,9 +20,8 @@ bool IsModelFolder(const fs::path& path) {
 }  // namespace
 
 std::map<ImageId, std::string> ReadDatabaseImageNames(const std::string& database_path) {
-  RequireExistingDatabase(database_path);
   std::map<ImageId, std::string> names;
-  for (const colmap::Image& image : colmap::Database(database_path).ReadAllImages()) {
+  for (const colmap::Image& image : OpenDatabaseForReading(database_path).ReadAllImages()) {
     names[image.ImageId()] = image.Name();
   }
   return names;
@@ -49,7 +50,7 @@ SparseModel ReadModelOfDatabase(const fs::path& folder, const std::map<ImageId, 
                                 const std::string& database_path) {
   SparseModel model;
   model.path = folder.string();
-  model.reconstruction.Read(folder.string());
+  model.reconstruction = ReadSparseModel(folder);
   for (const colmap::image_t image_id : model.reconstruction.RegImageIds()) {
     const std::string& name = model.reconstruction.Image(image_id).Name();
     const auto it = database_image_names.find(image_id);

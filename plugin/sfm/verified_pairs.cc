@@ -6,6 +6,7 @@
 #include <sqlite3.h>
 
 #include "base/database.h"
+#include "plugin/sfm/colmap_database.h"
 
 namespace colmapx {
 
@@ -24,13 +25,8 @@ bool IsVerifiedPair(const TwoViewPair& pair, int min_num_inliers) {
 }
 
 std::vector<TwoViewPair> ReadTwoViewPairs(const std::string& database_path) {
-  sqlite3* handle = nullptr;
-  if (sqlite3_open_v2(database_path.c_str(), &handle, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
-    const std::string message = handle ? sqlite3_errmsg(handle) : "cannot open";
-    sqlite3_close(handle);
-    throw std::runtime_error(database_path + ": " + message);
-  }
-  const std::unique_ptr<sqlite3, int (*)(sqlite3*)> database(handle, sqlite3_close);
+  const SqliteHandle database = OpenSqliteForReading(database_path);
+  sqlite3* handle = database.get();
   sqlite3_stmt* statement = nullptr;
   if (sqlite3_prepare_v2(handle, "SELECT pair_id, rows, config FROM two_view_geometries;", -1, &statement, nullptr) !=
       SQLITE_OK) {

@@ -2,15 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
-#include <stdexcept>
 
 #include "base/database.h"
+#include "common/defaults.h"
 #include "common/option_checks.h"
 #include "common/rotation_conventions.h"
 #include "common/units.h"
+#include "plugin/sfm/colmap_database.h"
+#include "plugin/sfm/stored_rotation_priors.h"
 #include "plugin/sfm/verified_pairs.h"
-#include "priors/prior_validation.h"
 
 namespace colmapx {
 namespace {
@@ -96,38 +96,62 @@ void AddModelEdges(const std::vector<SparseModel>& models, const ViewGraphOption
   }
 }
 
-void AddPriorEdges(const colmap::Database& database, const std::string& database_path, const ViewGraphOptions& options,
-                   ViewGraph* graph) {
-  std::vector<colmap::image_pair_t> pair_ids;
-  std::vector<colmap::RotationPrior> priors;
-  database.ReadAllRotationPriors(&pair_ids, &priors);
-  for (size_t k = 0; k < pair_ids.size(); ++k) {
+double HorizontalFovDeg(const colmap::Camera& camera) {
+  return RadToDeg(2.0 * std::atan(camera.Width() / (2.0 * camera.FocalLengthX())));
+}
+
+// The network priors that matching contradicts (ViewGraphOptions::drop_contradicted_priors), by pair.
+std::map<std::pair<ImageId, ImageId>, ContradictedPrior> ContradictedNetworkPriors(
+    const colmap::Database& database, const std::string& database_path, const std::map<ImageId, colmap::Image>& images,
+    const std::vector<StoredRotationPrior>& priors, const ViewGraphOptions& options) {
+  std::map<std::pair<ImageId, ImageId>, int> failed_matches;  // pairs matching tried and did not verify
+  for (const TwoViewPair& pair : ReadTwoViewPairs(database_path)) {
+    if (!IsVerifiedPair(pair, options.min_num_inliers)) {
+      failed_matches[std::minmax(pair.image_id1, pair.image_id2)] = pair.num_inliers;
+    }
+  }
+  std::map<std::pair<ImageId, ImageId>, ContradictedPrior> contradicted;
+  for (const StoredRotationPrior& prior : priors) {
+    if (prior.source.rfind(kNetworkPriorSourcePrefix, 0) != 0) continue;
+    const auto failed = failed_matches.find(std::minmax(prior.image_id1, prior.image_id2));
+    if (failed == failed_matches.end()) continue;
+    // Camera 2's optical axis in camera 1's frame is R^T e_z: its angle to e_z is acos(R(2, 2)).
+    const double axis_angle_deg =
+        RadToDeg(std::acos(std::clamp(RotationMatrixFromQuaternion(prior.cam2_from_cam1)(2, 2), -1.0, 1.0)));
+    const double half_fov_deg =
+        0.5 * std::min(HorizontalFovDeg(database.ReadCamera(images.at(prior.image_id1).CameraId())),
+                       HorizontalFovDeg(database.ReadCamera(images.at(prior.image_id2).CameraId())));
+    if (axis_angle_deg < half_fov_deg) {
+      contradicted[std::minmax(prior.image_id1, prior.image_id2)] = {prior.image_id1, prior.image_id2, axis_angle_deg,
+                                                                     half_fov_deg, failed->second};
+    }
+  }
+  return contradicted;
+}
+
+void AddPriorEdges(const colmap::Database& database, const std::string& database_path,
+                   const std::map<ImageId, colmap::Image>& images, const ViewGraphOptions& options, ViewGraph* graph) {
+  const std::vector<StoredRotationPrior> priors = ReadStoredRotationPriors(database, database_path);
+  const auto contradicted = options.drop_contradicted_priors
+                                ? ContradictedNetworkPriors(database, database_path, images, priors, options)
+                                : std::map<std::pair<ImageId, ImageId>, ContradictedPrior>();
+  for (const StoredRotationPrior& prior : priors) {
+    const auto it = contradicted.find(std::minmax(prior.image_id1, prior.image_id2));
+    if (it != contradicted.end()) {
+      graph->contradicted_priors.push_back(it->second);
+      continue;
+    }
     RelativeRotationEdge edge;
-    colmap::Database::PairIdToImagePair(pair_ids[k], &edge.image_id1, &edge.image_id2);
-    const std::string where = database_path + ": rotation prior of images " + std::to_string(edge.image_id1) + " and " +
-                              std::to_string(edge.image_id2);
-    if (!graph->image_names.count(edge.image_id1) || !graph->image_names.count(edge.image_id2)) {
-      throw std::runtime_error(where + " names an image that is not in the database");
-    }
-    const colmap::RotationPrior& prior = priors[k];
-    try {
-      edge.cam2_from_cam1 = RotationMatrixFromQuaternion(ValidPriorQuaternion(prior.qvec));
-      const double sigma = ValidPriorSigmaRad(IsotropicSigmaRad(prior));
-      edge.sigma_rad = std::isnan(sigma) ? DegToRad(options.default_prior_sigma_deg) : sigma;
-    } catch (const std::invalid_argument& error) {
-      throw std::runtime_error(where + " is not valid: " + error.what());
-    }
+    edge.image_id1 = prior.image_id1;
+    edge.image_id2 = prior.image_id2;
+    edge.cam2_from_cam1 = RotationMatrixFromQuaternion(prior.cam2_from_cam1);
+    edge.sigma_rad = std::isnan(prior.sigma_rad) ? DegToRad(options.default_prior_sigma_deg) : prior.sigma_rad;
     edge.source = EdgeSource::kRotationPrior;
     graph->edges.push_back(edge);
   }
 }
 
 }  // namespace
-
-double IsotropicSigmaRad(const colmap::RotationPrior& prior) {
-  if (!std::isnan(prior.sigma) || !prior.HasCovariance()) return prior.sigma;
-  return std::sqrt(prior.covariance.trace() / 3.0);
-}
 
 double TwoViewSigmaRad(int num_inliers, const ViewGraphOptions& options) {
   const double sigma_deg = options.two_view_sigma_deg_at_100_inliers * std::sqrt(100.0 / std::max(num_inliers, 1));
@@ -137,7 +161,7 @@ double TwoViewSigmaRad(int num_inliers, const ViewGraphOptions& options) {
 ViewGraph BuildViewGraph(const std::string& database_path, const std::vector<SparseModel>& models,
                          const ViewGraphOptions& options) {
   ViewGraph graph;
-  colmap::Database database(database_path);
+  const colmap::Database database = OpenDatabaseForReading(database_path);
   std::map<ImageId, colmap::Image> images;
   for (const colmap::Image& image : database.ReadAllImages()) {
     images.emplace(image.ImageId(), image);
@@ -145,7 +169,7 @@ ViewGraph BuildViewGraph(const std::string& database_path, const std::vector<Spa
   }
   if (options.use_two_view_geometries) AddTwoViewEdges(database, images, options, &graph);
   if (options.use_models) AddModelEdges(models, options, &graph);
-  if (options.use_rotation_priors) AddPriorEdges(database, database_path, options, &graph);
+  if (options.use_rotation_priors) AddPriorEdges(database, database_path, images, options, &graph);
 
   const SparseModel* largest = nullptr;
   for (const SparseModel& model : models) {

@@ -29,14 +29,28 @@ struct ViewGraphOptions {
   bool use_two_view_geometries = true;
   bool use_models = true;
   bool use_rotation_priors = true;
+  // A network prior whose cameras' optical axes are less than half a field of view apart claims that the
+  // images overlap by at least half; when exhaustive matching tried the pair and could not verify it, the
+  // images contradict the claim and the prior is left out (ViewGraph::contradicted_priors).
+  bool drop_contradicted_priors = true;
 
   // Throws std::invalid_argument naming the first bad value.
   void Check() const;
 };
 
+// A network prior left out because matching contradicts the overlap it claims.
+struct ContradictedPrior {
+  ImageId image_id1 = 0;
+  ImageId image_id2 = 0;
+  double axis_angle_deg = 0.0;  // between the optical axes the prior implies
+  double half_fov_deg = 0.0;    // half the narrower camera's horizontal field of view
+  int num_inliers = 0;          // what matching verified (below ViewGraphOptions::min_num_inliers)
+};
+
 struct ViewGraph {
   std::map<ImageId, std::string> image_names;  // every image of the database
   std::vector<RelativeRotationEdge> edges;
+  std::vector<ContradictedPrior> contradicted_priors;
   // cam_from_world of the registered images of the largest model: the frame results are expressed in.
   std::unordered_map<ImageId, Eigen::Matrix3d> reference_cam_from_world;
   std::vector<std::string> model_paths;
@@ -46,9 +60,6 @@ struct ViewGraph {
 // a non-finite rotation. `models` are the workspace's sparse models (ReadModelsOfDatabase).
 ViewGraph BuildViewGraph(const std::string& database_path, const std::vector<SparseModel>& models,
                          const ViewGraphOptions& options);
-
-// A stored prior's isotropic sigma in radians: its sigma, else sqrt(trace / 3) of its covariance, else NaN.
-double IsotropicSigmaRad(const colmap::RotationPrior& prior);
 
 // Sigma of a two-view geometry edge with this many inliers, radians.
 double TwoViewSigmaRad(int num_inliers, const ViewGraphOptions& options);

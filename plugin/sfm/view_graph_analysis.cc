@@ -9,6 +9,7 @@
 #include "common/atomic_file.h"
 #include "common/file_checks.h"
 #include "common/option_checks.h"
+#include "plugin/sfm/colmap_database.h"
 #include "plugin/sfm/sparse_models.h"
 
 namespace colmapx {
@@ -21,13 +22,12 @@ const char* TwoViewConfigName(int config) {
 
 ViewGraphReport AnalyzeViewGraph(const std::string& database_path, const std::string& models_path,
                                  int min_num_inliers) {
-  RequireExistingDatabase(database_path);
   ViewGraphReport report;
   report.database_path = database_path;
   report.models_path = models_path;
   report.min_num_inliers = min_num_inliers;
 
-  colmap::Database database(database_path);
+  colmap::Database database = OpenDatabaseForReading(database_path);
   std::vector<ImageId> all_ids;
   for (const colmap::Image& image : database.ReadAllImages()) {
     report.image_names[image.ImageId()] = image.Name();

@@ -20,6 +20,8 @@ WorkspaceRotations AverageWorkspaceRotations(const std::string& database_path, c
                                              const std::string& output_path, const ViewGraphOptions& graph_options,
                                              const RotationAveragingOptions& averaging_options) {
   RequireFolderOrAbsent(output_path);
+  RequireOutputApartFromInputs(output_path, {database_path, models_path});
+  if (!models_path.empty()) RequireOutputOutside(output_path, models_path);
   WorkspaceRotations rotations;
   rotations.graph = BuildViewGraph(
       database_path, ReadModelsOfDatabase(models_path, ReadDatabaseImageNames(database_path), database_path),
@@ -87,6 +89,11 @@ void PrintRotationAveragingSummary(const WorkspaceRotations& rotations, std::ost
   out << "Components after averaging: " << result.components.components.size() << " (images:";
   for (const auto& members : result.components.components) out << " " << members.size();
   out << ")\n";
+  if (!graph.contradicted_priors.empty()) {
+    out << "Network priors left out, contradicted by failed matching (they claim the images overlap by half or "
+           "more): "
+        << graph.contradicted_priors.size() << "\n";
+  }
   const size_t without_edges = graph.image_names.size() - result.cam_from_world.size();
   if (without_edges > 0) out << "Images without any edge (no rotation): " << without_edges << "\n";
 }

@@ -24,7 +24,17 @@ TEST(ImageIo, BadImagesGiveErrorsNamingTheFile) {
   cv::imwrite(good, cv::Mat(64, 64, CV_8UC3, cv::Scalar(10, 20, 30)));
   ExpectErrorMentions([&] { ReadColorImage((folder / "missing.png").string()); }, {"missing.png", "no such"});
   ExpectErrorMentions([&] { ReadColorImage(tiny); }, {"tiny.png", "1x1"});
-  ExpectErrorMentions([&] { ReadColorImage(gray); }, {"gray.png", "grayscale"});
+  const cv::Mat gray_as_colour = ReadColorImage(gray);
+  ASSERT_EQ(gray_as_colour.type(), CV_8UC3);
+  EXPECT_EQ(gray_as_colour.at<cv::Vec3b>(5, 5), cv::Vec3b(7, 7, 7));
+  const std::string jpeg = (folder / "photo.jpg").string(), cut = (folder / "cut.jpg").string();
+  cv::Mat photo(64, 64, CV_8UC3);
+  cv::randu(photo, 0, 255);
+  cv::imwrite(jpeg, photo);
+  EXPECT_EQ(ReadColorImage(jpeg).type(), CV_8UC3);
+  fs::copy_file(jpeg, cut);
+  fs::resize_file(cut, fs::file_size(cut) / 2);
+  ExpectErrorMentions([&] { ReadColorImage(cut); }, {"cut.jpg", "truncated JPEG"});
   ExpectErrorMentions([&] { ReadColorImage(deep); }, {"deep.png", "16-bit"});
   EXPECT_EQ(ReadColorImage(good).type(), CV_8UC3);
   ExpectErrorMentions([&] { ReadPanorama(good); }, {"good.png", "equirectangular"});

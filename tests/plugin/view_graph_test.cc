@@ -80,5 +80,43 @@ TEST(ViewGraph, EdgesFromVerifiedPairsModelsAndPriors) {
   EXPECT_NE(FindEdge(verified_only, 2, 3, EdgeSource::kTwoViewGeometry), nullptr);
 }
 
+// A network prior that claims half or more overlap (optical axes less than half the field of view apart) for
+// a pair exhaustive matching tried and could not verify is contradicted by the images and left out; a prior
+// claiming no overlap, one from another source, or one for a pair never matched is kept.
+TEST(ViewGraph, NetworkPriorsThatFailedMatchingContradictsAreLeftOut) {
+  const std::filesystem::path folder = testing::ScratchFolder("view_graph_contradicted");
+  const std::string database_path = (folder / "database.db").string();
+  testing::MakeDatabaseWithImages(database_path, {"a.png", "b.png", "c.png", "d.png"});  // 65 deg wide
+  {
+    colmap::Database database(database_path);
+    for (const colmap::image_t other : {2, 3, 4}) database.WriteTwoViewGeometry(1, other, colmap::TwoViewGeometry());
+    const auto write_prior = [&](colmap::image_t a, colmap::image_t b, double yaw_deg, const std::string& source) {
+      colmap::RotationPrior prior;
+      prior.qvec = QuaternionFromRotationMatrix(RelativeRotationFromYawPitchRoll(yaw_deg, 0.0, 0.0));
+      prior.sigma = DegToRad(5.0);
+      prior.source = source;
+      database.WriteRotationPrior(a, b, prior);
+    };
+    write_prior(1, 2, 10.0, "rotation_network:compact:x");   // claims overlap, matching failed: contradicted
+    write_prior(1, 3, 120.0, "rotation_network:compact:x");  // claims none
+    write_prior(1, 4, 10.0, "surveyed");                     // not the network's
+    write_prior(2, 3, 10.0, "rotation_network:compact:x");   // never matched
+  }
+  ViewGraphOptions options;
+  options.use_models = false;
+  const ViewGraph graph = BuildViewGraph(database_path, {}, options);
+  ASSERT_EQ(graph.contradicted_priors.size(), 1u);
+  EXPECT_EQ(graph.contradicted_priors[0].image_id1, 1u);
+  EXPECT_EQ(graph.contradicted_priors[0].image_id2, 2u);
+  EXPECT_NEAR(graph.contradicted_priors[0].axis_angle_deg, 10.0, 1e-6);
+  EXPECT_NEAR(graph.contradicted_priors[0].half_fov_deg, RadToDeg(std::atan(320.0 / 500.0)), 1e-6);
+  EXPECT_EQ(FindEdge(graph, 1, 2, EdgeSource::kRotationPrior), nullptr);
+  for (const auto& [a, b] : std::vector<std::pair<ImageId, ImageId>>{{1, 3}, {1, 4}, {2, 3}}) {
+    EXPECT_NE(FindEdge(graph, a, b, EdgeSource::kRotationPrior), nullptr) << a << "-" << b;
+  }
+  options.drop_contradicted_priors = false;
+  EXPECT_NE(FindEdge(BuildViewGraph(database_path, {}, options), 1, 2, EdgeSource::kRotationPrior), nullptr);
+}
+
 }  // namespace
 }  // namespace colmapx

@@ -10,6 +10,7 @@
 
 #include "common/rotation_conventions.h"
 #include "tests/support/synthetic_view_graph.h"
+#include "tests/support/test_support.h"
 
 namespace colmapx {
 namespace {
@@ -146,6 +147,18 @@ TEST(PriorFormats, EveryFormatRoundTrips) {
         EXPECT_EQ(read[k].source, priors[k].source);
       }
     }
+  }
+}
+
+TEST(PriorFormats, JsonHoldsNamesWithSpacesTheTextFormatsSaySo) {
+  NamedRotationPrior prior = TiltPrior();
+  prior.image_name1 = "left wing/IMG 0001.jpg";
+  const auto read = ReadPriorFiles(PriorFormat::kJson, Reader(WritePriorFiles(PriorFormat::kJson, {prior}, 0.1)));
+  ASSERT_EQ(read.size(), 1u);
+  EXPECT_EQ(read[0].image_name1, prior.image_name1);
+  for (const PriorFormat format : {PriorFormat::kGlomap, PriorFormat::kOneDsfm, PriorFormat::kG2o}) {
+    testing::ExpectErrorMentions([&] { WritePriorFiles(format, {prior}, 0.1); },
+                                 {"left wing/IMG 0001.jpg", "export as json"});
   }
 }
 
