@@ -103,7 +103,8 @@ TEST(BridgedReconstructor, RoomTurnIsBridgedWithinFiveDegreesOrRefusedWithTheRea
   ASSERT_EQ(run.command.exit_code, 0) << run.command.output;
   std::cout << std::ifstream(run.workspace / "summary.md").rdbuf() << std::endl;
   EXPECT_GE(run.summary["stock"]["models"].size(), 2u);
-  EXPECT_GT(run.summary["num_rotation_priors"].get<int>(), 0);
+  // The network estimated priors across the turn: used, or left out where matching contradicts them.
+  EXPECT_GT(run.summary["num_rotation_priors"].get<int>() + run.summary["contradicted_network_priors"].size(), 0u);
   // Within each stock model the bridging, triangulation and prior-aware BA keep COLMAP's rotations: every
   // such pair within 1 deg of the ground truth (plugin/README.md: 0.04 deg worst).
   EXPECT_LT(run.summary["rotation_error"]["within_groups"]["max_deg"].get<double>(), 1.0);
