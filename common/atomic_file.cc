@@ -5,7 +5,10 @@
 #include <stdexcept>
 #include <system_error>
 
+#include <signal.h>
 #include <unistd.h>
+
+#include <cerrno>
 
 namespace colmapx {
 
@@ -13,6 +16,22 @@ namespace fs = std::filesystem;
 
 std::string TemporaryPathBeside(const std::string& path) {
   return path + ".partial-" + std::to_string(::getpid()) + fs::path(path).extension().string();
+}
+
+void RemoveTemporariesOfEndedProcesses(const std::string& path) {
+  const fs::path target(path);
+  const fs::path folder = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  const std::string prefix = target.filename().string() + ".partial-";
+  std::error_code error;
+  for (const auto& entry : fs::directory_iterator(folder, error)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind(prefix, 0) != 0) continue;
+    const std::string rest = name.substr(prefix.size());
+    const size_t digits = rest.find_first_not_of("0123456789");
+    if (digits == 0) continue;
+    const pid_t pid = static_cast<pid_t>(std::stol(rest.substr(0, digits)));
+    if (pid != ::getpid() && ::kill(pid, 0) != 0 && errno == ESRCH) fs::remove_all(entry.path(), error);
+  }
 }
 
 void WriteThroughTemporary(const std::string& path, const std::function<void(const std::string&)>& write) {

@@ -12,6 +12,9 @@ namespace colmapx {
 // it). The same name for one process and one path.
 std::string TemporaryPathBeside(const std::string& path);
 
+// Removes the temporaries beside `path` that processes no longer running left (killed before their rename).
+void RemoveTemporariesOfEndedProcesses(const std::string& path);
+
 // Calls write(temporary) and renames the temporary over `path`; removes the temporary when either fails.
 // Throws std::runtime_error naming `path` when the rename fails; write's own exceptions pass through.
 void WriteThroughTemporary(const std::string& path, const std::function<void(const std::string&)>& write);

@@ -76,6 +76,7 @@ BridgingResult BridgeModelsIntoFolder(const std::string& database_path, const st
   BridgingResult result = BridgeModels(database_path, models_path, options);
   if (result.reconstruction.NumRegImages() == 0) throw std::runtime_error(models_path + ": nothing to bridge");
   PrintPlacements(result, std::cout);
+  RemoveTemporariesOfEndedProcesses(output_path);
   const std::string staging = TemporaryPathBeside(output_path);
   fs::remove_all(staging);
   try {

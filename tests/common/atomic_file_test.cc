@@ -3,6 +3,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include "common/atomic_file.h"
@@ -50,6 +53,23 @@ TEST(AtomicFile, TemporaryKeepsTheExtensionForFormatPickingWriters) {
   EXPECT_EQ(fs::path(temporary).parent_path(), fs::path("/data"));
   EXPECT_EQ(fs::path(temporary).extension(), ".png");
   EXPECT_EQ(fs::path(temporary).filename().string().rfind("crop.png.partial-", 0), 0u);
+}
+
+TEST(AtomicFile, TemporariesOfEndedProcessesAreRemovedOthersKept) {
+  const fs::path folder = testing::ScratchFolder("atomic_file_stale");
+  const pid_t ended = fork();
+  if (ended == 0) _exit(0);
+  waitpid(ended, nullptr, 0);
+  const std::string output = (folder / "bridged").string();
+  for (const std::string name :
+       {"bridged.partial-" + std::to_string(ended), std::string("bridged.partial-1"), "bridged.partial-" + std::to_string(getpid()),
+        "other.partial-" + std::to_string(ended)}) {
+    fs::create_directories(folder / name / "inside");
+  }
+  RemoveTemporariesOfEndedProcesses(output);
+  EXPECT_EQ(testing::EntriesStartingWith(folder, "bridged.partial-").size(), 2u);  // pid 1 and this process
+  EXPECT_FALSE(fs::exists(folder / ("bridged.partial-" + std::to_string(ended))));
+  EXPECT_TRUE(fs::exists(folder / ("other.partial-" + std::to_string(ended))));  // another target's
 }
 
 }  // namespace

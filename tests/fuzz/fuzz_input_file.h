@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
 #include <fstream>
 #include <string>
 
@@ -10,9 +11,12 @@
 namespace colmapx {
 
 inline std::string FuzzInputFile(const uint8_t* data, size_t size, const std::string& name) {
-  const std::string folder = "/tmp/colmapx_fuzz_" + std::to_string(getpid());
-  std::system(("mkdir -p " + folder).c_str());
-  const std::string path = folder + "/" + name;
+  static const std::filesystem::path folder = [] {
+    const std::filesystem::path path = "/tmp/colmapx_fuzz_" + std::to_string(getpid());
+    std::filesystem::create_directories(path);
+    return path;
+  }();
+  const std::string path = (folder / name).string();
   std::ofstream(path, std::ios::binary | std::ios::trunc).write(reinterpret_cast<const char*>(data), size);
   return path;
 }
