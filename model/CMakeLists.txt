@@ -4,6 +4,7 @@ add_library(colmapx_model
   attention_maps.cc
   cross_image_encoder.cc
   cube_map.cc
+  dense_correlation_config.cc
   dense_correlation_network.cc
   image_io.cc
   image_pair_rotation.cc
@@ -27,6 +28,7 @@ add_library(colmapx_model
   rotation_network_config.cc
   rotation_training.cc
   rotation_weights.cc
+  weights_sidecar.cc
   shipped_weights.cc
   sift_rotation_baseline.cc
   training_run.cc

@@ -19,61 +19,6 @@ torch::Tensor PoolIfLarge(const torch::Tensor& x) { return x.size(-1) >= 2 ? tor
 
 }  // namespace
 
-DenseCorrVolConfig DenseCorrVolConfig::Paper() {
-  DenseCorrVolConfig config;
-  config.preset = "paper";
-  config.backbone = RotationNetworkConfig::Paper();
-  config.backbone.feature_channels = 32;
-  return config;
-}
-
-DenseCorrVolConfig DenseCorrVolConfig::Compact() {
-  DenseCorrVolConfig config;
-  config.preset = "compact";
-  config.backbone = RotationNetworkConfig::Compact();
-  config.backbone.feature_channels = 32;
-  config.head_planes = {32, 16};
-  return config;
-}
-
-DenseCorrVolConfig DenseCorrVolConfig::FromPreset(const std::string& name) {
-  if (name == "paper") return Paper();
-  if (name == "compact") return Compact();
-  throw std::invalid_argument("unknown DenseCorrVol preset '" + name + "' (paper or compact)");
-}
-
-nlohmann::json DenseCorrVolConfig::ToJson() const {
-  return {{"preset", preset},
-          {"backbone", backbone.ToJson()},
-          {"head_planes", head_planes},
-          {"head_hidden_dim", head_hidden_dim},
-          {"angle_bins", angle_bins}};
-}
-
-DenseCorrVolConfig DenseCorrVolConfig::FromJson(const nlohmann::json& json) {
-  DenseCorrVolConfig config;
-  try {
-    for (const auto& item : json.items()) {
-      if (item.key() == "preset") {
-        item.value().get_to(config.preset);
-      } else if (item.key() == "backbone") {
-        config.backbone = RotationNetworkConfig::FromJson(item.value());
-      } else if (item.key() == "head_planes") {
-        item.value().get_to(config.head_planes);
-      } else if (item.key() == "head_hidden_dim") {
-        item.value().get_to(config.head_hidden_dim);
-      } else if (item.key() == "angle_bins") {
-        item.value().get_to(config.angle_bins);
-      } else {
-        throw std::invalid_argument("DenseCorrVol config: unknown field '" + item.key() + "'");
-      }
-    }
-  } catch (const nlohmann::json::exception& error) {
-    throw std::invalid_argument(std::string("DenseCorrVol config: wrong type: ") + error.what());
-  }
-  return config;
-}
-
 AngleClassificationHeadImpl::AngleClassificationHeadImpl(int volume_channels, int volume_size,
                                                          const DenseCorrVolConfig& config) {
   block1 = register_module("block1", PreActBottleneck(volume_channels, config.head_planes[0], 2));
@@ -112,15 +57,6 @@ torch::Tensor DenseCorrVolNetworkImpl::PairLogits(const torch::Tensor& features1
   const torch::Tensor volume =
       torch::bmm(f2.transpose(1, 2), f1).div(std::sqrt(static_cast<double>(channels))).view({batch, -1, size, size});
   return torch::stack({yaw_difference(volume), pitch1(volume), pitch2(volume)}, 1);
-}
-
-void DenseCorrVolConfig::Check() const {
-  backbone.Check();
-  for (int k = 0; k < 2; ++k) {
-    if (head_planes[k] <= 0) throw std::invalid_argument("DenseCorrVol config: head_planes must be positive");
-  }
-  if (head_hidden_dim <= 0) throw std::invalid_argument("DenseCorrVol config: head_hidden_dim must be positive");
-  if (angle_bins < 2) throw std::invalid_argument("DenseCorrVol config: angle_bins must be at least 2");
 }
 
 }  // namespace colmapx

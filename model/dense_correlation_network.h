@@ -6,40 +6,13 @@
 // rotations: R = CamFromWorld(dyaw, pitch2) CamFromWorld(0, pitch1)^T (model/yaw_pitch_bins.h).
 #pragma once
 
-#include <array>
-#include <string>
-
 #include <torch/torch.h>
-#include <nlohmann/json.hpp>
 
+#include "model/dense_correlation_config.h"
 #include "model/resunet_backbone.h"
-#include "model/rotation_network_config.h"
 #include "model/yaw_pitch_bins.h"
 
 namespace colmapx {
-
-struct DenseCorrVolConfig {
-  std::string preset = "paper";
-  RotationNetworkConfig backbone;              // only the ResUNet fields and image_size are used
-  std::array<int, 2> head_planes = {128, 64};  // the two bottlenecks of each head (outputs 4x)
-  int head_hidden_dim = 512;
-  int angle_bins = 360;
-
-  // Cai et al.: the paper backbone with C = 32 (32 x 32 features, 1024 x 32 x 32 volume).
-  static DenseCorrVolConfig Paper();
-  // The compact preset's backbone (8 x 8 features) with C = 32, heads scaled to the 64-channel volume: the
-  // same data and budget as the compact cascaded-attention network on 2 CPU cores.
-  static DenseCorrVolConfig Compact();
-  // "paper" or "compact"; throws std::invalid_argument naming another name.
-  static DenseCorrVolConfig FromPreset(const std::string& name);
-
-  nlohmann::json ToJson() const;
-  // Throws std::invalid_argument naming an unknown or mistyped field.
-  static DenseCorrVolConfig FromJson(const nlohmann::json& json);
-
-  // Throws std::invalid_argument naming the first bad value (the backbone's with it).
-  void Check() const;
-};
 
 struct AngleClassificationHeadImpl : torch::nn::Module {
   AngleClassificationHeadImpl(int volume_channels, int volume_size, const DenseCorrVolConfig& config);

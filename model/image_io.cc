@@ -30,13 +30,14 @@ void RequireCompleteJpeg(const std::string& path) {
   }
 }
 
-cv::Mat ReadUnchanged(const std::string& path) {
+// `readable`: what the caller takes, for the message (a photo for the network is never an EXR).
+cv::Mat ReadUnchanged(const std::string& path, const std::string& readable) {
   if (!std::filesystem::is_regular_file(path)) throw std::runtime_error(path + ": no such image file");
   RequireCompleteJpeg(path);
   // OpenCV 4.6 reads EXR only when this is set before the first EXR is decoded.
   setenv("OPENCV_IO_ENABLE_OPENEXR", "1", /*overwrite=*/0);
   const cv::Mat image = cv::imread(path, cv::IMREAD_UNCHANGED);
-  if (image.empty()) throw std::runtime_error(path + ": not a readable image (PNG, JPEG or EXR)");
+  if (image.empty()) throw std::runtime_error(path + ": not a readable image (" + readable + ")");
   return image;
 }
 
@@ -47,7 +48,7 @@ double SrgbFromLinear(double linear) {
 }  // namespace
 
 cv::Mat ReadColorImage(const std::string& path, int min_size) {
-  const cv::Mat image = ReadUnchanged(path);
+  const cv::Mat image = ReadUnchanged(path, "an 8-bit PNG, JPEG or other format OpenCV reads");
   if (image.depth() != CV_8U) {
     throw std::runtime_error(path + ": " + std::to_string(8 * image.elemSize1()) +
                              "-bit image; the rotation network reads 8-bit colour images");
@@ -72,7 +73,7 @@ cv::Mat ReadPanorama(const std::string& path) {
     const CubeMapFaces faces = ReadKtxCubeMap(path);
     return ToneMapHdr(EquirectangularFromCubeMap(faces, 2 * faces[0].rows));
   }
-  cv::Mat image = ReadUnchanged(path);
+  cv::Mat image = ReadUnchanged(path, "PNG, JPEG, EXR or a KTX cube map");
   if (image.channels() == 1) cv::cvtColor(image, image, cv::COLOR_GRAY2BGR);
   if (image.channels() == 4) cv::cvtColor(image, image, cv::COLOR_BGRA2BGR);
   if (image.depth() == CV_32F || image.depth() == CV_16F || image.depth() == CV_64F) {

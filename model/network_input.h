@@ -4,11 +4,9 @@
 #include <torch/torch.h>
 #include <opencv2/core.hpp>
 
-namespace colmapx {
+#include "model/rotation_network_config.h"
 
-// The field of view of the crops every network here is trained on and takes (the weights' sidecar records
-// it as input.fov_deg), degrees.
-constexpr double kNetworkFovDeg = 90.0;
+namespace colmapx {
 
 // An 8-bit BGR cv::Mat of size S x S -> (3, S, S) uint8 RGB tensor (stored compactly for datasets).
 torch::Tensor RgbTensorFromImage(const cv::Mat& bgr);

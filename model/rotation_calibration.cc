@@ -31,9 +31,19 @@ nlohmann::json SigmaCalibration::ToJson() const {
 SigmaCalibration SigmaCalibration::FromJson(const nlohmann::json& json) {
   SigmaCalibration calibration;
   if (json.is_null()) return calibration;
-  calibration.scale = json.at("scale").get<double>();
-  calibration.offset_deg = json.at("offset_deg").get<double>();
-  calibration.calibrated = json.value("calibrated", false);
+  try {
+    calibration.scale = json.at("scale").get<double>();
+    calibration.offset_deg = json.at("offset_deg").get<double>();
+    calibration.calibrated = json.value("calibrated", false);
+  } catch (const nlohmann::json::exception& error) {
+    throw std::invalid_argument(std::string("sigma_calibration: ") + error.what());
+  }
+  // sigma = scale * (disagreement + offset) must be a positive, finite number of degrees for every pair.
+  if (!(std::isfinite(calibration.scale) && calibration.scale > 0.0 && calibration.scale < 1e6))
+    throw std::invalid_argument("sigma_calibration: scale must be in (0, 1e6), not " + json.at("scale").dump());
+  if (!(std::isfinite(calibration.offset_deg) && calibration.offset_deg > 0.0 && calibration.offset_deg <= 360.0))
+    throw std::invalid_argument("sigma_calibration: offset_deg must be in (0, 360], not " +
+                                json.at("offset_deg").dump());
   return calibration;
 }
 

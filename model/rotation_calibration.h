@@ -22,7 +22,8 @@ struct SigmaCalibration {
 
   double SigmaDeg(double swap_disagreement_deg) const { return scale * (swap_disagreement_deg + offset_deg); }
   nlohmann::json ToJson() const;
-  static SigmaCalibration FromJson(const nlohmann::json& json);  // defaults when json is null
+  // The defaults when json is null; throws std::invalid_argument for a missing, mistyped or unusable value.
+  static SigmaCalibration FromJson(const nlohmann::json& json);
 };
 
 struct ReliabilityBin {

@@ -1,9 +1,8 @@
 #include "model/rotation_network_config.h"
 
 #include <stdexcept>
+#include <utility>
 #include <vector>
-
-#include "model/yaw_pitch_bins.h"
 
 namespace colmapx {
 
@@ -39,12 +38,28 @@ void RotationNetworkConfig::Check() const {
   const auto require = [](bool ok, const std::string& what) {
     if (!ok) throw std::invalid_argument("rotation network config: " + what);
   };
-  require(image_size > 0 && image_size % 16 == 0, "image_size must be a positive multiple of 16");
+  // The upper limits are far above any trained network's and keep a damaged sidecar from asking for
+  // gigabytes before the weights fail to load.
+  const auto in_range = [&](int value, int most, const std::string& name) {
+    require(value > 0 && value <= most, name + " must be in [1, " + std::to_string(most) + "], not " +
+                                            std::to_string(value));
+  };
+  in_range(image_size, kMaxImageSize, "image_size");
+  require(image_size % 16 == 0, "image_size must be a positive multiple of 16");
+  const std::pair<int, const char*> widths[] = {{stem_channels, "stem_channels"},     {feature_channels, "feature_channels"},
+                                                {model_dim, "model_dim"},             {decoder_ffn_dim, "decoder_ffn_dim"},
+                                                {encoder_ffn_dim, "encoder_ffn_dim"}, {head_hidden_dim, "head_hidden_dim"}};
+  for (const auto& [value, name] : widths) in_range(value, kMaxWidth, name);
+  const std::pair<int, const char*> counts[] = {{decoder0_layers, "decoder0_layers"}, {encoder_layers, "encoder_layers"},
+                                                {cascade_layers, "cascade_layers"},   {num_heads, "num_heads"}};
+  for (const auto& [value, name] : counts) in_range(value, kMaxLayers, name);
+  for (int k = 0; k < 3; ++k) {
+    in_range(stage_planes[k], kMaxWidth, "stage_planes");
+    in_range(stage_blocks[k], kMaxLayers, "stage_blocks");
+  }
   require(model_dim % 2 == 0, "model_dim must be even (two positional tables of model_dim / 2)");
-  require(num_heads > 0 && model_dim % num_heads == 0, "model_dim must be divisible by num_heads");
+  require(model_dim % num_heads == 0, "model_dim must be divisible by num_heads");
   require(dropout >= 0.0 && dropout < 1.0, "dropout must be in [0, 1)");
-  require(decoder0_layers > 0 && encoder_layers > 0 && cascade_layers > 0, "layer counts must be positive");
-  for (int k = 0; k < 3; ++k) require(stage_planes[k] > 0 && stage_blocks[k] > 0, "stage sizes must be positive");
   require(upsampling_stages >= 0 && upsampling_stages <= 2, "upsampling_stages must be 0, 1 or 2");
   require(head == "quaternion" || head == "yaw_pitch_bins",
           "head must be quaternion or yaw_pitch_bins, not '" + head + "'");

@@ -9,6 +9,14 @@
 
 namespace colmapx {
 
+// The field of view of the crops every network here is trained on and takes (the weights' sidecar records
+// it as input.fov_deg), degrees.
+constexpr double kNetworkFovDeg = 90.0;
+
+// Bins on either side of the most likely one that the yaw / pitch bins' sub-bin refinement averages over
+// (model/yaw_pitch_bins.h).
+constexpr int kYawPitchRefinementHalfWindow = 2;
+
 struct RotationNetworkConfig {
   std::string preset = "paper";
   int image_size = 128;  // input crops are image_size x image_size, 90 deg FoV
@@ -49,8 +57,10 @@ struct RotationNetworkConfig {
   static RotationNetworkConfig Compact();
   // Throws std::invalid_argument naming the preset when it is not "paper" or "compact".
   static RotationNetworkConfig FromPreset(const std::string& name);
-  // Throws std::invalid_argument for sizes that cannot work (e.g. model_dim not divisible by heads).
+  // Throws std::invalid_argument for sizes that cannot work (e.g. model_dim not divisible by heads) or are
+  // beyond the limits below.
   void Check() const;
+  static constexpr int kMaxImageSize = 1024, kMaxWidth = 8192, kMaxLayers = 64;
 
   // Every field by name (the weights sidecar stores this).
   nlohmann::json ToJson() const;

@@ -3,27 +3,11 @@
 #include "common/atomic_file.h"
 #include "model/network_input.h"
 
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <iomanip>
-#include <sstream>
 #include <stdexcept>
 
 namespace colmapx {
-namespace {
-
-constexpr const char* kFormat = "colmap-extended rotation network v1";
-constexpr const char* kDenseCorrVolFormat = "colmap-extended densecorrvol v1";
-
-}  // namespace
-
-std::string SidecarPath(const std::string& weights_path) { return weights_path + ".json"; }
-
-void WriteRotationSidecar(const std::string& weights_path, const nlohmann::json& sidecar) {
-  WriteFileAtomically(SidecarPath(weights_path), sidecar.dump(2) + "\n");
-}
-
 namespace {
 
 nlohmann::json InputNormalization(int image_size) {
@@ -47,20 +31,15 @@ void SaveModuleWithSidecar(Holder& network, const std::string& weights_path, con
   WriteRotationSidecar(weights_path, sidecar);
 }
 
-// The sidecar of `weights_path`, checked to be of `format` (described as `what` in errors).
-nlohmann::json ReadSidecar(const std::string& weights_path, const std::string& format, const std::string& what) {
-  const std::string sidecar_path = SidecarPath(weights_path);
+// The checked sidecar of `weights_path`, of the DenseCorrVol format or not as `densecorrvol` says.
+WeightsSidecar ReadSidecarOf(const std::string& weights_path, bool densecorrvol) {
   if (!std::filesystem::is_regular_file(weights_path))
     throw std::runtime_error(weights_path + ": no such weights file");
-  std::ifstream stream(sidecar_path);
-  if (!stream) throw std::runtime_error(sidecar_path + ": missing sidecar of the weights (preset and sizes)");
-  nlohmann::json sidecar;
-  try {
-    sidecar = nlohmann::json::parse(stream);
-  } catch (const nlohmann::json::exception& error) {
-    throw std::runtime_error(sidecar_path + ": not valid JSON: " + error.what());
+  WeightsSidecar sidecar = ReadWeightsSidecar(SidecarPath(weights_path));
+  if (sidecar.is_densecorrvol != densecorrvol) {
+    throw std::runtime_error(SidecarPath(weights_path) + ": not a colmap-extended " +
+                             (densecorrvol ? "DenseCorrVol" : "rotation network") + " sidecar");
   }
-  if (sidecar.value("format", "") != format) throw std::runtime_error(sidecar_path + ": not a " + what + " sidecar");
   return sidecar;
 }
 
@@ -79,7 +58,7 @@ void LoadModuleOrThrow(Holder& network, const std::string& weights_path, const s
 }  // namespace
 
 void SaveRotationWeights(RotationNetwork& network, const std::string& weights_path, nlohmann::json sidecar) {
-  sidecar["format"] = kFormat;
+  sidecar["format"] = kRotationNetworkSidecarFormat;
   sidecar["preset"] = network->config.preset;
   sidecar["config"] = network->config.ToJson();
   sidecar["input"] = InputNormalization(network->config.image_size);
@@ -87,23 +66,18 @@ void SaveRotationWeights(RotationNetwork& network, const std::string& weights_pa
 }
 
 LoadedRotationNetwork LoadRotationWeights(const std::string& weights_path, const std::string& expected_preset) {
-  LoadedRotationNetwork loaded;
-  loaded.sidecar = ReadSidecar(weights_path, kFormat, "colmap-extended rotation network");
-  const std::string preset = loaded.sidecar.value("preset", "");
+  const WeightsSidecar sidecar = ReadSidecarOf(weights_path, /*densecorrvol=*/false);
+  const std::string& preset = sidecar.network_config.preset;
   if (!expected_preset.empty() && preset != expected_preset) {
     throw std::runtime_error(weights_path + ": weights of preset '" + preset + "', expected '" + expected_preset + "'");
   }
-  try {
-    loaded.network = RotationNetwork(RotationNetworkConfig::FromJson(loaded.sidecar.at("config")));
-  } catch (const std::exception& error) {
-    throw std::runtime_error(SidecarPath(weights_path) + ": " + error.what());
-  }
+  LoadedRotationNetwork loaded{RotationNetwork(sidecar.network_config), sidecar.json};
   LoadModuleOrThrow(loaded.network, weights_path, preset);
   return loaded;
 }
 
 void SaveDenseCorrVolWeights(DenseCorrVolNetwork& network, const std::string& weights_path, nlohmann::json sidecar) {
-  sidecar["format"] = kDenseCorrVolFormat;
+  sidecar["format"] = kDenseCorrVolSidecarFormat;
   sidecar["preset"] = network->config.preset;
   sidecar["config"] = network->config.ToJson();
   sidecar["input"] = InputNormalization(network->config.backbone.image_size);
@@ -111,14 +85,9 @@ void SaveDenseCorrVolWeights(DenseCorrVolNetwork& network, const std::string& we
 }
 
 LoadedDenseCorrVol LoadDenseCorrVolWeights(const std::string& weights_path) {
-  LoadedDenseCorrVol loaded;
-  loaded.sidecar = ReadSidecar(weights_path, kDenseCorrVolFormat, "colmap-extended DenseCorrVol");
-  try {
-    loaded.network = DenseCorrVolNetwork(DenseCorrVolConfig::FromJson(loaded.sidecar.at("config")));
-  } catch (const std::exception& error) {
-    throw std::runtime_error(SidecarPath(weights_path) + ": " + error.what());
-  }
-  LoadModuleOrThrow(loaded.network, weights_path, loaded.sidecar.value("preset", ""));
+  const WeightsSidecar sidecar = ReadSidecarOf(weights_path, /*densecorrvol=*/true);
+  LoadedDenseCorrVol loaded{DenseCorrVolNetwork(sidecar.densecorrvol_config), sidecar.json};
+  LoadModuleOrThrow(loaded.network, weights_path, sidecar.densecorrvol_config.preset);
   return loaded;
 }
 
@@ -126,16 +95,7 @@ bool IsDenseCorrVolWeights(const std::string& weights_path) {
   std::ifstream stream(SidecarPath(weights_path));
   if (!stream) return false;
   const nlohmann::json sidecar = nlohmann::json::parse(stream, nullptr, /*allow_exceptions=*/false);
-  return sidecar.is_object() && sidecar.value("format", "") == kDenseCorrVolFormat;
-}
-
-double NetworkFovDeg(const nlohmann::json& sidecar) {
-  const nlohmann::json input = sidecar.value("input", nlohmann::json::object());
-  const double fov_deg = input.value("fov_deg", kNetworkFovDeg);
-  if (!(fov_deg > 0.0 && fov_deg < 180.0)) {
-    throw std::runtime_error("weights sidecar: input.fov_deg " + std::to_string(fov_deg) + " is not in (0, 180)");
-  }
-  return fov_deg;
+  return sidecar.is_object() && sidecar.contains("format") && sidecar.at("format") == kDenseCorrVolSidecarFormat;
 }
 
 }  // namespace colmapx

@@ -11,6 +11,7 @@
 
 #include "model/dense_correlation_network.h"
 #include "model/rotation_network.h"
+#include "model/weights_sidecar.h"
 
 namespace colmapx {
 
@@ -19,19 +20,13 @@ struct LoadedRotationNetwork {
   nlohmann::json sidecar;
 };
 
-std::string SidecarPath(const std::string& weights_path);
-
-// The field of view of the network's input crops (input.fov_deg of the sidecar; kNetworkFovDeg when the
-// sidecar predates the field), degrees. Throws std::runtime_error for a value outside (0, 180).
-double NetworkFovDeg(const nlohmann::json& sidecar);
-
 // Writes both files atomically (temporary names, then renames; the sidecar last). `sidecar` gets the config,
 // format and normalization added. Throws std::runtime_error naming the path.
 void SaveRotationWeights(RotationNetwork& network, const std::string& weights_path, nlohmann::json sidecar);
 
-// Throws std::runtime_error naming the file: missing weights or sidecar, a sidecar of another format, a
-// preset other than `expected_preset` (when not empty), or weights that do not load into the sidecar's
-// network (truncated, or another configuration). The network is returned in eval mode.
+// Throws std::runtime_error naming the file: missing weights, a sidecar that ReadWeightsSidecar refuses or
+// of the other network, a preset other than `expected_preset` (when not empty), or weights that do not load
+// into the sidecar's network (truncated, or another configuration). The network is returned in eval mode.
 LoadedRotationNetwork LoadRotationWeights(const std::string& weights_path, const std::string& expected_preset = "");
 
 struct LoadedDenseCorrVol {
@@ -47,8 +42,5 @@ LoadedDenseCorrVol LoadDenseCorrVolWeights(const std::string& weights_path);
 // Whether the sidecar of `weights_path` names the DenseCorrVol format (false when it is missing or
 // unreadable: loading then reports what is wrong).
 bool IsDenseCorrVolWeights(const std::string& weights_path);
-
-// Rewrites only the sidecar (e.g. after calibrating the uncertainty), atomically.
-void WriteRotationSidecar(const std::string& weights_path, const nlohmann::json& sidecar);
 
 }  // namespace colmapx

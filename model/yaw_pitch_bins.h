@@ -6,10 +6,9 @@
 
 #include <torch/torch.h>
 
-namespace colmapx {
+#include "model/rotation_network_config.h"  // kYawPitchRefinementHalfWindow
 
-// Bins on either side of the most likely one that the sub-bin refinement averages over.
-constexpr int kYawPitchRefinementHalfWindow = 2;
+namespace colmapx {
 
 // Class labels (B, 3) of (yaw2 - yaw1 wrapped to [-180, 180), pitch1, pitch2) from views (B, 4) in degrees
 // (yaw1, pitch1, yaw2, pitch2): with n bins, bin k covers [k, k + 1) * 360 / n - 180 degrees.

@@ -58,75 +58,126 @@ Eigen::MatrixXd SolveNormalEquations(const Eigen::SparseMatrix<double>& H, const
   return solution;
 }
 
-// The error rotation of an edge, M = R_j R_i^T R_ij^T, as an angle-axis vector.
-Eigen::Vector3d EdgeError(const RelativeRotationEdge& edge, const Rotations& rotations) {
-  const Eigen::Matrix3d M =
-      rotations.at(edge.image_id2) * rotations.at(edge.image_id1).transpose() * edge.cam2_from_cam1.transpose();
-  return AngleAxisFromRotationMatrix(M);
-}
+// The linearized system of one step, d_j - Q_e d_i = b_e over the active edges with weights w_e, in
+// index form: i / j are the free indices of the edge's images (-1 for a gauge).
+struct LinearizedEdge {
+  int i = -1, j = -1;
+  double w = 0.0;
+  Eigen::Matrix3d Q;
+  Eigen::Vector3d b;
+};
 
-// One Gauss-Newton step of sum_e w_e |log(R_j R_i^T R_ij^T)|^2 with left updates R <- Exp(d) R:
-// d_j - Q d_i = -log(M), Q = R_j R_i^T. Returns the mean |d| over free images.
-double LinearizedStep(const std::vector<RelativeRotationEdge>& edges, const std::vector<size_t>& active,
-                      const std::vector<double>& weights, const std::unordered_map<ImageId, int>& free_index,
-                      int max_direct_images, Rotations* rotations) {
-  const int n = static_cast<int>(free_index.size());
-  if (n == 0) return 0.0;
+// Normal equations assembled into a sparse matrix and factored: exact, for small graphs (and chains, on
+// which conjugate gradients converge slowly).
+Eigen::VectorXd SolveDirect(const std::vector<LinearizedEdge>& system, const Eigen::VectorXd& gradient, int n) {
   std::vector<Eigen::Triplet<double>> triplets;
-  Eigen::VectorXd gradient = Eigen::VectorXd::Zero(3 * n);
   const auto add_block = [&](int row, int col, const Eigen::Matrix3d& block) {
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 3; ++c) triplets.emplace_back(3 * row + r, 3 * col + c, block(r, c));
   };
-  for (size_t k = 0; k < active.size(); ++k) {
-    const RelativeRotationEdge& edge = edges[active[k]];
-    const double w = weights[k];
-    const Eigen::Matrix3d Q = rotations->at(edge.image_id2) * rotations->at(edge.image_id1).transpose();
-    const Eigen::Vector3d b = -EdgeError(edge, *rotations);
-    const int i = free_index.count(edge.image_id1) ? free_index.at(edge.image_id1) : -1;
-    const int j = free_index.count(edge.image_id2) ? free_index.at(edge.image_id2) : -1;
-    if (i >= 0) {
-      add_block(i, i, w * Eigen::Matrix3d::Identity());
-      gradient.segment<3>(3 * i) -= w * Q.transpose() * b;
-    }
-    if (j >= 0) {
-      add_block(j, j, w * Eigen::Matrix3d::Identity());
-      gradient.segment<3>(3 * j) += w * b;
-    }
-    if (i >= 0 && j >= 0) {
-      add_block(i, j, -w * Q.transpose());
-      add_block(j, i, -w * Q);
+  for (const LinearizedEdge& edge : system) {
+    if (edge.i >= 0) add_block(edge.i, edge.i, edge.w * Eigen::Matrix3d::Identity());
+    if (edge.j >= 0) add_block(edge.j, edge.j, edge.w * Eigen::Matrix3d::Identity());
+    if (edge.i >= 0 && edge.j >= 0) {
+      add_block(edge.i, edge.j, -edge.w * edge.Q.transpose());
+      add_block(edge.j, edge.i, -edge.w * edge.Q);
     }
   }
   for (int k = 0; k < 3 * n; ++k) triplets.emplace_back(k, k, 1e-12);  // keeps isolated blocks solvable
   Eigen::SparseMatrix<double> H(3 * n, 3 * n);
   H.setFromTriplets(triplets.begin(), triplets.end());
-  const Eigen::VectorXd step = SolveNormalEquations(H, gradient, max_direct_images);
-  double total = 0.0;
-  for (const auto& [id, index] : free_index) {
-    const Eigen::Vector3d d = step.segment<3>(3 * index);
-    total += d.norm();
-    rotations->at(id) = RotationMatrixFromAngleAxis(d) * rotations->at(id);
-  }
-  return total / n;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(H);
+  if (solver.info() != Eigen::Success) throw std::runtime_error("rotation averaging: factorization failed");
+  return solver.solve(gradient);
 }
 
-// Iteratively reweighted least squares with weight(normalized residual) * 1 / sigma^2.
-void ReweightedStage(const std::vector<RelativeRotationEdge>& edges, const std::vector<size_t>& active,
-                     const std::unordered_map<ImageId, int>& free_index, int max_iterations,
-                     const RotationAveragingOptions& options, const std::function<double(double)>& weight_of_normalized,
-                     Rotations* rotations) {
-  std::vector<double> weights(active.size());
+// The same normal equations by conjugate gradients without assembling them: H x is accumulated edge by edge
+// (two 3x3 products each), preconditioned by H's diagonal blocks, which are (sum of w) I. Assembling H
+// (36 entries per edge, sorted) cost far more than the solve on large graphs.
+Eigen::VectorXd SolveMatrixFree(const std::vector<LinearizedEdge>& system, const Eigen::VectorXd& gradient, int n,
+                                double relative_tolerance) {
+  Eigen::VectorXd diagonal = Eigen::VectorXd::Constant(n, 1e-12);
+  for (const LinearizedEdge& edge : system) {
+    if (edge.i >= 0) diagonal[edge.i] += edge.w;
+    if (edge.j >= 0) diagonal[edge.j] += edge.w;
+  }
+  const auto multiply = [&](const Eigen::VectorXd& x, Eigen::VectorXd* y) {
+    for (int k = 0; k < n; ++k) y->segment<3>(3 * k) = diagonal[k] * x.segment<3>(3 * k);
+    for (const LinearizedEdge& edge : system) {
+      if (edge.i < 0 || edge.j < 0) continue;
+      y->segment<3>(3 * edge.i).noalias() -= edge.w * (edge.Q.transpose() * x.segment<3>(3 * edge.j));
+      y->segment<3>(3 * edge.j).noalias() -= edge.w * (edge.Q * x.segment<3>(3 * edge.i));
+    }
+  };
+  const auto precondition = [&](const Eigen::VectorXd& r, Eigen::VectorXd* z) {
+    for (int k = 0; k < n; ++k) z->segment<3>(3 * k) = r.segment<3>(3 * k) / diagonal[k];
+  };
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(3 * n), r = gradient, z(3 * n), p(3 * n), Hp(3 * n);
+  precondition(r, &z);
+  p = z;
+  double rz = r.dot(z);
+  const double tolerance = relative_tolerance * gradient.norm();
+  for (int iteration = 0; iteration < 5000 && r.norm() > tolerance; ++iteration) {
+    multiply(p, &Hp);
+    const double alpha = rz / p.dot(Hp);
+    x += alpha * p;
+    r -= alpha * Hp;
+    precondition(r, &z);
+    const double rz_next = r.dot(z);
+    p = z + (rz_next / rz) * p;
+    rz = rz_next;
+  }
+  return x;
+}
+
+// The active edges of a pass over dense image indices, and each image's index among the free ones (-1 for
+// a gauge): the stages below run on these instead of maps keyed by image id.
+struct DenseGraph {
+  struct Edge {
+    int image1 = 0, image2 = 0;
+    const Eigen::Matrix3d* cam2_from_cam1 = nullptr;
+    double sigma_rad = 0.0;
+  };
+  std::vector<Edge> edges;
+  std::vector<int> free_of;
+  int num_free = 0;
+};
+
+// Iteratively reweighted least squares with weight(normalized residual) / sigma^2. Each iteration is one
+// Gauss-Newton step of sum_e w_e |log(R_j R_i^T R_ij^T)|^2 with left updates R <- Exp(d) R:
+// d_j - Q d_i = -log(M), Q = R_j R_i^T; the stage ends when the mean |d| over free images is below
+// step_convergence_rad. `cg_tolerance`: relative residual at which conjugate gradients stop.
+void ReweightedStage(const DenseGraph& graph, int max_iterations, const RotationAveragingOptions& options,
+                     const std::function<double(double)>& weight_of_normalized, double cg_tolerance,
+                     std::vector<Eigen::Matrix3d>* rotations) {
+  const int n = graph.num_free;
+  if (n == 0) return;
+  std::vector<LinearizedEdge> system(graph.edges.size());
   for (int iteration = 0; iteration < max_iterations; ++iteration) {
-    for (size_t k = 0; k < active.size(); ++k) {
-      const RelativeRotationEdge& edge = edges[active[k]];
-      const double normalized = EdgeError(edge, *rotations).norm() / edge.sigma_rad;
-      weights[k] = weight_of_normalized(normalized) / (edge.sigma_rad * edge.sigma_rad);
+    Eigen::VectorXd gradient = Eigen::VectorXd::Zero(3 * n);
+    for (size_t k = 0; k < graph.edges.size(); ++k) {
+      const DenseGraph::Edge& edge = graph.edges[k];
+      LinearizedEdge& linear = system[k];
+      linear.Q = (*rotations)[edge.image2] * (*rotations)[edge.image1].transpose();
+      linear.b = -AngleAxisFromRotationMatrix(linear.Q * edge.cam2_from_cam1->transpose());
+      linear.w = weight_of_normalized(linear.b.norm() / edge.sigma_rad) / (edge.sigma_rad * edge.sigma_rad);
+      linear.i = graph.free_of[edge.image1];
+      linear.j = graph.free_of[edge.image2];
+      if (linear.i >= 0) gradient.segment<3>(3 * linear.i) -= linear.w * linear.Q.transpose() * linear.b;
+      if (linear.j >= 0) gradient.segment<3>(3 * linear.j) += linear.w * linear.b;
     }
-    if (LinearizedStep(edges, active, weights, free_index, options.max_direct_solver_images, rotations) <
-        options.step_convergence_rad) {
-      break;
+    const Eigen::VectorXd step = n <= options.max_direct_solver_images
+                                     ? SolveDirect(system, gradient, n)
+                                     : SolveMatrixFree(system, gradient, n, cg_tolerance);
+    double total = 0.0;
+    for (size_t image = 0; image < rotations->size(); ++image) {
+      const int index = graph.free_of[image];
+      if (index < 0) continue;
+      const Eigen::Vector3d d = step.segment<3>(3 * index);
+      total += d.norm();
+      (*rotations)[image] = RotationMatrixFromAngleAxis(d) * (*rotations)[image];
     }
+    if (total / n < options.step_convergence_rad) break;
   }
 }
 
@@ -168,10 +219,13 @@ void RefineWithCeres(const std::vector<RelativeRotationEdge>& edges, const std::
   for (auto& [id, q] : quaternions) rotations->at(id) = Eigen::Quaterniond(q).normalized().toRotationMatrix();
 }
 
-// One full pass on the active edges: components, tree, L1, Geman-McClure, Ceres.
+// One pass of the linearized stages on the active edges. Without `warm_start`: components, spanning tree,
+// L1, Geman-McClure. With it (the previous pass's rotations, outliers since removed): Geman-McClure from
+// there, the gauges kept where their component still holds them.
 Rotations SolvePass(const std::vector<RelativeRotationEdge>& edges, const std::vector<size_t>& active,
                     const std::vector<ImageId>& images, const RotationAveragingOptions& options,
-                    const Rotations& initial, ConnectedComponents* components, std::vector<ImageId>* gauges) {
+                    const Rotations& initial, const Rotations* warm_start, ConnectedComponents* components,
+                    std::vector<ImageId>* gauges) {
   std::vector<std::pair<ImageId, ImageId>> links;
   std::vector<RelativeRotationEdge> active_edges;
   for (const size_t e : active) {
@@ -179,22 +233,51 @@ Rotations SolvePass(const std::vector<RelativeRotationEdge>& edges, const std::v
     active_edges.push_back(edges[e]);
   }
   *components = FindConnectedComponents(images, links);
-  Rotations rotations = InitializeRotationsFromSpanningTree(active_edges, *components, initial, gauges);
-
-  std::unordered_map<ImageId, int> free_index;
-  for (const ImageId id : images) {
-    if (std::find(gauges->begin(), gauges->end(), id) == gauges->end()) {
-      free_index.emplace(id, static_cast<int>(free_index.size()));
+  Rotations rotations;
+  if (warm_start) {
+    // A component that lost its gauge to the outlier rejection gets a new one; its warm rotations are
+    // carried into that gauge's frame (cam_from_world * G), so that a given initial rotation still holds.
+    Rotations gauge_rotations = initial;
+    for (const ImageId gauge : *gauges) gauge_rotations.emplace(gauge, warm_start->at(gauge));
+    const Rotations tree = InitializeRotationsFromSpanningTree(active_edges, *components, gauge_rotations, gauges);
+    rotations = *warm_start;
+    for (const ImageId gauge : *gauges) {
+      const Eigen::Matrix3d G = warm_start->at(gauge).transpose() * tree.at(gauge);
+      for (const ImageId id : components->components[components->component_of.at(gauge)]) {
+        rotations.at(id) = warm_start->at(id) * G;
+      }
     }
+  } else {
+    rotations = InitializeRotationsFromSpanningTree(active_edges, *components, initial, gauges);
   }
-  ReweightedStage(
-      edges, active, free_index, options.max_num_l1_iterations, options,
-      [](double r) { return 1.0 / std::max(r, 1e-2); }, &rotations);
+
+  // `images` is sorted: an image's dense index is its position there.
+  const auto dense = [&](ImageId id) {
+    return static_cast<int>(std::lower_bound(images.begin(), images.end(), id) - images.begin());
+  };
+  DenseGraph graph;
+  graph.free_of.assign(images.size(), 0);
+  for (const ImageId gauge : *gauges) graph.free_of[dense(gauge)] = -1;
+  for (int& index : graph.free_of) index = index < 0 ? -1 : graph.num_free++;
+  for (const size_t e : active) {
+    graph.edges.push_back({dense(edges[e].image_id1), dense(edges[e].image_id2), &edges[e].cam2_from_cam1,
+                           edges[e].sigma_rad});
+  }
+  std::vector<Eigen::Matrix3d> dense_rotations;
+  for (const ImageId id : images) dense_rotations.push_back(rotations.at(id));
+
+  // The L1 stage's weights span orders of magnitude, and its steps only need to head the right way: a
+  // loose tolerance there, a tight one where the robust stage converges.
+  if (!warm_start) {
+    ReweightedStage(
+        graph, options.max_num_l1_iterations, options, [](double r) { return 1.0 / std::max(r, 1e-2); }, 1e-3,
+        &dense_rotations);
+  }
   const double c2 = options.robust_scale_sigmas * options.robust_scale_sigmas;
   ReweightedStage(
-      edges, active, free_index, options.max_num_robust_iterations, options,
-      [c2](double r) { return std::pow(c2 / (c2 + r * r), 2); }, &rotations);
-  if (options.refine_with_ceres) RefineWithCeres(edges, active, *gauges, options, &rotations);
+      graph, options.max_num_robust_iterations, options, [c2](double r) { return std::pow(c2 / (c2 + r * r), 2); },
+      1e-8, &dense_rotations);
+  for (size_t k = 0; k < images.size(); ++k) rotations.at(images[k]) = dense_rotations[k];
   return rotations;
 }
 
@@ -233,8 +316,9 @@ RotationAveragingResult AverageRotations(const std::vector<RelativeRotationEdge>
   std::iota(active.begin(), active.end(), 0);
   RotationAveragingResult result;
   for (int pass = 0; pass < 2; ++pass) {
-    result.cam_from_world =
-        SolvePass(edges, active, images, options, initial_cam_from_world, &result.components, &result.gauge_image_ids);
+    const Rotations previous = std::move(result.cam_from_world);
+    result.cam_from_world = SolvePass(edges, active, images, options, initial_cam_from_world,
+                                      pass == 0 ? nullptr : &previous, &result.components, &result.gauge_image_ids);
     std::vector<size_t> inliers;
     for (const size_t e : active) {
       const double threshold =
@@ -250,6 +334,8 @@ RotationAveragingResult AverageRotations(const std::vector<RelativeRotationEdge>
       result.components = FindConnectedComponents(images, links);
     }
   }
+  // Ceres once, on the final inliers: the linearized passes have found them and are close to the optimum.
+  if (options.refine_with_ceres) RefineWithCeres(edges, active, result.gauge_image_ids, options, &result.cam_from_world);
   result.edge_is_inlier.assign(edges.size(), false);
   for (const size_t e : active) result.edge_is_inlier[e] = true;
   result.edge_residual_deg.resize(edges.size());

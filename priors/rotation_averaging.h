@@ -1,10 +1,10 @@
 // Global rotation averaging over a view graph with per-edge uncertainties:
 //   1. maximum-spanning-tree initialization (most certain edges first), one tree per component;
-//   2. robust linearized stages, each solved with sparse Cholesky on the sigma-weighted system:
-//      an L1 stage (IRLS on |r| / sigma) and a Geman-McClure stage;
-//   3. a Ceres refinement of log(R_j R_i^T R_ij^T) / sigma with a Cauchy loss;
-//   4. outlier rejection (residual above max(max_edge_error_deg, outlier_sigma_multiple * sigma)) and a
-//      second pass on the inliers.
+//   2. robust linearized stages on the sigma-weighted system (sparse Cholesky on small graphs, matrix-free
+//      conjugate gradients on large ones): an L1 stage (IRLS on |r| / sigma) and a Geman-McClure stage;
+//   3. outlier rejection (residual above max(max_edge_error_deg, outlier_sigma_multiple * sigma)) and a
+//      second Geman-McClure pass on the inliers, from the first pass's rotations;
+//   4. a Ceres refinement of log(R_j R_i^T R_ij^T) / sigma with a Cauchy loss, on the final inliers.
 // Each connected component keeps one gauge image fixed (identity, or its given initial rotation).
 #pragma once
 

@@ -12,9 +12,11 @@ command -v clang++ >/dev/null || { echo "fuzz.sh: needs clang++ (Debian clang; s
 cmake -S "$repo/tests/fuzz" -B "$build" -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
 cmake --build "$build"
 "$build/fuzz_seed_writer" "$build/seeds"
+mkdir -p "$build/seeds/fuzz_weights_sidecar"
+find "$repo/model/weights" -name '*.pt.json' -exec cp {} "$build/seeds/fuzz_weights_sidecar/" \;
 targets=("$@")
 if [[ ${#targets[@]} -eq 0 ]]; then
-  mapfile -t targets < <(cd "$build" && ls fuzz_prior_* fuzz_image_pair_list fuzz_pair_manifest fuzz_panorama_csv)
+  mapfile -t targets < <(cd "$build" && ls fuzz_prior_* fuzz_image_pair_list fuzz_pair_manifest fuzz_panorama_csv fuzz_weights_sidecar)
 fi
 printf '| target | seconds | executions | crashes |\n|---|---:|---:|---:|\n' >"$build/results.md"
 status=0

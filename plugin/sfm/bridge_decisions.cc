@@ -142,6 +142,28 @@ std::unordered_map<ImageId, int> BridgeDecisions::GroupOfImage() const {
   return group_of_image;
 }
 
+namespace {
+
+// Why a group has no pair to the bridged part: none at all, or only network priors that were left out
+// because failed matching contradicts them (ViewGraph::contradicted_priors).
+std::string NoLinkReason(const ViewGraph& graph, const std::unordered_map<ImageId, Eigen::Matrix3d>& cam_from_bridged,
+                         const CameraGroup& group) {
+  const auto in_group = [&](ImageId id) {
+    return std::binary_search(group.image_ids.begin(), group.image_ids.end(), id);
+  };
+  int contradicted = 0;
+  for (const ContradictedPrior& prior : graph.contradicted_priors) {
+    contradicted += (in_group(prior.image_id1) && cam_from_bridged.count(prior.image_id2)) ||
+                    (in_group(prior.image_id2) && cam_from_bridged.count(prior.image_id1));
+  }
+  if (contradicted == 0) return "no image pair links it to the bridged part";
+  return "its only links to the bridged part were " + std::to_string(contradicted) +
+         " network priors that claim overlap where matching found none (left out; "
+         "--ViewGraph.drop_contradicted_priors 0 keeps them)";
+}
+
+}  // namespace
+
 BridgeDecisions DecideBridges(const std::vector<SparseModel>& models, const ViewGraph& graph,
                               const RotationAveragingResult& rotations, const BridgeDecisionOptions& options) {
   BridgeDecisions bridges;
@@ -163,7 +185,7 @@ BridgeDecisions DecideBridges(const std::vector<SparseModel>& models, const View
       std::vector<CrossPairRotation> pairs;
       CollectCrossPairs(graph, cam_from_bridged, bridges.groups[g], &pairs, &decision.pair_edges);
       if (pairs.empty()) {
-        decision.reason = "no image pair links it to the bridged part";
+        decision.reason = NoLinkReason(graph, cam_from_bridged, bridges.groups[g]);
         continue;
       }
       decision.consensus = CombineCrossPairRotations(pairs, options.consensus);

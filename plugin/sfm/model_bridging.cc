@@ -6,12 +6,14 @@
 #include <stdexcept>
 
 #include "base/database.h"
+#include "common/defaults.h"
 #include "common/option_checks.h"
 #include "common/rotation_conventions.h"
 #include "common/units.h"
 #include "feature/utils.h"
 #include "plugin/sfm/bridge_placement_strategies.h"
 #include "plugin/sfm/colmap_database.h"
+#include "plugin/sfm/verified_pairs.h"
 
 namespace colmapx {
 namespace {
@@ -64,6 +66,27 @@ void BuildReconstruction(const std::string& database_path, const BridgePlacement
   result->all_co_located = spread < 1e-9;
 }
 
+// Without a sparse model the only placement is a pure rotation about one centre (a tripod or a panorama
+// head). A failed mapper on a scene with baseline must not become a model whose every image is "registered",
+// so it is refused unless COLMAP's verification saw (almost) no baseline.
+constexpr double kMinPureRotationFraction = 0.9;
+
+void RequirePureRotationScene(const std::string& database_path, const std::string& models_path) {
+  int with_rotation = 0, pure_rotation = 0;
+  for (const TwoViewPair& pair : ReadTwoViewPairs(database_path)) {
+    if (!IsVerifiedPair(pair, kMinNumVerifiedInliers) || !HasMetricRotation(pair.config)) continue;
+    ++with_rotation;
+    pure_rotation += IsPureRotationConfiguration(pair.config);
+  }
+  if (with_rotation > 0 && pure_rotation >= kMinPureRotationFraction * with_rotation) return;
+  throw std::runtime_error(
+      models_path + ": holds no sparse model, and only " + std::to_string(pure_rotation) + " of the " +
+      std::to_string(with_rotation) + " verified pairs of " + database_path +
+      " are a pure rotation (PANORAMIC or PLANAR_OR_PANORAMIC; at least " +
+      std::to_string(static_cast<int>(100 * kMinPureRotationFraction)) +
+      " % are needed to place every camera at one centre): run the mapper first, or bridged_reconstructor");
+}
+
 }  // namespace
 
 void ModelBridgingOptions::Check() const {
@@ -98,6 +121,7 @@ BridgingResult BridgeModels(const std::string& database_path, const std::string&
   std::stable_sort(models.begin(), models.end(), [](const SparseModel& a, const SparseModel& b) {
     return a.registered_image_ids.size() > b.registered_image_ids.size();
   });
+  if (models.empty()) RequirePureRotationScene(database_path, models_path);
   BridgingResult result;
   result.graph = BuildViewGraph(database_path, models, options.view_graph);
   if (result.graph.edges.empty()) {

@@ -1,9 +1,14 @@
 #include "plugin/sfm/sparse_model_files.h"
 
+#include <cmath>
+#include <cstdlib>
 #include <fstream>
+#include <limits>
+#include <sstream>
 #include <stdexcept>
 #include <unordered_map>
 #include <unordered_set>
+#include <vector>
 
 #include "base/camera_models.h"
 
@@ -128,6 +133,41 @@ void CheckPoints(const fs::path& path, const std::unordered_map<colmap::image_t,
   }
 }
 
+// COLMAP's text reader CHECK-aborts on an unknown camera model name and on a parameter count that does not
+// fit the model; its other failures are exceptions that ReadSparseModel reports.
+void CheckCamerasText(const fs::path& path) {
+  std::ifstream file(path);
+  if (!file) throw std::runtime_error(path.string() + ": cannot read");
+  std::unordered_set<colmap::camera_t> ids;
+  std::string line;
+  for (int number = 1; std::getline(file, line); ++number) {
+    const size_t first = line.find_first_not_of(" \t\r\n");
+    if (first == std::string::npos || line[first] == '#') continue;  // as COLMAP, after trimming
+    const auto fail = [&](const std::string& problem) {
+      throw std::runtime_error(path.string() + ":" + std::to_string(number) + ": " + problem +
+                               "; not a COLMAP cameras.txt line (CAMERA_ID MODEL WIDTH HEIGHT PARAMS[])");
+    };
+    std::istringstream fields(line);
+    long long id = 0, width = 0, height = 0;
+    std::string model;
+    if (!(fields >> id >> model >> width >> height)) fail("expected CAMERA_ID MODEL WIDTH HEIGHT");
+    if (id < 0 || id > std::numeric_limits<colmap::camera_t>::max()) fail("camera id " + std::to_string(id));
+    if (width <= 0 || height <= 0) fail("image size " + std::to_string(width) + "x" + std::to_string(height));
+    if (!colmap::ExistsCameraModelWithName(model)) fail("no camera model named '" + model + "'");
+    std::vector<double> params;
+    for (std::string value; fields >> value;) {
+      char* end = nullptr;
+      params.push_back(std::strtod(value.c_str(), &end));
+      if (*end != '\0' || !std::isfinite(params.back())) fail("parameter '" + value + "' is not a finite number");
+    }
+    const size_t expected = colmap::CameraModelNumParams(colmap::CameraModelNameToId(model));
+    if (params.size() != expected) {
+      fail(model + " has " + std::to_string(expected) + " parameters, not " + std::to_string(params.size()));
+    }
+    if (!ids.insert(static_cast<colmap::camera_t>(id)).second) fail("camera " + std::to_string(id) + " appears twice");
+  }
+}
+
 bool HoldsAll(const fs::path& folder, const std::string& extension) {
   for (const char* name : {"cameras", "images", "points3D"}) {
     if (!fs::is_regular_file(folder / (name + extension))) return false;
@@ -143,7 +183,9 @@ void CheckSparseModelFiles(const fs::path& folder) {
     std::unordered_set<colmap::point3D_t> point_ids;
     const auto num_points2D = CheckImages(folder / "images.bin", cameras, &point_ids);
     CheckPoints(folder / "points3D.bin", num_points2D, point_ids);
-  } else if (!HoldsAll(folder, ".txt")) {
+  } else if (HoldsAll(folder, ".txt")) {
+    CheckCamerasText(folder / "cameras.txt");
+  } else {
     throw std::runtime_error(folder.string() +
                              ": not a sparse model (it needs cameras, images and points3D, all .bin or all .txt)");
   }

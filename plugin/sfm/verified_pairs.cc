@@ -24,6 +24,10 @@ bool IsVerifiedPair(const TwoViewPair& pair, int min_num_inliers) {
   return IsVerifiedConfiguration(pair.config) && pair.num_inliers >= min_num_inliers;
 }
 
+bool IsPureRotationConfiguration(int config) {
+  return config == colmap::TwoViewGeometry::PANORAMIC || config == colmap::TwoViewGeometry::PLANAR_OR_PANORAMIC;
+}
+
 std::vector<TwoViewPair> ReadTwoViewPairs(const std::string& database_path) {
   const SqliteHandle database = OpenSqliteForReading(database_path);
   sqlite3* handle = database.get();

@@ -22,6 +22,8 @@ bool IsVerifiedConfiguration(int config);
 // A relative rotation with metric meaning: CALIBRATED, PLANAR, PANORAMIC or PLANAR_OR_PANORAMIC.
 bool HasMetricRotation(int config);
 bool IsVerifiedPair(const TwoViewPair& pair, int min_num_inliers);
+// What COLMAP's verification says of a pair seen from one centre: PANORAMIC or PLANAR_OR_PANORAMIC.
+bool IsPureRotationConfiguration(int config);
 
 // Every row of the database's two_view_geometries (inlier count and configuration only, not the matches),
 // read without modifying the database. Throws std::runtime_error naming the database.

@@ -55,6 +55,21 @@ std::string PriorRow(long long pair_id, int id1, int id2, const std::string& qua
 
 long long PairId(int id1, int id2) { return static_cast<long long>(colmap::Database::kMaxNumImages) * id1 + id2; }
 
+// Rewrites the binary model of `folder` as text, with `edit` applied to every camera line of cameras.txt.
+void RewriteCamerasText(const fs::path& folder, const std::function<void(std::string*)>& edit) {
+  colmap::Reconstruction model;
+  model.Read(folder.string());
+  for (const char* name : {"cameras.bin", "images.bin", "points3D.bin"}) fs::remove(folder / name);
+  model.WriteText(folder.string());
+  std::ifstream input(folder / "cameras.txt");
+  std::string text;
+  for (std::string line; std::getline(input, line);) {
+    if (!line.empty() && line[0] != '#') edit(&line);
+    text += line + "\n";
+  }
+  WriteBytes(folder / "cameras.txt", text);
+}
+
 class BadInput : public ::testing::Test {
  protected:
   // A database with three images (one camera), the images, one binary model of images 1 and 2, and one export;
@@ -136,6 +151,15 @@ TEST_F(BadInput, DamagedModelFilesAreNamedNeverAborted) {
          const int model_id = 99;
          file.write(reinterpret_cast<const char*>(&model_id), sizeof(model_id));
        }},
+      {"unknown camera model name in cameras.txt", "no camera model named 'PINHOLE_99'",
+       [](const fs::path& ws) { RewriteCamerasText(ws / "sparse/0", [](std::string* line) {
+           const size_t model = line->find(' ') + 1;
+           line->replace(model, line->find(' ', model) - model, "PINHOLE_99");
+         }); }},
+      {"a parameter missing in cameras.txt", "parameters, not",
+       [](const fs::path& ws) { RewriteCamerasText(ws / "sparse/0", [](std::string* line) {
+           line->erase(line->rfind(' '));
+         }); }},
   };
   std::vector<BadInputCase> cases;
   for (const auto& [what, expected, damage] : damages) {
@@ -256,6 +280,23 @@ TEST_F(BadInput, MissingOrEmptyImageFoldersAreRefusedBeforeWork) {
              cv::imwrite((ws / "images" / "cut.jpg").string(), image);
              fs::resize_file(ws / "images" / "cut.jpg", fs::file_size(ws / "images" / "cut.jpg") / 2);
            }}});
+}
+
+// Without a sparse model the bridger could only put every camera at one centre: refused when COLMAP's
+// verification saw baseline (here every verified pair CALIBRATED), as after a mapper that failed.
+TEST_F(BadInput, NoSparseModelOfASceneWithBaselineIsRefused) {
+  const auto no_model_and_pairs_with_baseline = [](const fs::path& ws) {
+    fs::remove_all(ws / "sparse" / "0");
+    for (const auto& [id1, id2] : {std::pair{1, 2}, {1, 3}, {2, 3}}) {
+      ExecuteSql(ws / "database.db",
+                 "INSERT INTO two_view_geometries (pair_id, rows, cols, data, config, F, E, H) VALUES (" +
+                     std::to_string(PairId(id1, id2)) +
+                     ", 40, 2, zeroblob(320), 2, zeroblob(72), zeroblob(72), zeroblob(72));");
+    }
+  };
+  Expect({{"no model, calibrated pairs",
+           "model_bridger --database_path {db} --image_path {images} --input_path {models} --output_path {ws}/b",
+           "only 0 of the 3 verified pairs", no_model_and_pairs_with_baseline}});
 }
 
 // The commands that only read the database open it read-only: a database written by stock COLMAP (no

@@ -30,6 +30,9 @@ add_fuzz_target(fuzz_pair_manifest fuzz_pair_manifest.cc ${root}/model/pair_mani
                 ${root}/model/panorama_crops.cc ${root}/common/rotation_conventions.cc)
 add_fuzz_target(fuzz_panorama_csv fuzz_panorama_csv.cc ${root}/model/panorama_list.cc ${root}/model/panorama_pairs.cc
                 ${root}/model/panorama_crops.cc ${root}/common/rotation_conventions.cc)
+add_fuzz_target(fuzz_weights_sidecar fuzz_weights_sidecar.cc ${root}/model/weights_sidecar.cc
+                ${root}/model/dense_correlation_config.cc ${root}/model/rotation_network_config.cc
+                ${root}/model/rotation_calibration.cc ${root}/common/atomic_file.cc)
 
 # The seed corpus, from the project's own writers (a plain program: no fuzzer main).
 add_executable(fuzz_seed_writer fuzz_seed_writer.cc ${prior_sources} ${root}/model/pair_manifest.cc

@@ -1,5 +1,6 @@
 // Image reading with errors that name the file, and HDR tone mapping.
 #include <filesystem>
+#include <fstream>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
@@ -38,6 +39,17 @@ TEST(ImageIo, BadImagesGiveErrorsNamingTheFile) {
   ExpectErrorMentions([&] { ReadColorImage(deep); }, {"deep.png", "16-bit"});
   EXPECT_EQ(ReadColorImage(good).type(), CV_8UC3);
   ExpectErrorMentions([&] { ReadPanorama(good); }, {"good.png", "equirectangular"});
+  // Each reader names what it takes: a photo for the network is never an EXR, a panorama may be.
+  const std::string text = (folder / "notes.png").string();
+  std::ofstream(text) << "not an image\n";
+  try {
+    ReadColorImage(text);
+    ADD_FAILURE() << "a text file was read as an image";
+  } catch (const std::runtime_error& error) {
+    EXPECT_NE(std::string(error.what()).find("notes.png: not a readable image (an 8-bit PNG"), std::string::npos);
+    EXPECT_EQ(std::string(error.what()).find("EXR"), std::string::npos) << error.what();
+  }
+  ExpectErrorMentions([&] { ReadPanorama(text); }, {"notes.png", "EXR or a KTX cube map"});
 }
 
 TEST(ImageIo, ToneMappingIsMonotoneAndClampsNegatives) {

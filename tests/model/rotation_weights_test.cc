@@ -1,9 +1,12 @@
-// Weights + sidecar: bit-identical reload, wrong preset and truncated files refused.
+// Weights + sidecar: bit-identical reload, wrong preset, truncated files and damaged sidecars refused.
 #include <filesystem>
+#include <fstream>
+#include <functional>
 
 #include <gtest/gtest.h>
 
 #include "model/rotation_weights.h"
+#include "model/shipped_weights.h"
 #include "tests/support/test_support.h"
 
 namespace colmapx {
@@ -35,6 +38,34 @@ TEST(RotationWeights, ReloadIsBitIdenticalAndBadFilesAreRejected) {
   ExpectErrorMentions([&] { LoadRotationWeights(truncated); }, {"truncated.pt", "cannot load"});
   fs::remove(SidecarPath(truncated));
   ExpectErrorMentions([&] { LoadRotationWeights(truncated); }, {"truncated.pt.json", "missing sidecar"});
+}
+
+// Damaged sidecars are named errors before any network is built: a size far beyond any network's (which
+// used to ask LibTorch for gigabytes), an unusable calibration, a field of view that is not a number, another
+// format, no config. The shipped sidecars of both formats pass.
+TEST(RotationWeights, DamagedSidecarsAreRefusedBeforeAnyNetworkIsBuilt) {
+  for (const char* shipped : {"compact.pt", "densecorrvol_compact.pt"}) {
+    const WeightsSidecar sidecar = ReadWeightsSidecar(SidecarPath(ResolveWeightsPath("", shipped)));
+    EXPECT_EQ(sidecar.is_densecorrvol, std::string(shipped).rfind("densecorrvol", 0) == 0) << shipped;
+    EXPECT_EQ(sidecar.fov_deg, kNetworkFovDeg);
+  }
+  std::ifstream stream(SidecarPath(ResolveWeightsPath("")));
+  const nlohmann::json good = nlohmann::json::parse(stream);
+  const auto refused = [&](const std::function<void(nlohmann::json*)>& damage, const std::string& message) {
+    nlohmann::json sidecar = good;
+    damage(&sidecar);
+    ExpectErrorMentions([&] { ParseWeightsSidecar(sidecar.dump(), "damaged.pt.json"); }, {"damaged.pt.json", message});
+  };
+  refused([](nlohmann::json* s) { (*s)["config"]["model_dim"] = 1 << 30; }, "model_dim must be in [1, 8192]");
+  refused([](nlohmann::json* s) { (*s)["config"]["stage_blocks"] = {1, 0, 2}; }, "stage_blocks");
+  refused([](nlohmann::json* s) { (*s)["config"]["preset"] = 7; }, "'preset' has the wrong type");
+  refused([](nlohmann::json* s) { (*s)["sigma_calibration"] = {{"scale", -1.0}, {"offset_deg", 2.0}}; },
+          "scale must be in (0, 1e6)");
+  refused([](nlohmann::json* s) { (*s)["sigma_calibration"] = {{"scale", 1.0}}; }, "sigma_calibration");
+  refused([](nlohmann::json* s) { (*s)["input"]["fov_deg"] = "wide"; }, "input.fov_deg is not a number");
+  refused([](nlohmann::json* s) { (*s)["format"] = "something else v9"; }, "not a colmap-extended weights sidecar");
+  refused([](nlohmann::json* s) { s->erase("config"); }, "no config");
+  ExpectErrorMentions([&] { ParseWeightsSidecar("[1, 2", "cut.pt.json"); }, {"cut.pt.json", "not valid JSON"});
 }
 
 }  // namespace

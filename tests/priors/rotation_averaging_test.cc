@@ -93,6 +93,27 @@ TEST(RotationAveraging, UncertainPriorsBridgeTwoPreciseClusters) {
   EXPECT_LT(worst_across, 15.0);
 }
 
+// Large graphs take the matrix-free conjugate gradients, small ones sparse Cholesky: on one graph, both
+// give the same rotations and keep the same edges.
+TEST(RotationAveraging, MatrixFreeSolverAgreesWithTheDirectOne) {
+  const SyntheticGraph graph = MakeGraph(400, 12, 1.0, 0.10, 3);
+  RotationAveragingOptions direct, matrix_free;
+  direct.max_direct_solver_images = 1000;
+  matrix_free.max_direct_solver_images = 10;
+  for (RotationAveragingOptions* options : {&direct, &matrix_free}) options->refine_with_ceres = false;
+  const RotationAveragingResult a = AverageRotations(graph.edges, direct);
+  const RotationAveragingResult b = AverageRotations(graph.edges, matrix_free);
+  ASSERT_EQ(a.cam_from_world.size(), b.cam_from_world.size());
+  double largest_difference = 0.0;
+  for (const auto& [id, R] : a.cam_from_world) {
+    largest_difference = std::max(largest_difference, GeodesicErrorDeg(R, b.cam_from_world.at(id)));
+  }
+  EXPECT_LT(largest_difference, 1e-3);
+  EXPECT_EQ(a.edge_is_inlier, b.edge_is_inlier);
+  const std::vector<double> errors = AlignedErrorsDeg(b.cam_from_world, graph.truth);
+  EXPECT_LT(errors[errors.size() / 2], 0.6);
+}
+
 TEST(RotationAveraging, KeepsComponentsApartAndHonoursTheGivenGauge) {
   SyntheticGraph a = MakeGraph(10, 4, 0.5, 0.0, 6, 1);
   SyntheticGraph b = MakeGraph(10, 4, 0.5, 0.0, 7, 51);

@@ -105,6 +105,11 @@ TEST(BridgedReconstructor, RoomTurnIsBridgedWithinFiveDegreesOrRefusedWithTheRea
   EXPECT_GE(run.summary["stock"]["models"].size(), 2u);
   // The network estimated priors across the turn: used, or left out where matching contradicts them.
   EXPECT_GT(run.summary["num_rotation_priors"].get<int>() + run.summary["contradicted_network_priors"].size(), 0u);
+  if (run.summary["num_rotation_priors"].get<int>() == 0) {  // then the refusal says why
+    EXPECT_NE(run.summary["verdict"].get<std::string>().find("network priors that claim overlap where matching found"),
+              std::string::npos)
+        << run.summary["verdict"];
+  }
   // Within each stock model the bridging, triangulation and prior-aware BA keep COLMAP's rotations: every
   // such pair within 1 deg of the ground truth (plugin/README.md: 0.04 deg worst).
   EXPECT_LT(run.summary["rotation_error"]["within_groups"]["max_deg"].get<double>(), 1.0);

@@ -1,0 +1,67 @@
+#include "model/weights_sidecar.h"
+
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "common/atomic_file.h"
+
+namespace colmapx {
+
+std::string SidecarPath(const std::string& weights_path) { return weights_path + ".json"; }
+
+double NetworkFovDeg(const nlohmann::json& sidecar) {
+  const nlohmann::json& input = sidecar.contains("input") ? sidecar.at("input") : nlohmann::json::object();
+  if (!input.is_object()) throw std::runtime_error("weights sidecar: input is not a JSON object");
+  const nlohmann::json& fov = input.contains("fov_deg") ? input.at("fov_deg") : nlohmann::json(kNetworkFovDeg);
+  if (!fov.is_number()) throw std::runtime_error("weights sidecar: input.fov_deg is not a number: " + fov.dump());
+  const double fov_deg = fov.get<double>();
+  if (!(fov_deg > 0.0 && fov_deg < 180.0)) {
+    throw std::runtime_error("weights sidecar: input.fov_deg " + fov.dump() + " is not in (0, 180)");
+  }
+  return fov_deg;
+}
+
+WeightsSidecar ParseWeightsSidecar(const std::string& text, const std::string& source) {
+  WeightsSidecar sidecar;
+  sidecar.json = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
+  if (sidecar.json.is_discarded()) throw std::runtime_error(source + ": not valid JSON");
+  if (!sidecar.json.is_object()) throw std::runtime_error(source + ": not a JSON object");
+  const nlohmann::json& format = sidecar.json.contains("format") ? sidecar.json.at("format") : nlohmann::json();
+  sidecar.is_densecorrvol = format == kDenseCorrVolSidecarFormat;
+  if (!sidecar.is_densecorrvol && format != kRotationNetworkSidecarFormat) {
+    throw std::runtime_error(source + ": not a colmap-extended weights sidecar (format " + format.dump() + ")");
+  }
+  try {
+    if (!sidecar.json.contains("config")) throw std::invalid_argument("no config");
+    const nlohmann::json& config = sidecar.json.at("config");
+    if (sidecar.is_densecorrvol) {
+      sidecar.densecorrvol_config = DenseCorrVolConfig::FromJson(config);
+      sidecar.densecorrvol_config.Check();
+    } else {
+      sidecar.network_config = RotationNetworkConfig::FromJson(config);
+      sidecar.network_config.Check();
+    }
+    sidecar.calibration = SigmaCalibration::FromJson(
+        sidecar.json.contains("sigma_calibration") ? sidecar.json.at("sigma_calibration") : nlohmann::json());
+    sidecar.fov_deg = NetworkFovDeg(sidecar.json);
+  } catch (const std::exception& error) {
+    throw std::runtime_error(source + ": " + error.what());
+  }
+  return sidecar;
+}
+
+WeightsSidecar ReadWeightsSidecar(const std::string& sidecar_path) {
+  std::ifstream stream(sidecar_path, std::ios::binary);
+  if (!stream) throw std::runtime_error(sidecar_path + ": missing sidecar of the weights (preset and sizes)");
+  std::ostringstream text;
+  text << stream.rdbuf();
+  if (stream.bad()) throw std::runtime_error(sidecar_path + ": cannot read the sidecar");
+  return ParseWeightsSidecar(text.str(), sidecar_path);
+}
+
+void WriteRotationSidecar(const std::string& weights_path, const nlohmann::json& sidecar) {
+  WriteFileAtomically(SidecarPath(weights_path), sidecar.dump(2) + "\n");
+}
+
+}  // namespace colmapx

@@ -1,0 +1,44 @@
+// The JSON sidecar beside every weights file (WEIGHTS.json): format, preset, every config field, input
+// normalization, the uncertainty calibration, the training data's manifest hash, command and step. Read and
+// checked here, without LibTorch, so that a damaged sidecar is a named error before any network is built.
+#pragma once
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "model/dense_correlation_config.h"
+#include "model/rotation_calibration.h"
+#include "model/rotation_network_config.h"
+
+namespace colmapx {
+
+inline constexpr const char* kRotationNetworkSidecarFormat = "colmap-extended rotation network v1";
+inline constexpr const char* kDenseCorrVolSidecarFormat = "colmap-extended densecorrvol v1";
+
+std::string SidecarPath(const std::string& weights_path);
+
+struct WeightsSidecar {
+  nlohmann::json json;  // all of it, as read
+  bool is_densecorrvol = false;
+  RotationNetworkConfig network_config;     // when !is_densecorrvol
+  DenseCorrVolConfig densecorrvol_config;   // when is_densecorrvol
+  SigmaCalibration calibration;             // the defaults when the sidecar has none
+  double fov_deg = kNetworkFovDeg;          // input.fov_deg, when the sidecar has it
+};
+
+// Parses and checks a sidecar's text: JSON object, one of the two formats, a config that passes Check(),
+// the field of view in (0, 180), a usable sigma calibration. Throws std::runtime_error starting with `source`.
+WeightsSidecar ParseWeightsSidecar(const std::string& text, const std::string& source);
+
+// ParseWeightsSidecar of the file; throws std::runtime_error naming it when it is missing or unreadable.
+WeightsSidecar ReadWeightsSidecar(const std::string& sidecar_path);
+
+// The field of view of the network's input crops (input.fov_deg; kNetworkFovDeg when the sidecar predates
+// the field), degrees. Throws std::runtime_error for a value outside (0, 180).
+double NetworkFovDeg(const nlohmann::json& sidecar);
+
+// Rewrites only the sidecar (e.g. after calibrating the uncertainty), atomically.
+void WriteRotationSidecar(const std::string& weights_path, const nlohmann::json& sidecar);
+
+}  // namespace colmapx
