@@ -1,5 +1,7 @@
 #include "model/dense_correlation_config.h"
 
+#include "model/json_fields.h"
+
 #include <stdexcept>
 
 namespace colmapx {
@@ -41,21 +43,23 @@ DenseCorrVolConfig DenseCorrVolConfig::FromJson(const nlohmann::json& json) {
   try {
     for (const auto& item : json.items()) {
       if (item.key() == "preset") {
-        item.value().get_to(config.preset);
+        ReadJsonField(item.value(), &config.preset);
       } else if (item.key() == "backbone") {
         config.backbone = RotationNetworkConfig::FromJson(item.value());
       } else if (item.key() == "head_planes") {
-        item.value().get_to(config.head_planes);
+        ReadJsonField(item.value(), &config.head_planes);
       } else if (item.key() == "head_hidden_dim") {
-        item.value().get_to(config.head_hidden_dim);
+        ReadJsonField(item.value(), &config.head_hidden_dim);
       } else if (item.key() == "angle_bins") {
-        item.value().get_to(config.angle_bins);
+        ReadJsonField(item.value(), &config.angle_bins);
       } else {
-        throw std::invalid_argument("DenseCorrVol config: unknown field '" + item.key() + "'");
+        throw std::invalid_argument("unknown field '" + item.key() + "'");
       }
     }
   } catch (const nlohmann::json::exception& error) {
     throw std::invalid_argument(std::string("DenseCorrVol config: wrong type: ") + error.what());
+  } catch (const std::invalid_argument& error) {
+    throw std::invalid_argument(std::string("DenseCorrVol config: ") + error.what());
   }
   return config;
 }

@@ -1,5 +1,7 @@
 #include "model/rotation_network_config.h"
 
+#include "model/json_fields.h"
+
 #include <stdexcept>
 #include <utility>
 #include <vector>
@@ -111,10 +113,12 @@ RotationNetworkConfig RotationNetworkConfig::FromJson(const nlohmann::json& json
     if (!json.contains(name)) return;
     ++known;
     try {
-      json.at(name).get_to(value);
+      ReadJsonField(json.at(name), &value);
     } catch (const nlohmann::json::exception&) {
       throw std::invalid_argument(std::string("rotation network config: field '") + name +
                                   "' has the wrong type: " + json.at(name).dump());
+    } catch (const std::invalid_argument& error) {
+      throw std::invalid_argument(std::string("rotation network config: field '") + name + "': " + error.what());
     }
   });
   if (known != json.size()) {

@@ -78,7 +78,9 @@ nlohmann::json TrainingStages(const nlohmann::json& init_sidecar, const std::str
     stages = init_sidecar.value("training_stages", nlohmann::json::array());
     if (stages.empty()) {
       stages.push_back(
-          {{"command", init_sidecar.value("training_command", "")}, {"steps_used", init_sidecar.value("step", 0)}});
+          // Copied as they are (provenance): a conversion to int would be undefined for a damaged value.
+          {{"command", init_sidecar.value("training_command", nlohmann::json(""))},
+           {"steps_used", init_sidecar.value("step", nlohmann::json(0))}});
     }
   }
   stages.push_back({{"command", command_line},

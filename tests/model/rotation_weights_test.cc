@@ -58,6 +58,10 @@ TEST(RotationWeights, DamagedSidecarsAreRefusedBeforeAnyNetworkIsBuilt) {
   };
   refused([](nlohmann::json* s) { (*s)["config"]["model_dim"] = 1 << 30; }, "model_dim must be in [1, 8192]");
   refused([](nlohmann::json* s) { (*s)["config"]["stage_blocks"] = {1, 0, 2}; }, "stage_blocks");
+  // Found by fuzz_weights_sidecar: a number beyond int's range was cast to int (undefined behaviour).
+  refused([](nlohmann::json* s) { (*s)["config"]["stage_blocks"] = {7.7e104, 2, 2}; }, "expected an integer");
+  refused([](nlohmann::json* s) { (*s)["config"]["model_dim"] = 96.5; }, "expected an integer");
+  refused([](nlohmann::json* s) { (*s)["config"]["model_dim"] = 4294967392LL; }, "expected an integer");
   refused([](nlohmann::json* s) { (*s)["config"]["preset"] = 7; }, "'preset' has the wrong type");
   refused([](nlohmann::json* s) { (*s)["sigma_calibration"] = {{"scale", -1.0}, {"offset_deg", 2.0}}; },
           "scale must be in (0, 1e6)");
