@@ -12,7 +12,11 @@ configure=()
 if [[ $label == sanitize ]]; then
   build=build-sanitize
   label=fast
+  # Eigen allocates with its own aligned malloc when it sees ASan, COLMAP's uninstrumented Eigen with plain
+  # malloc: a COLMAP object freed by the other side overflows (found by the first sanitize run). glibc's
+  # malloc is 16-byte aligned on x86-64, which is all Eigen needs without AVX, so both use plain malloc.
   flags="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
+  flags+=" -DEIGEN_MALLOC_ALREADY_ALIGNED=1"
   configure=(-DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS=$flags" "-DCMAKE_EXE_LINKER_FLAGS=$flags"
              "-DCMAKE_SHARED_LINKER_FLAGS=$flags")
   # Leaks: LibTorch and OpenMP keep process-lifetime allocations; odr: Debian's libraries link duplicates.
@@ -21,4 +25,7 @@ if [[ $label == sanitize ]]; then
 fi
 cmake -S . -B "$build" -G Ninja "${configure[@]}"
 cmake --build "$build"
-ctest --test-dir "$build" -L "$label" --output-on-failure -j "$(nproc)"
+# MemoryReuse measures glibc's page faults, which ASan's allocator does not have.
+exclude=()
+[[ $build == build-sanitize ]] && exclude=(-E '^MemoryReuse\.')
+ctest --test-dir "$build" -L "$label" "${exclude[@]}" --output-on-failure -j "$(nproc)"
