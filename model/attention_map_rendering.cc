@@ -28,7 +28,7 @@ AttentionMapSummary RenderAttentionMapOfPair(const std::string& image_path1, con
   LoadedRotationNetwork loaded = LoadRotationWeights(ResolveWeightsPath(options.weights));
   const RotationNetworkConfig& config = loaded.network->config;
   const int size = config.image_size;
-  const double fov_deg = NetworkFovDeg(loaded.sidecar);
+  const double fov_deg = loaded.sidecar.fov_deg;
   const cv::Mat original1 = ReadColorImage(image_path1);
   const cv::Mat crop1 = NetworkCropOfImage(original1, size, fov_deg, options.focal_length1);
   const cv::Mat crop2 = NetworkCropOfImage(ReadColorImage(image_path2), size, fov_deg, options.focal_length2);

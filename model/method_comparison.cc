@@ -59,7 +59,7 @@ std::vector<MethodPredictions> PredictWithEveryMethod(const std::vector<PairReco
                                                       const std::string& network_weights,
                                                       const MethodComparisonOptions& options) {
   std::vector<MethodPredictions> methods;
-  if (!network_weights.empty()) methods.push_back(PredictWithNetwork(network_weights, pairs));
+  if (!network_weights.empty()) methods.push_back(PredictWithNetwork(network_weights, pairs, PrecisionFromName(options.precision)));
   std::stringstream names(options.comparison_methods);
   for (std::string name; std::getline(names, name, ',');) {
     if (name == "sift") {
@@ -129,6 +129,7 @@ std::string SigmaCalibrationMarkdown(MethodPredictions& network, const std::stri
 
 void MethodComparisonOptions::Check() const {
   CheckOptionNonNegative("max_pairs", max_pairs);
+  PrecisionFromName(precision);
   if (!(crop_fov_deg > 0.0 && crop_fov_deg < 180.0)) ThrowInvalidOption("fov_deg", "in (0, 180)", crop_fov_deg);
   if (calibrate && !network) throw std::invalid_argument("--calibrate needs the network (--network 1)");
   if (calibrate && calibrated_weights_path.empty()) {
@@ -149,8 +150,9 @@ void MethodComparisonOptions::Check() const {
   }
 }
 
-MethodPredictions PredictWithNetwork(const std::string& weights_path, const std::vector<PairRecord>& pairs) {
-  RotationEstimator estimator(weights_path);
+MethodPredictions PredictWithNetwork(const std::string& weights_path, const std::vector<PairRecord>& pairs,
+                                     Precision precision) {
+  RotationEstimator estimator(weights_path, "", precision);
   std::vector<std::pair<std::string, std::string>> keys;
   for (const PairRecord& pair : pairs) {
     estimator.AddImage(pair.image1_path, ReadColorImage(pair.image1_path));
@@ -183,7 +185,7 @@ MethodPredictions PredictWithDenseCorrVol(const std::string& weights_path, const
   const PairDataset data = PairDataset::FromPairs(pairs, loaded.network->config.backbone.image_size);
   const torch::Tensor predicted = PredictPairs(network, data).to(torch::kDouble);
   MethodPredictions method{
-      "DenseCorrVol " + loaded.sidecar.value("preset", "") + ":" + FileDigest(weights_path).substr(0, 8),
+      "DenseCorrVol " + loaded.sidecar.densecorrvol_config.preset + ":" + FileDigest(weights_path).substr(0, 8),
       {},
       {},
       {},

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/rotation_conventions.h"
+#include "model/mixed_precision.h"
 #include "model/network_input.h"
 #include "model/pair_manifest.h"
 #include "model/rotation_evaluation.h"
@@ -33,6 +34,7 @@ struct MethodComparisonOptions {
   bool calibrate = false;
   std::string calibrated_weights_path;  // required with calibrate; must not be the input weights
   int num_threads = 2;                  // LibTorch threads; <= 0: all
+  std::string precision = "fp32";       // the network's inference: fp32, or bf16 (mixed_precision.h)
 
   // Throws std::invalid_argument naming the first bad value.
   void Check() const;
@@ -47,7 +49,8 @@ struct MethodPredictions {
   nlohmann::json sidecar;                           // the network's weights sidecar (null for the others)
 };
 
-MethodPredictions PredictWithNetwork(const std::string& weights_path, const std::vector<PairRecord>& pairs);
+MethodPredictions PredictWithNetwork(const std::string& weights_path, const std::vector<PairRecord>& pairs,
+                                     Precision precision = Precision::kFloat32);
 MethodPredictions PredictWithSift(const std::vector<PairRecord>& pairs, double crop_fov_deg);
 MethodPredictions PredictWithDenseCorrVol(const std::string& weights_path, const std::vector<PairRecord>& pairs);
 MethodPredictions PredictIdentity(const std::vector<PairRecord>& pairs);

@@ -15,9 +15,11 @@ QuaternionWxyz RowQuaternion(const torch::Tensor& q, int64_t row) {
 
 }  // namespace
 
-RotationEstimator::RotationEstimator(const std::string& weights_path, const std::string& expected_preset) {
+RotationEstimator::RotationEstimator(const std::string& weights_path, const std::string& expected_preset,
+                                     Precision precision)
+    : precision_(precision) {
   std::string preset;
-  if (IsDenseCorrVolWeights(weights_path)) {
+  if (ReadWeightsSidecar(SidecarPath(weights_path)).is_densecorrvol) {
     LoadedDenseCorrVol loaded = LoadDenseCorrVolWeights(weights_path);
     densecorrvol_ = loaded.network;
     sidecar_ = loaded.sidecar;
@@ -32,18 +34,25 @@ RotationEstimator::RotationEstimator(const std::string& weights_path, const std:
     embedding_batch_dim_ = 1;
     preset = network_->config.preset;
   }
-  calibration_ = SigmaCalibration::FromJson(sidecar_.value("sigma_calibration", nlohmann::json()));
-  fov_deg_ = NetworkFovDeg(sidecar_);
   weights_id_ = preset + ":" + FileDigest(weights_path);
+  if (UsesChannelsLast()) {
+    if (network_) ToChannelsLast(*network_);
+    if (densecorrvol_) ToChannelsLast(*densecorrvol_);
+  }
 }
 
+bool RotationEstimator::UsesChannelsLast() const { return precision_ == Precision::kBFloat16; }
+
 torch::Tensor RotationEstimator::Embed(const torch::Tensor& normalized_images) {
-  return network_ ? network_->Embed(normalized_images) : densecorrvol_->Embed(normalized_images);
+  const AutocastGuard autocast(precision_);
+  const torch::Tensor images = InMemoryFormat(normalized_images, UsesChannelsLast());
+  return network_ ? network_->Embed(images) : densecorrvol_->Embed(images);
 }
 
 torch::Tensor RotationEstimator::PairQuaternions(const torch::Tensor& embeddings1, const torch::Tensor& embeddings2) {
-  if (network_) return network_->PairHead(embeddings1, embeddings2).contiguous();
-  return DecodeYawPitchBins(densecorrvol_->PairLogits(embeddings1, embeddings2));
+  const AutocastGuard autocast(precision_);
+  if (network_) return network_->PairHead(embeddings1, embeddings2).to(torch::kFloat32).contiguous();
+  return DecodeYawPitchBins(densecorrvol_->PairLogits(embeddings1, embeddings2).to(torch::kFloat32));
 }
 
 void RotationEstimator::AddImage(const std::string& key, const cv::Mat& crop_bgr) {
@@ -81,7 +90,7 @@ std::vector<RotationEstimate> RotationEstimator::EstimatePairs(
       RotationEstimate estimate;
       estimate.cam2_from_cam1 = CanonicalQuaternion(q12 + q21_inverse);
       estimate.swap_disagreement_deg = GeodesicErrorDeg(q12, q21_inverse);
-      estimate.sigma_deg = calibration_.SigmaDeg(estimate.swap_disagreement_deg);
+      estimate.sigma_deg = sidecar_.calibration.SigmaDeg(estimate.swap_disagreement_deg);
       estimates.push_back(estimate);
     }
   }

@@ -4,6 +4,8 @@
 // f(I2, I1)^-1, and sigma is calibrated from their disagreement (rotation_calibration.h).
 // Takes either kind of weights: the cascaded-attention network's or the DenseCorrVol baseline's (embedding =
 // its backbone features; pair head = correlation volume, heads and bin decoding), told by the sidecar.
+// In bf16 the network runs under bf16 autocast with channels-last tensors (mixed_precision.h): the weights
+// stay fp32, the outputs are fp32.
 #pragma once
 
 #include <map>
@@ -16,8 +18,10 @@
 
 #include "common/rotation_conventions.h"
 #include "model/dense_correlation_network.h"
+#include "model/mixed_precision.h"
 #include "model/rotation_calibration.h"
 #include "model/rotation_network.h"
+#include "model/weights_sidecar.h"
 
 namespace colmapx {
 
@@ -31,13 +35,16 @@ class RotationEstimator {
  public:
   // Throws std::runtime_error (rotation_weights.h) for missing, truncated or wrong-preset weights.
   // `expected_preset` applies to cascaded-attention weights.
-  explicit RotationEstimator(const std::string& weights_path, const std::string& expected_preset = "");
+  explicit RotationEstimator(const std::string& weights_path, const std::string& expected_preset = "",
+                             Precision precision = Precision::kFloat32);
 
   // The side of the square crops the network takes (90 deg FoV).
   int image_size() const { return image_size_; }
   // The field of view of those crops, from the weights' sidecar.
-  double fov_deg() const { return fov_deg_; }
-  const nlohmann::json& sidecar() const { return sidecar_; }
+  double fov_deg() const { return sidecar_.fov_deg; }
+  const nlohmann::json& sidecar() const { return sidecar_.json; }
+  const SigmaCalibration& calibration() const { return sidecar_.calibration; }
+  Precision precision() const { return precision_; }
   // "preset:digest" ("densecorrvol-preset:digest" for DenseCorrVol) of the weights file, the `source` of
   // the priors it writes.
   const std::string& weights_id() const { return weights_id_; }
@@ -53,6 +60,7 @@ class RotationEstimator {
                                               int batch_size = 32);
 
  private:
+  bool UsesChannelsLast() const;
   torch::Tensor Embed(const torch::Tensor& normalized_images);
   // (B, 4) cam2_from_cam1 quaternions of embeddings batched along embedding_batch_dim_.
   torch::Tensor PairQuaternions(const torch::Tensor& embeddings1, const torch::Tensor& embeddings2);
@@ -60,11 +68,10 @@ class RotationEstimator {
   RotationNetwork network_{nullptr};           // cascaded-attention weights, or
   DenseCorrVolNetwork densecorrvol_{nullptr};  // DenseCorrVol weights
   int image_size_ = 0;
-  double fov_deg_ = 0.0;
   int64_t embedding_batch_dim_ = 1;  // tokens are (N, B, D); DenseCorrVol features (B, C, F, F)
-  nlohmann::json sidecar_;
+  WeightsSidecar sidecar_;
   std::string weights_id_;
-  SigmaCalibration calibration_;
+  Precision precision_ = Precision::kFloat32;
   std::map<std::string, torch::Tensor> embeddings_;  // batch of one along embedding_batch_dim_
   int64_t num_embeddings_computed_ = 0;
 };

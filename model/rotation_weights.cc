@@ -71,7 +71,7 @@ LoadedRotationNetwork LoadRotationWeights(const std::string& weights_path, const
   if (!expected_preset.empty() && preset != expected_preset) {
     throw std::runtime_error(weights_path + ": weights of preset '" + preset + "', expected '" + expected_preset + "'");
   }
-  LoadedRotationNetwork loaded{RotationNetwork(sidecar.network_config), sidecar.json};
+  LoadedRotationNetwork loaded{RotationNetwork(sidecar.network_config), sidecar};
   LoadModuleOrThrow(loaded.network, weights_path, preset);
   return loaded;
 }
@@ -86,16 +86,9 @@ void SaveDenseCorrVolWeights(DenseCorrVolNetwork& network, const std::string& we
 
 LoadedDenseCorrVol LoadDenseCorrVolWeights(const std::string& weights_path) {
   const WeightsSidecar sidecar = ReadSidecarOf(weights_path, /*densecorrvol=*/true);
-  LoadedDenseCorrVol loaded{DenseCorrVolNetwork(sidecar.densecorrvol_config), sidecar.json};
+  LoadedDenseCorrVol loaded{DenseCorrVolNetwork(sidecar.densecorrvol_config), sidecar};
   LoadModuleOrThrow(loaded.network, weights_path, sidecar.densecorrvol_config.preset);
   return loaded;
-}
-
-bool IsDenseCorrVolWeights(const std::string& weights_path) {
-  std::ifstream stream(SidecarPath(weights_path));
-  if (!stream) return false;
-  const nlohmann::json sidecar = nlohmann::json::parse(stream, nullptr, /*allow_exceptions=*/false);
-  return sidecar.is_object() && sidecar.contains("format") && sidecar.at("format") == kDenseCorrVolSidecarFormat;
 }
 
 }  // namespace colmapx

@@ -17,7 +17,7 @@ namespace colmapx {
 
 struct LoadedRotationNetwork {
   RotationNetwork network{nullptr};
-  nlohmann::json sidecar;
+  WeightsSidecar sidecar;  // checked: config, calibration, field of view, and the JSON as read
 };
 
 // Writes both files atomically (temporary names, then renames; the sidecar last). `sidecar` gets the config,
@@ -31,16 +31,12 @@ LoadedRotationNetwork LoadRotationWeights(const std::string& weights_path, const
 
 struct LoadedDenseCorrVol {
   DenseCorrVolNetwork network{nullptr};
-  nlohmann::json sidecar;
+  WeightsSidecar sidecar;
 };
 
 // As SaveRotationWeights / LoadRotationWeights, with a sidecar format of its own: a DenseCorrVol file is
 // refused where rotation network weights are expected and the other way round.
 void SaveDenseCorrVolWeights(DenseCorrVolNetwork& network, const std::string& weights_path, nlohmann::json sidecar);
 LoadedDenseCorrVol LoadDenseCorrVolWeights(const std::string& weights_path);
-
-// Whether the sidecar of `weights_path` names the DenseCorrVol format (false when it is missing or
-// unreadable: loading then reports what is wrong).
-bool IsDenseCorrVolWeights(const std::string& weights_path);
 
 }  // namespace colmapx

@@ -36,7 +36,7 @@ std::string ManifestsDigest(const std::string& comma_separated_paths) {
 // throws std::invalid_argument when none match.
 TransferCount InitializeBackbone(const std::string& weights_path, ResUNetBackbone& backbone) {
   const TransferCount count =
-      IsDenseCorrVolWeights(weights_path)
+      ReadWeightsSidecar(SidecarPath(weights_path)).is_densecorrvol
           ? CopyMatchingTensors(*LoadDenseCorrVolWeights(weights_path).network->backbone, *backbone)
           : CopyMatchingTensors(*LoadRotationWeights(weights_path).network->backbone, *backbone);
   if (count.copied == 0) throw std::invalid_argument(weights_path + ": no backbone tensor matches this network's");
@@ -49,7 +49,7 @@ Trainee MakeCascadedAttentionTrainee(const TrainingRunOptions& options) {
   if (!options.init_weights.empty()) {
     LoadedRotationNetwork initial = LoadRotationWeights(options.init_weights, network->config.preset);
     CopyParametersAndBuffers(*initial.network, *network);
-    init_sidecar = initial.sidecar;
+    init_sidecar = initial.sidecar.json;
   }
   if (!options.init_backbone_weights.empty()) {
     const TransferCount count = InitializeBackbone(options.init_backbone_weights, network->backbone);
@@ -65,7 +65,7 @@ Trainee MakeDenseCorrVolTrainee(const TrainingRunOptions& options) {
   if (!options.init_weights.empty()) {
     LoadedDenseCorrVol initial = LoadDenseCorrVolWeights(options.init_weights);
     CopyParametersAndBuffers(*initial.network, *network);
-    init_sidecar = initial.sidecar;
+    init_sidecar = initial.sidecar.json;
   }
   return {std::make_unique<DenseCorrVolTrainee>(network), network->config.backbone.image_size, init_sidecar};
 }

@@ -7,6 +7,7 @@ add_library(colmapx_priors
   image_pair_list.cc
   known_rotation_translation.cc
   prior_formats.cc
+  prior_shards.cc
   prior_validation.cc
   rotation_averaging.cc
   rotation_spanning_tree.cc)

@@ -63,6 +63,8 @@ readonly PACKAGES=(
   python3-pil python3-matplotlib clang
   # benchmark only: the network in PyTorch-Python eager mode beside ours (scripts/bench_rotation_network.sh)
   python3-torch
+  # sharded prior estimation on a one-node Slurm cluster (tests/slurm/; no service is started at install)
+  slurmctld slurmd slurm-client munge
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -58,6 +58,7 @@ add_executable(fast_tests
   priors/connected_components_test.cc
   priors/known_rotation_translation_test.cc
   priors/prior_formats_test.cc
+  priors/prior_shards_test.cc
   priors/rotation_averaging_test.cc)
 target_link_libraries(fast_tests PRIVATE colmapx_test_support GTest::gtest_main)
 add_dependencies(fast_tests colmap-extended)
@@ -104,6 +105,15 @@ gtest_discover_tests(room_turn_workspace_tests PROPERTIES LABELS full FIXTURES_R
                      TIMEOUT 600 DISCOVERY_TIMEOUT 60 ENVIRONMENT OMP_NUM_THREADS=1)
 
 # The end-to-end command with the shipped weights on both scenes.
+# Prior estimation sharded over a one-node Slurm cluster started by the test (skipped, exit 77, only when
+# the daemons cannot start on the machine).
+add_test(NAME slurm_sharded_prior_estimation
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/sharded_prior_estimation_test.sh $<TARGET_FILE:colmap-extended>
+                 ${CMAKE_BINARY_DIR}/test_scratch/room_turn_workspace ${COLMAPX_SCENES}/room_turn/images
+                 ${PROJECT_SOURCE_DIR}/model/weights/compact.pt ${CMAKE_BINARY_DIR}/test_scratch/slurm_sharded)
+set_tests_properties(slurm_sharded_prior_estimation PROPERTIES LABELS full FIXTURES_REQUIRED room_turn_workspace
+                     SKIP_RETURN_CODE 77 TIMEOUT 900 ENVIRONMENT OMP_NUM_THREADS=1)
+
 add_executable(bridged_reconstructor_tests scenes/bridged_reconstructor_test.cc)
 target_link_libraries(bridged_reconstructor_tests PRIVATE colmapx_test_support GTest::gtest_main)
 add_dependencies(bridged_reconstructor_tests colmap-extended)

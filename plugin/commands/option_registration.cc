@@ -96,6 +96,16 @@ void AddRotationPriorEstimationOptions(colmap::OptionManager& options, RotationP
   options.AddDefaultOption("PriorEstimation.num_threads", &estimation->num_threads, "LibTorch threads; -1: all");
   options.AddDefaultOption("PriorEstimation.overwrite", &estimation->overwrite,
                            "replace stored priors from other sources (imported, surveyed) too");
+  options.AddDefaultOption("PriorEstimation.precision", &estimation->precision,
+                           "the network's inference: fp32, or bf16 (autocast, channels-last)");
+}
+
+void AddPriorShardingOptions(colmap::OptionManager& options, RotationPriorEstimationOptions* estimation) {
+  options.AddDefaultOption("PriorEstimation.num_shards", &estimation->num_shards,
+                           "jobs the pairs are split over (a Slurm array, an Indexed Job)");
+  options.AddDefaultOption("PriorEstimation.shard_index", &estimation->shard_index, "this job's shard, from 0");
+  options.AddDefaultOption("PriorEstimation.output_path", &estimation->output_path,
+                           "write this job's shard folder here instead of into the database");
 }
 
 void AddRotationPriorExportOptions(colmap::OptionManager& options, RotationPriorExportOptions* exporting) {
@@ -161,6 +171,7 @@ void AddMethodComparisonOptions(colmap::OptionManager& options, MethodComparison
   options.AddDefaultOption("calibrated_weights_path", &comparison->calibrated_weights_path,
                            "with --calibrate: a copy of the weights with the calibration in its sidecar");
   options.AddDefaultOption("num_threads", &comparison->num_threads, "LibTorch threads; -1: all");
+  options.AddDefaultOption("precision", &comparison->precision, "the network's inference: fp32 or bf16");
 }
 
 void AddPanoramaPairOptions(colmap::OptionManager& options, PanoramaPairOptions* generation) {

@@ -31,8 +31,10 @@ void AddPriorPairSelectionOptions(colmap::OptionManager& options, PriorPairSelec
 // Bridging.*, with the ViewGraph.* and RotationAveraging.* options of the averaging it runs.
 void AddModelBridgingOptions(colmap::OptionManager& options, ModelBridgingOptions* bridging);
 void AddViewGraphAnalysisOptions(colmap::OptionManager& options, ViewGraphAnalysisOptions* analysis);
-// --weights, --PriorEstimation.batch_size and --PriorEstimation.num_threads.
+// --weights, --PriorEstimation.batch_size, num_threads and overwrite.
 void AddRotationPriorEstimationOptions(colmap::OptionManager& options, RotationPriorEstimationOptions* estimation);
+// --PriorEstimation.num_shards, shard_index and output_path: rotation_prior_estimator only.
+void AddPriorShardingOptions(colmap::OptionManager& options, RotationPriorEstimationOptions* estimation);
 void AddRotationPriorExportOptions(colmap::OptionManager& options, RotationPriorExportOptions* exporting);
 void AddRotationPriorImportOptions(colmap::OptionManager& options, RotationPriorImportOptions* importing);
 // Every section of bridged_reconstructor: COLMAP's stages' (ImageReader, SiftExtraction, SiftMatching,

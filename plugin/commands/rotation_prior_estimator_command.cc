@@ -16,6 +16,7 @@ int RunRotationPriorEstimator(int argc, char** argv) {
   options.AddDefaultOption("pairs_path", &pairs_path, "NAME1 NAME2 per line; default: select pairs from the models");
   options.AddDefaultOption("input_path", &input_path, "sparse models, for the pair selection");
   AddRotationPriorEstimationOptions(options, &estimation);
+  AddPriorShardingOptions(options, &estimation);
   AddPriorPairSelectionOptions(options, &selection);
   options.Parse(argc, argv);
   return RunCommandBody("rotation_prior_estimator", [&] {
@@ -32,7 +33,12 @@ int RunRotationPriorEstimator(int argc, char** argv) {
                    "them): "
                 << summary.num_kept_trusted_priors << std::endl;
     }
-    if (summary.num_priors == 0) {
+    if (!summary.shard_folder.empty()) {
+      std::cout << "Wrote " << summary.num_priors << " rotation priors of shard " << estimation.shard_index << " of "
+                << estimation.num_shards << " (" << summary.num_pairs_of_run << " pairs in the run) into "
+                << summary.shard_folder << "; rotation_prior_importer --input_path " << estimation.output_path
+                << " merges the shards" << std::endl;
+    } else if (summary.num_priors == 0) {
       std::cout << "No pairs need a rotation prior; the database is unchanged." << std::endl;
     } else {
       std::cout << "Wrote " << summary.num_priors << " rotation priors (source " << summary.source << ") into "

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <set>
 #include <stdexcept>
 
@@ -14,12 +15,14 @@
 #include "common/threads.h"
 #include "common/units.h"
 #include "model/image_io.h"
+#include "model/mixed_precision.h"
 #include "model/network_input.h"
 #include "model/rotation_estimator.h"
 #include "model/shipped_weights.h"
 #include "plugin/sfm/colmap_database.h"
 #include "plugin/sfm/sparse_models.h"
 #include "priors/image_pair_list.h"
+#include "priors/prior_shards.h"
 #include "priors/prior_validation.h"
 
 namespace colmapx {
@@ -92,7 +95,22 @@ NamedPairs PairsToWrite(const NamedPairs& named_pairs, const colmap::Database& d
 
 }  // namespace
 
-void RotationPriorEstimationOptions::Check() const { CheckOptionPositive("PriorEstimation.batch_size", batch_size); }
+void RotationPriorEstimationOptions::Check() const {
+  CheckOptionPositive("PriorEstimation.batch_size", batch_size);
+  try {
+    PrecisionFromName(precision);
+  } catch (const std::invalid_argument& error) {
+    throw std::invalid_argument(std::string("--PriorEstimation.precision: ") + error.what());
+  }
+  CheckOptionInRange("PriorEstimation.num_shards", num_shards, 1, 9999);
+  CheckOptionInRange("PriorEstimation.shard_index", shard_index, 0, num_shards - 1);
+  if (num_shards > 1 && output_path.empty()) {
+    throw std::invalid_argument(
+        "--PriorEstimation.num_shards > 1 needs --PriorEstimation.output_path: the jobs write shard folders "
+        "there, and rotation_prior_importer merges them into the database");
+  }
+  if (!output_path.empty()) RequireFolderOrAbsent(output_path);
+}
 
 RotationPriorEstimationSummary EstimateRotationPriors(const std::string& database_path, const std::string& image_path,
                                                       const std::string& models_path, const std::string& pairs_path,
@@ -103,28 +121,57 @@ RotationPriorEstimationSummary EstimateRotationPriors(const std::string& databas
   // Everything is read and estimated through a read-only connection: a run that fails before its
   // transaction leaves the database's bytes as they were.
   colmap::Database reading = OpenDatabaseForReading(database_path);
-  const NamedPairs named_pairs = PairsToWrite(PairsToEstimate(database_path, models_path, pairs_path, selection),
-                                              reading, options.overwrite, &summary);
-  if (named_pairs.empty()) return summary;
-  RotationEstimator estimator(ResolveWeightsPath(options.weights));
-  const auto ids = EmbedImagesOfPairs(named_pairs, reading, database_path, image_path,
-                                      pairs_path.empty() ? database_path : pairs_path, &estimator);
-  std::cout << "Embedded " << estimator.num_embeddings_computed() << " images for " << named_pairs.size() << " pairs"
-            << std::endl;
-  const std::vector<RotationEstimate> estimates = estimator.EstimatePairs(named_pairs, options.batch_size);
+  const NamedPairs pairs_of_run = PairsToWrite(PairsToEstimate(database_path, models_path, pairs_path, selection),
+                                               reading, options.overwrite, &summary);
+  summary.num_pairs_of_run = pairs_of_run.size();
+  const ShardRange shard = ShardOfItems(pairs_of_run.size(), options.shard_index, options.num_shards);
+  const NamedPairs named_pairs(pairs_of_run.begin() + shard.begin, pairs_of_run.begin() + shard.end);
+  const bool write_shard = !options.output_path.empty();
+  // A job of a sharded run writes its shard even when it is empty: the importer checks every shard is there.
+  if (named_pairs.empty() && !write_shard) return summary;
+  std::optional<RotationEstimator> estimator;
+  std::vector<RotationEstimate> estimates;
+  std::vector<std::pair<colmap::image_t, colmap::image_t>> ids;
+  if (!named_pairs.empty()) {
+    estimator.emplace(ResolveWeightsPath(options.weights), "", PrecisionFromName(options.precision));
+    ids = EmbedImagesOfPairs(named_pairs, reading, database_path, image_path,
+                             pairs_path.empty() ? database_path : pairs_path, &*estimator);
+    std::cout << "Embedded " << estimator->num_embeddings_computed() << " images for " << named_pairs.size()
+              << " pairs" << std::endl;
+    estimates = estimator->EstimatePairs(named_pairs, options.batch_size);
+    summary.source = kNetworkPriorSourcePrefix + estimator->weights_id();
+  }
   summary.num_priors = estimates.size();
-  summary.source = kNetworkPriorSourcePrefix + estimator.weights_id();
   reading.Close();
+  std::vector<colmap::RotationPrior> priors;
+  for (const RotationEstimate& estimate : estimates) {
+    colmap::RotationPrior prior;
+    prior.qvec = ValidPriorQuaternion(estimate.cam2_from_cam1);
+    prior.sigma = ValidPriorSigmaRad(DegToRad(estimate.sigma_deg));
+    prior.score = estimate.swap_disagreement_deg;
+    prior.source = summary.source;
+    priors.push_back(prior);
+  }
+  if (write_shard) {
+    std::vector<NamedRotationPrior> named;
+    for (size_t k = 0; k < priors.size(); ++k) {
+      NamedRotationPrior prior;
+      prior.image_name1 = named_pairs[k].first;
+      prior.image_name2 = named_pairs[k].second;
+      prior.cam2_from_cam1 = priors[k].qvec;
+      prior.sigma_rad = priors[k].sigma;
+      prior.score = priors[k].score;
+      prior.source = priors[k].source;
+      named.push_back(prior);
+    }
+    const PriorShardInfo info{options.shard_index, options.num_shards, pairs_of_run.size(),
+                              PairListDigest(pairs_of_run)};
+    summary.shard_folder = WritePriorShard(options.output_path, info, named);
+    return summary;
+  }
   colmap::Database database = OpenDatabaseForWriting(database_path);
   colmap::DatabaseTransaction transaction(&database);
-  for (size_t k = 0; k < estimates.size(); ++k) {
-    colmap::RotationPrior prior;
-    prior.qvec = ValidPriorQuaternion(estimates[k].cam2_from_cam1);
-    prior.sigma = ValidPriorSigmaRad(DegToRad(estimates[k].sigma_deg));
-    prior.score = estimates[k].swap_disagreement_deg;
-    prior.source = summary.source;
-    database.WriteRotationPrior(ids[k].first, ids[k].second, prior);
-  }
+  for (size_t k = 0; k < priors.size(); ++k) database.WriteRotationPrior(ids[k].first, ids[k].second, priors[k]);
   return summary;
 }
 

@@ -3,7 +3,9 @@
 // one transaction, with the weights' id as source; each image is embedded once, each pair (in either
 // order) estimated once. Running it again with the same weights writes the same rows with the same values.
 // A stored prior from any other source (imported, surveyed) is more trusted than the network's and is
-// kept unless `overwrite`.
+// kept unless `overwrite`. Split over jobs (priors/prior_shards.h), each job estimates one contiguous shard
+// of the run's pairs and writes them into its shard folder under `output_path`, leaving the database as it
+// is; rotation_prior_importer merges the shard folders in one transaction.
 #pragma once
 
 #include <string>
@@ -18,6 +20,11 @@ struct RotationPriorEstimationOptions {
   int batch_size = 32;     // pairs per forward pass
   int num_threads = 2;     // LibTorch threads; <= 0: all
   bool overwrite = false;  // replace stored priors of other sources too
+  std::string precision = "fp32";  // the network's inference: fp32, or bf16 (model/mixed_precision.h)
+  int num_shards = 1;      // jobs the run's pairs are split over
+  int shard_index = 0;     // this job's shard, in [0, num_shards)
+  std::string output_path;  // non-empty: write the shard folder here instead of the database (required for
+                            // num_shards > 1)
 
   // Throws std::invalid_argument naming the first bad value.
   void Check() const;
@@ -25,6 +32,8 @@ struct RotationPriorEstimationOptions {
 
 struct RotationPriorEstimationSummary {
   size_t num_priors = 0;               // 0 when no pair needs a prior: the database is then unchanged
+  size_t num_pairs_of_run = 0;         // every shard's pairs together
+  std::string shard_folder;            // where the priors went when written as a shard
   std::string source;                  // "rotation_network:PRESET:DIGEST"
   size_t num_duplicate_pairs = 0;      // given more than once (either order): estimated once
   size_t num_kept_trusted_priors = 0;  // pairs whose stored prior of another source was kept

@@ -13,6 +13,7 @@
 #include "plugin/sfm/colmap_database.h"
 #include "plugin/sfm/stored_rotation_priors.h"
 #include "priors/prior_formats.h"
+#include "priors/prior_shards.h"
 
 namespace colmapx {
 namespace {
@@ -71,8 +72,11 @@ size_t ImportRotationPriors(const std::string& database_path, const std::string&
                             const RotationPriorImportOptions& options) {
   const PriorFormat format = PriorFormatFromName(options.format);
   RequireColmapDatabase(database_path);
+  // Shard folders are json exports with their own description, whatever --format says.
   const std::vector<NamedRotationPrior> priors =
-      ReadPriorFiles(format, [&](const std::string& name) { return ReadWholeFile(fs::path(input_path) / name); });
+      HoldsPriorShards(input_path)
+          ? ReadPriorShards(input_path)
+          : ReadPriorFiles(format, [&](const std::string& name) { return ReadWholeFile(fs::path(input_path) / name); });
   colmap::Database database = OpenDatabaseForWriting(database_path);
   std::vector<std::pair<colmap::image_t, colmap::image_t>> ids;
   for (const NamedRotationPrior& prior : priors) {

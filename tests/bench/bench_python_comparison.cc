@@ -1,16 +1,24 @@
 // The same network in LibTorch C++ (ours) and in PyTorch-Python eager mode (scripts/rotation_network_eager.py,
-// Debian python3-torch), with the same weights on the same inputs, in one run: time per pair, the ratio,
-// the largest output difference (must be <= 1e-4), FLOPs per pair (PyTorch's profiler) and GFLOP/s.
+// Debian python3-torch), with the same weights on the same inputs, in one run: time per pair of our fp32
+// forward, of our bf16 forward (autocast, channels-last tensors) and of Python's fp32 forward, the speed-up
+// of each over Python, the largest output difference of Python's (must be <= 1e-4) and the rotation
+// difference of bf16 from fp32 in degrees, FLOPs per pair (PyTorch's profiler), GFLOP/s, and the rate of a
+// 2048^3 bf16 matrix product on this CPU in the same run as the reference of what bf16 can reach.
 //   bench_python_comparison SCRIPT [THREADS [SPEC [BATCH]]]    (default: 2 paper 2)
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "common/rotation_conventions.h"
+#include "model/mixed_precision.h"
 #include "model/rotation_network.h"
 #include "model/rotation_weights.h"
 
@@ -22,6 +30,28 @@ void WriteFloats(const fs::path& path, const torch::Tensor& tensor) {
   const torch::Tensor t = tensor.to(torch::kFloat32).contiguous();
   std::ofstream(path, std::ios::binary)
       .write(reinterpret_cast<const char*>(t.data_ptr<float>()), t.numel() * sizeof(float));
+}
+
+// Milliseconds per call, the mean of `repeats` after one warm-up call (as the Python side times).
+double MeanMs(int repeats, const std::function<void()>& call) {
+  call();
+  const auto start = std::chrono::steady_clock::now();
+  for (int k = 0; k < repeats; ++k) call();
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() / repeats;
+}
+
+// Geodesic angles, degrees, between the rows of two (B, 4) quaternion tensors (either sign).
+std::vector<double> RowAnglesDeg(const torch::Tensor& a, const torch::Tensor& b) {
+  const torch::Tensor x = a.to(torch::kDouble).contiguous(), y = b.to(torch::kDouble).contiguous();
+  std::vector<double> angles;
+  for (int64_t k = 0; k < x.size(0); ++k) {
+    const auto row = [](const torch::Tensor& t, int64_t k) {
+      const auto r = t.accessor<double, 2>();
+      return colmapx::QuaternionWxyz(r[k][0], r[k][1], r[k][2], r[k][3]).normalized();
+    };
+    angles.push_back(colmapx::GeodesicErrorDeg(row(x, k), row(y, k)));
+  }
+  return angles;
 }
 
 }  // namespace
@@ -48,10 +78,23 @@ int main(int argc, char** argv) {
   const torch::Tensor images1 = torch::randn({batch, 3, s, s}), images2 = torch::randn({batch, 3, s, s});
   torch::NoGradGuard no_grad;
   const torch::Tensor output = network(images1, images2);
-  const auto start = std::chrono::steady_clock::now();
-  for (int k = 0; k < repeats; ++k) network(images1, images2);
-  const double cpp_ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() / repeats / batch;
+  const double cpp_ms = MeanMs(repeats, [&] { network(images1, images2); }) / batch;
+
+  colmapx::ToChannelsLast(*network);
+  const torch::Tensor images1_cl = colmapx::InMemoryFormat(images1, true);
+  const torch::Tensor images2_cl = colmapx::InMemoryFormat(images2, true);
+  const auto bf16_forward = [&] {
+    const colmapx::AutocastGuard bf16(colmapx::Precision::kBFloat16);
+    return network(images1_cl, images2_cl).to(torch::kFloat32);
+  };
+  const torch::Tensor bf16_output = bf16_forward();
+  const double bf16_ms = MeanMs(repeats, [&] { bf16_forward(); }) / batch;
+  std::vector<double> bf16_angles = RowAnglesDeg(output, bf16_output);
+  std::sort(bf16_angles.begin(), bf16_angles.end());
+
+  const torch::Tensor a = torch::randn({2048, 2048}).to(torch::kBFloat16), b = torch::randn({2048, 2048}).to(torch::kBFloat16);
+  const double gemm_gflops = 2.0 * 2048 * 2048 * 2048 / 1e6 / MeanMs(repeats, [&] { torch::mm(a, b); });
+
   WriteFloats(folder / "images1.f32", images1);
   WriteFloats(folder / "images2.f32", images2);
   WriteFloats(folder / "cpp_output.f32", output);
@@ -68,12 +111,23 @@ int main(int argc, char** argv) {
   std::printf("\n%s network, batch %d, %d threads, same weights and inputs (PyTorch %s):\n\n", spec.c_str(), batch,
               threads, python["torch_version"].get<std::string>().c_str());
   std::printf(
-      "| implementation | forward ms/pair | GFLOP/pair | GFLOP/s | ratio to LibTorch | max output difference |\n");
-  std::printf("|---|---:|---:|---:|---:|---:|\n");
-  std::printf("| LibTorch C++ (ours) | %.1f | %.2f | %.1f | 1.00 | |\n", cpp_ms, flops / 1e9, flops / 1e6 / cpp_ms);
-  std::printf("| PyTorch-Python eager | %.1f | %.2f | %.1f | %.2f | %.1e %s |\n", python_ms, flops / 1e9,
-              flops / 1e6 / python_ms, python_ms / cpp_ms, difference,
-              difference <= 1e-4 ? "(<= 1e-4)" : "(EXCEEDS 1e-4)");
+      "| implementation | forward ms/pair | GFLOP/pair | GFLOP/s | speed-up over Python eager fp32 | output "
+      "difference |\n");
+  std::printf("|---|---:|---:|---:|---:|---|\n");
+  const auto row = [&](const char* name, double ms, const std::string& note) {
+    std::printf("| %s | %.1f | %.2f | %.1f | %.2f | %s |\n", name, ms, flops / 1e9, flops / 1e6 / ms, python_ms / ms,
+                note.c_str());
+  };
+  char note[160];
+  std::snprintf(note, sizeof(note), "max %.1e from ours %s", difference, difference <= 1e-4 ? "(<= 1e-4)" : "(EXCEEDS 1e-4)");
+  row("PyTorch-Python eager, fp32 NCHW", python_ms, note);
+  row("LibTorch C++ (ours), fp32 NCHW", cpp_ms, "");
+  std::snprintf(note, sizeof(note), "rotation vs ours fp32: median %.3f deg, max %.3f deg",
+                bf16_angles[bf16_angles.size() / 2], bf16_angles.back());
+  row("LibTorch C++ (ours), bf16 autocast + channels-last", bf16_ms, note);
+  std::printf("\nbf16 2048^3 matrix product on this CPU, same run: %.0f GFLOP/s; the bf16 network reaches %.0f%% of it "
+              "(%.2fx from it).\n",
+              gemm_gflops, 100.0 * flops / 1e6 / bf16_ms / gemm_gflops, gemm_gflops / (flops / 1e6 / bf16_ms));
   fs::remove_all(folder);
   return difference <= 1e-4 ? 0 : 1;
 }

@@ -7,6 +7,7 @@
 #include "model/panorama_pairs.h"
 #include "model/rotation_estimator.h"
 #include "model/rotation_weights.h"
+#include "model/shipped_weights.h"
 #include "tests/support/synthetic_crops.h"
 #include "tests/support/test_support.h"
 
@@ -35,6 +36,33 @@ TEST(RotationEstimator, EmbedsEachImageOnceAndReportsSymmetricEstimates) {
   EXPECT_GT(estimates[2].sigma_deg, 0.0);
   EXPECT_NEAR(estimates[0].cam2_from_cam1.norm(), 1.0, 1e-6);
   EXPECT_THROW(estimator.EstimatePairs({{"yaw0", "unknown"}}), std::invalid_argument);
+}
+
+// bf16 inference (autocast, channels-last) on the shipped weights of both networks: the same estimates as
+// fp32 within a fraction of a degree, fp32 outputs, and the same embeddings cache behaviour.
+TEST(RotationEstimator, Bf16EstimatesAgreeWithFp32OnTheShippedWeights) {
+  const cv::Mat panorama = testing::SyntheticPanorama(6);
+  const std::vector<std::pair<std::string, std::string>> pairs = {{"yaw0", "yaw30"}, {"yaw30", "yaw80"},
+                                                                  {"yaw0", "yaw80"}, {"yaw80", "yaw200"}};
+  for (const char* weights : {"compact.pt", "densecorrvol_compact.pt"}) {
+    std::vector<std::vector<RotationEstimate>> by_precision;
+    for (const Precision precision : {Precision::kFloat32, Precision::kBFloat16}) {
+      RotationEstimator estimator(ResolveWeightsPath("", weights), "", precision);
+      EXPECT_EQ(estimator.precision(), precision);
+      for (const int yaw : {0, 30, 80, 200}) {
+        estimator.AddImage("yaw" + std::to_string(yaw),
+                           RenderPerspectiveCrop(panorama, {double(yaw), 5.0}, estimator.image_size(), 90.0));
+      }
+      by_precision.push_back(estimator.EstimatePairs(pairs, 3));
+    }
+    for (size_t k = 0; k < pairs.size(); ++k) {
+      const double difference_deg =
+          GeodesicErrorDeg(by_precision[0][k].cam2_from_cam1, by_precision[1][k].cam2_from_cam1);
+      EXPECT_LT(difference_deg, 1.0) << weights << " pair " << k;
+      EXPECT_NEAR(by_precision[1][k].cam2_from_cam1.norm(), 1.0, 1e-6);
+      EXPECT_GT(by_precision[1][k].sigma_deg, 0.0);
+    }
+  }
 }
 
 }  // namespace

@@ -24,7 +24,7 @@ TEST(RotationWeights, ReloadIsBitIdenticalAndBadFilesAreRejected) {
   const std::string path = (folder / "compact.pt").string();
   SaveRotationWeights(network, path, {{"training_command", "test"}});
   const LoadedRotationNetwork loaded = LoadRotationWeights(path, "compact");
-  EXPECT_EQ(loaded.sidecar.at("training_command"), "test");
+  EXPECT_EQ(loaded.sidecar.json.at("training_command"), "test");
   const torch::Tensor a = torch::randn({2, 3, 128, 128}), b = torch::randn({2, 3, 128, 128});
   torch::NoGradGuard no_grad;
   RotationNetwork reloaded = loaded.network;

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "base/database.h"
+#include "common/rotation_conventions.h"
 #include "model/rotation_weights.h"
 #include "tests/support/room_turn_workspace_fixture.h"
 
@@ -29,12 +30,14 @@ class RoomTurnPriorEstimation : public testing::RoomTurnWorkspaceTest {
     }
     return path;
   }
-  testing::CommandResult Estimate(const std::string& extra) {
-    return RunCommand(testing::ColmapExtended() + " rotation_prior_estimator --database_path " + database_ +
+  testing::CommandResult Estimate(const std::string& extra) { return EstimateInto(database_, extra); }
+  testing::CommandResult EstimateInto(const std::string& database, const std::string& extra) {
+    return RunCommand(testing::ColmapExtended() + " rotation_prior_estimator --database_path " + database +
                       " --image_path " + (scene_ / "images").string() + " --weights " + Weights() + " " + extra);
   }
-  std::vector<colmap::RotationPrior> Priors() {
-    colmap::Database database(database_);
+  std::vector<colmap::RotationPrior> Priors() { return PriorsOf(database_); }
+  static std::vector<colmap::RotationPrior> PriorsOf(const std::string& path) {
+    colmap::Database database(path);
     std::vector<colmap::image_pair_t> ids;
     std::vector<colmap::RotationPrior> priors;
     database.ReadAllRotationPriors(&ids, &priors);
@@ -104,6 +107,62 @@ TEST_F(RoomTurnPriorEstimation, PriorsOfOtherSourcesAreKeptUnlessOverwriteIsAske
 
   ASSERT_EQ(Estimate("--pairs_path " + pairs + " --PriorEstimation.overwrite 1").exit_code, 0);
   EXPECT_EQ(colmap::Database(database_).ReadRotationPrior(id1, id2).source.rfind("rotation_network:", 0), 0u);
+}
+
+// Three jobs of a sharded run write shard folders and leave the database alone; the importer refuses the
+// merge while a shard is missing, then writes exactly the single-process run's priors.
+TEST_F(RoomTurnPriorEstimation, ShardsMergedByTheImporterEqualTheSingleProcessRun) {
+  const std::string models = " --input_path " + SparseModels().string();
+  ASSERT_EQ(Estimate(models).exit_code, 0);
+  const std::vector<colmap::RotationPrior> single = Priors();
+  ASSERT_GE(single.size(), 5u);
+
+  const std::string sharded = (folder_ / "sharded.db").string();
+  fs::copy_file(testing::RoomTurnWorkspace() / "database.db", sharded);
+  const std::string shards = (folder_ / "shards").string();
+  const auto shard = [&](int k) {
+    return EstimateInto(sharded, models + " --PriorEstimation.num_shards 3 --PriorEstimation.shard_index " +
+                                     std::to_string(k) + " --PriorEstimation.output_path " + shards);
+  };
+  const auto import = [&] {
+    return RunCommand(testing::ColmapExtended() + " rotation_prior_importer --database_path " + sharded +
+                      " --input_path " + shards);
+  };
+  for (int k : {0, 2}) {
+    const auto run = shard(k);
+    ASSERT_EQ(run.exit_code, 0) << run.output;
+    EXPECT_NE(run.output.find("of shard " + std::to_string(k) + " of 3 (" + std::to_string(single.size()) +
+                              " pairs in the run)"),
+              std::string::npos)
+        << run.output;
+  }
+  EXPECT_TRUE(PriorsOf(sharded).empty());
+  const auto refused = import();
+  EXPECT_NE(refused.exit_code, 0);
+  EXPECT_NE(refused.output.find("shard 1 of 3 is missing"), std::string::npos) << refused.output;
+  EXPECT_TRUE(PriorsOf(sharded).empty());
+
+  ASSERT_EQ(shard(1).exit_code, 0);
+  const auto merged_run = import();
+  ASSERT_EQ(merged_run.exit_code, 0) << merged_run.output;
+  EXPECT_NE(merged_run.output.find("Imported " + std::to_string(single.size())), std::string::npos)
+      << merged_run.output;
+  const std::vector<colmap::RotationPrior> merged = PriorsOf(sharded);
+  ASSERT_EQ(merged.size(), single.size());
+  for (size_t k = 0; k < single.size(); ++k) {  // both tables in pair-id order
+    EXPECT_LT(SignInvariantQuaternionDistance(merged[k].qvec, single[k].qvec), 1e-5) << k;
+    EXPECT_NEAR(merged[k].sigma, single[k].sigma, 1e-4 * single[k].sigma) << k;
+    EXPECT_NEAR(merged[k].score, single[k].score, 1e-3) << k;
+    EXPECT_EQ(merged[k].source, single[k].source);
+  }
+}
+
+TEST_F(RoomTurnPriorEstimation, ManyShardsNeedAnOutputFolder) {
+  const auto run = Estimate("--input_path " + SparseModels().string() + " --PriorEstimation.num_shards 2");
+  EXPECT_NE(run.exit_code, 0);
+  EXPECT_NE(run.output.find("--PriorEstimation.num_shards > 1 needs --PriorEstimation.output_path"), std::string::npos)
+      << run.output;
+  EXPECT_TRUE(Priors().empty());
 }
 
 }  // namespace
