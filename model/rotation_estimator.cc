@@ -35,8 +35,11 @@ RotationEstimator::RotationEstimator(const std::string& weights_path, const std:
     preset = network_->config.preset;
   }
   weights_id_ = preset + ":" + FileDigest(weights_path);
-  if (UsesChannelsLast()) {
-    if (network_) ToChannelsLast(*network_);
+  if (precision_ == Precision::kBFloat16) {
+    if (network_) {
+      ToChannelsLast(*network_);
+      network_->CastPairStagesTo(torch::kBFloat16);
+    }
     if (densecorrvol_) ToChannelsLast(*densecorrvol_);
   }
 }

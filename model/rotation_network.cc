@@ -59,7 +59,8 @@ torch::Tensor RotationNetworkImpl::PairOutput(const torch::Tensor& input_tokens1
   // LibTorch 1.13's CPU LayerNorm has no kernel for bf16 input with fp32 weights, and autocast does not cast
   // for it: under bf16 autocast only the backbone (most of the cost) runs in bf16, the attention in fp32.
   const AutocastGuard fp32(Precision::kFloat32);
-  const torch::Tensor tokens1 = input_tokens1.to(torch::kFloat32), tokens2 = input_tokens2.to(torch::kFloat32);
+  const torch::ScalarType dtype = image_identity.scalar_type();  // kFloat32 unless CastPairStagesTo
+  const torch::Tensor tokens1 = input_tokens1.to(dtype), tokens2 = input_tokens2.to(dtype);
   const auto [decoded1, decoded2] = DecodeAgainstEachOther(tokens1, tokens2);
   torch::Tensor encoded;
   if (masked_encoder) {
@@ -72,7 +73,7 @@ torch::Tensor RotationNetworkImpl::PairOutput(const torch::Tensor& input_tokens1
   const torch::Tensor query = query_embedding(quaternion_query).expand({1, batch, config.model_dim});
   const torch::Tensor refined_tokens = decoder1(encoded, query);
   const torch::Tensor refined_query = decoder2(query, refined_tokens).squeeze(0);
-  const torch::Tensor raw = head2(torch::relu(head1(refined_query)));
+  const torch::Tensor raw = head2(torch::relu(head1(refined_query))).to(torch::kFloat32);
   if (config.UsesYawPitchBins()) return raw.view({batch, 3, config.angle_bins});
   return raw / raw.norm(2, 1, true).clamp_min(1e-12);
 }
@@ -83,6 +84,17 @@ torch::Tensor RotationNetworkImpl::ForwardOutput(const torch::Tensor& images1, c
 
 torch::Tensor RotationNetworkImpl::forward(const torch::Tensor& images1, const torch::Tensor& images2) {
   return PairHead(Embed(images1), Embed(images2));
+}
+
+void RotationNetworkImpl::CastPairStagesTo(torch::ScalarType dtype) {
+  torch::NoGradGuard no_grad;
+  for (torch::nn::Module* stage : std::initializer_list<torch::nn::Module*>{
+           decoder0.get(), encoder.get(), query_embedding.get(), decoder1.get(), decoder2.get(), head1.get(),
+           head2.get()}) {
+    stage->to(dtype);
+  }
+  image_identity.set_data(image_identity.to(dtype));
+  quaternion_query.set_data(quaternion_query.to(dtype));
 }
 
 std::vector<std::pair<torch::Tensor, torch::Tensor>> RotationNetworkImpl::EncoderAttention(

@@ -1,6 +1,7 @@
 // The same network in LibTorch C++ (ours) and in PyTorch-Python eager mode (scripts/rotation_network_eager.py,
 // Debian python3-torch), with the same weights on the same inputs, in one run: time per pair of our fp32
-// forward, of our bf16 forward (autocast, channels-last tensors) and of Python's fp32 forward, the speed-up
+// forward, of our bf16 forward (the backbone under autocast with channels-last tensors, the pair stages cast
+// to bf16: RotationEstimator's bf16 inference) and of Python's fp32 forward, the speed-up
 // of each over Python, the largest output difference of Python's (must be <= 1e-4) and the rotation
 // difference of bf16 from fp32 in degrees, FLOPs per pair (PyTorch's profiler), GFLOP/s, and the rate of a
 // 2048^3 bf16 matrix product on this CPU in the same run as the reference of what bf16 can reach.
@@ -81,6 +82,7 @@ int main(int argc, char** argv) {
   const double cpp_ms = MeanMs(repeats, [&] { network(images1, images2); }) / batch;
 
   colmapx::ToChannelsLast(*network);
+  network->CastPairStagesTo(torch::kBFloat16);
   const torch::Tensor images1_cl = colmapx::InMemoryFormat(images1, true);
   const torch::Tensor images2_cl = colmapx::InMemoryFormat(images2, true);
   const auto bf16_forward = [&] {
@@ -124,7 +126,7 @@ int main(int argc, char** argv) {
   row("LibTorch C++ (ours), fp32 NCHW", cpp_ms, "");
   std::snprintf(note, sizeof(note), "rotation vs ours fp32: median %.3f deg, max %.3f deg",
                 bf16_angles[bf16_angles.size() / 2], bf16_angles.back());
-  row("LibTorch C++ (ours), bf16 autocast + channels-last", bf16_ms, note);
+  row("LibTorch C++ (ours), bf16: backbone autocast + channels-last, pair stages bf16", bf16_ms, note);
   std::printf("\nbf16 2048^3 matrix product on this CPU, same run: %.0f GFLOP/s; the bf16 network reaches %.0f%% of it "
               "(%.2fx from it).\n",
               gemm_gflops, 100.0 * flops / 1e6 / bf16_ms / gemm_gflops, gemm_gflops / (flops / 1e6 / bf16_ms));
