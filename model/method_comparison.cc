@@ -59,7 +59,9 @@ std::vector<MethodPredictions> PredictWithEveryMethod(const std::vector<PairReco
                                                       const std::string& network_weights,
                                                       const MethodComparisonOptions& options) {
   std::vector<MethodPredictions> methods;
-  if (!network_weights.empty()) methods.push_back(PredictWithNetwork(network_weights, pairs, PrecisionFromName(options.precision)));
+  if (!network_weights.empty()) {
+    methods.push_back(PredictWithNetwork(network_weights, pairs, PrecisionFromName(options.precision)));
+  }
   std::stringstream names(options.comparison_methods);
   for (std::string name; std::getline(names, name, ',');) {
     if (name == "sift") {

@@ -4,8 +4,8 @@
 // f(I2, I1)^-1, and sigma is calibrated from their disagreement (rotation_calibration.h).
 // Takes either kind of weights: the cascaded-attention network's or the DenseCorrVol baseline's (embedding =
 // its backbone features; pair head = correlation volume, heads and bin decoding), told by the sidecar.
-// In bf16 the network runs under bf16 autocast with channels-last tensors (mixed_precision.h): the weights
-// stay fp32, the outputs are fp32.
+// In bf16 the backbone runs under bf16 autocast with channels-last tensors (mixed_precision.h) and the
+// cascade's pair stages in bf16 weights (RotationNetworkImpl::CastPairStagesTo); the outputs are fp32.
 #pragma once
 
 #include <map>

@@ -57,7 +57,8 @@ torch::Tensor RotationNetworkImpl::PairHead(const torch::Tensor& tokens1, const 
 torch::Tensor RotationNetworkImpl::PairOutput(const torch::Tensor& input_tokens1, const torch::Tensor& input_tokens2,
                                               bool masked_encoder) {
   // LibTorch 1.13's CPU LayerNorm has no kernel for bf16 input with fp32 weights, and autocast does not cast
-  // for it: under bf16 autocast only the backbone (most of the cost) runs in bf16, the attention in fp32.
+  // for it: under bf16 autocast only the backbone runs in bf16, these stages in their weights' type (fp32,
+  // or bf16 after CastPairStagesTo for inference).
   const AutocastGuard fp32(Precision::kFloat32);
   const torch::ScalarType dtype = image_identity.scalar_type();  // kFloat32 unless CastPairStagesTo
   const torch::Tensor tokens1 = input_tokens1.to(dtype), tokens2 = input_tokens2.to(dtype);

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
-#include <optional>
 #include <set>
 #include <stdexcept>
 
@@ -93,6 +92,26 @@ NamedPairs PairsToWrite(const NamedPairs& named_pairs, const colmap::Database& d
   return kept;
 }
 
+// This job's shard folder under options.output_path (priors/prior_shards.h), in place of the database.
+std::string WriteShardFolder(const NamedPairs& pairs_of_run, const NamedPairs& shard_pairs,
+                             const std::vector<colmap::RotationPrior>& priors,
+                             const RotationPriorEstimationOptions& options) {
+  std::vector<NamedRotationPrior> named;
+  for (size_t k = 0; k < priors.size(); ++k) {
+    NamedRotationPrior prior;
+    prior.image_name1 = shard_pairs[k].first;
+    prior.image_name2 = shard_pairs[k].second;
+    prior.cam2_from_cam1 = priors[k].qvec;
+    prior.sigma_rad = priors[k].sigma;
+    prior.score = priors[k].score;
+    prior.source = priors[k].source;
+    named.push_back(prior);
+  }
+  const PriorShardInfo info{options.shard_index, options.num_shards, pairs_of_run.size(),
+                            PairListDigest(pairs_of_run)};
+  return WritePriorShard(options.output_path, info, named);
+}
+
 }  // namespace
 
 void RotationPriorEstimationOptions::Check() const {
@@ -129,17 +148,16 @@ RotationPriorEstimationSummary EstimateRotationPriors(const std::string& databas
   const bool write_shard = !options.output_path.empty();
   // A job of a sharded run writes its shard even when it is empty: the importer checks every shard is there.
   if (named_pairs.empty() && !write_shard) return summary;
-  std::optional<RotationEstimator> estimator;
   std::vector<RotationEstimate> estimates;
   std::vector<std::pair<colmap::image_t, colmap::image_t>> ids;
   if (!named_pairs.empty()) {
-    estimator.emplace(ResolveWeightsPath(options.weights), "", PrecisionFromName(options.precision));
+    RotationEstimator estimator(ResolveWeightsPath(options.weights), "", PrecisionFromName(options.precision));
     ids = EmbedImagesOfPairs(named_pairs, reading, database_path, image_path,
-                             pairs_path.empty() ? database_path : pairs_path, &*estimator);
-    std::cout << "Embedded " << estimator->num_embeddings_computed() << " images for " << named_pairs.size()
+                             pairs_path.empty() ? database_path : pairs_path, &estimator);
+    std::cout << "Embedded " << estimator.num_embeddings_computed() << " images for " << named_pairs.size()
               << " pairs" << std::endl;
-    estimates = estimator->EstimatePairs(named_pairs, options.batch_size);
-    summary.source = kNetworkPriorSourcePrefix + estimator->weights_id();
+    estimates = estimator.EstimatePairs(named_pairs, options.batch_size);
+    summary.source = kNetworkPriorSourcePrefix + estimator.weights_id();
   }
   summary.num_priors = estimates.size();
   reading.Close();
@@ -153,20 +171,7 @@ RotationPriorEstimationSummary EstimateRotationPriors(const std::string& databas
     priors.push_back(prior);
   }
   if (write_shard) {
-    std::vector<NamedRotationPrior> named;
-    for (size_t k = 0; k < priors.size(); ++k) {
-      NamedRotationPrior prior;
-      prior.image_name1 = named_pairs[k].first;
-      prior.image_name2 = named_pairs[k].second;
-      prior.cam2_from_cam1 = priors[k].qvec;
-      prior.sigma_rad = priors[k].sigma;
-      prior.score = priors[k].score;
-      prior.source = priors[k].source;
-      named.push_back(prior);
-    }
-    const PriorShardInfo info{options.shard_index, options.num_shards, pairs_of_run.size(),
-                              PairListDigest(pairs_of_run)};
-    summary.shard_folder = WritePriorShard(options.output_path, info, named);
+    summary.shard_folder = WriteShardFolder(pairs_of_run, named_pairs, priors, options);
     return summary;
   }
   colmap::Database database = OpenDatabaseForWriting(database_path);

@@ -37,8 +37,8 @@ ExportedRotationPriors ExportRotationPriors(const std::string& database_path, co
 
 // Reads the files of one export from `input_path`, or the shard folders of one sharded
 // rotation_prior_estimator run (priors/prior_shards.h: all of them, or nothing), and writes every prior in
-// one transaction; returns the count. Every image name is resolved before anything is written. Throws std::runtime_error naming the bad
-// file or image.
+// one transaction; returns the count. Every image name is resolved before anything is written. Throws
+// std::runtime_error naming the bad file or image.
 size_t ImportRotationPriors(const std::string& database_path, const std::string& input_path,
                             const RotationPriorImportOptions& options);
 
