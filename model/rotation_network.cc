@@ -89,9 +89,9 @@ torch::Tensor RotationNetworkImpl::forward(const torch::Tensor& images1, const t
 
 void RotationNetworkImpl::CastPairStagesTo(torch::ScalarType dtype) {
   torch::NoGradGuard no_grad;
-  for (torch::nn::Module* stage : std::initializer_list<torch::nn::Module*>{
-           decoder0.get(), encoder.get(), query_embedding.get(), decoder1.get(), decoder2.get(), head1.get(),
-           head2.get()}) {
+  for (torch::nn::Module* stage :
+       std::initializer_list<torch::nn::Module*>{decoder0.get(), encoder.get(), query_embedding.get(), decoder1.get(),
+                                                 decoder2.get(), head1.get(), head2.get()}) {
     stage->to(dtype);
   }
   image_identity.set_data(image_identity.to(dtype));

@@ -2,15 +2,14 @@
 
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <map>
-#include <sstream>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
 #include "common/atomic_file.h"
 #include "common/file_digest.h"
+#include "common/text_file.h"
 
 namespace colmapx {
 namespace {
@@ -20,19 +19,11 @@ namespace fs = std::filesystem;
 const char* const kShardFile = "shard.json";
 const char* const kShardFormat = "colmap-extended prior shard v1";
 
-std::string ReadFile(const fs::path& path) {
-  std::ifstream file(path);
-  if (!file) throw std::runtime_error(path.string() + ": cannot read");
-  std::ostringstream contents;
-  contents << file.rdbuf();
-  return contents.str();
-}
-
 PriorShardInfo ParseShardInfo(const fs::path& path) {
   const auto damaged = [&](const std::string& why) { return std::runtime_error(path.string() + ": " + why); };
   nlohmann::json document;
   try {
-    document = nlohmann::json::parse(ReadFile(path));
+    document = nlohmann::json::parse(ReadWholeFile(path.string()));
   } catch (const nlohmann::json::exception& error) {
     throw damaged(std::string("not JSON: ") + error.what());
   }
@@ -156,7 +147,8 @@ std::vector<NamedRotationPrior> ReadPriorShards(const std::string& folder) {
     const auto& [path, info] = shard;
     std::vector<NamedRotationPrior> of_shard;
     try {
-      of_shard = ReadPriorFiles(PriorFormat::kJson, [&](const std::string& name) { return ReadFile(path / name); });
+      of_shard = ReadPriorFiles(PriorFormat::kJson,
+                                [&](const std::string& name) { return ReadWholeFile((path / name).string()); });
     } catch (const std::runtime_error& error) {
       throw std::runtime_error(path.string() + ": " + error.what());
     }

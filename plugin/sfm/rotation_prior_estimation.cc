@@ -107,8 +107,7 @@ std::string WriteShardFolder(const NamedPairs& pairs_of_run, const NamedPairs& s
     prior.source = priors[k].source;
     named.push_back(prior);
   }
-  const PriorShardInfo info{options.shard_index, options.num_shards, pairs_of_run.size(),
-                            PairListDigest(pairs_of_run)};
+  const PriorShardInfo info{options.shard_index, options.num_shards, pairs_of_run.size(), PairListDigest(pairs_of_run)};
   return WritePriorShard(options.output_path, info, named);
 }
 
@@ -154,8 +153,8 @@ RotationPriorEstimationSummary EstimateRotationPriors(const std::string& databas
     RotationEstimator estimator(ResolveWeightsPath(options.weights), "", PrecisionFromName(options.precision));
     ids = EmbedImagesOfPairs(named_pairs, reading, database_path, image_path,
                              pairs_path.empty() ? database_path : pairs_path, &estimator);
-    std::cout << "Embedded " << estimator.num_embeddings_computed() << " images for " << named_pairs.size()
-              << " pairs" << std::endl;
+    std::cout << "Embedded " << estimator.num_embeddings_computed() << " images for " << named_pairs.size() << " pairs"
+              << std::endl;
     estimates = estimator.EstimatePairs(named_pairs, options.batch_size);
     summary.source = kNetworkPriorSourcePrefix + estimator.weights_id();
   }

@@ -1,14 +1,13 @@
 #include "plugin/sfm/rotation_prior_io.h"
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 #include "base/database.h"
 #include "common/atomic_file.h"
 #include "common/file_checks.h"
 #include "common/option_checks.h"
+#include "common/text_file.h"
 #include "common/units.h"
 #include "plugin/sfm/colmap_database.h"
 #include "plugin/sfm/stored_rotation_priors.h"
@@ -33,14 +32,6 @@ std::vector<NamedRotationPrior> ReadDatabasePriors(const colmap::Database& datab
     named.push_back(prior);
   }
   return named;
-}
-
-std::string ReadWholeFile(const fs::path& path) {
-  std::ifstream file(path);
-  if (!file) throw std::runtime_error(path.string() + ": cannot read");
-  std::ostringstream contents;
-  contents << file.rdbuf();
-  return contents.str();
 }
 
 }  // namespace
@@ -74,9 +65,9 @@ size_t ImportRotationPriors(const std::string& database_path, const std::string&
   RequireColmapDatabase(database_path);
   // Shard folders are json exports with their own description, whatever --format says.
   const std::vector<NamedRotationPrior> priors =
-      HoldsPriorShards(input_path)
-          ? ReadPriorShards(input_path)
-          : ReadPriorFiles(format, [&](const std::string& name) { return ReadWholeFile(fs::path(input_path) / name); });
+      HoldsPriorShards(input_path) ? ReadPriorShards(input_path) : ReadPriorFiles(format, [&](const std::string& name) {
+        return ReadWholeFile((fs::path(input_path) / name).string());
+      });
   colmap::Database database = OpenDatabaseForWriting(database_path);
   std::vector<std::pair<colmap::image_t, colmap::image_t>> ids;
   for (const NamedRotationPrior& prior : priors) {

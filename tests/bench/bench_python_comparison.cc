@@ -94,7 +94,8 @@ int main(int argc, char** argv) {
   std::vector<double> bf16_angles = RowAnglesDeg(output, bf16_output);
   std::sort(bf16_angles.begin(), bf16_angles.end());
 
-  const torch::Tensor a = torch::randn({2048, 2048}).to(torch::kBFloat16), b = torch::randn({2048, 2048}).to(torch::kBFloat16);
+  const torch::Tensor a = torch::randn({2048, 2048}).to(torch::kBFloat16),
+                      b = torch::randn({2048, 2048}).to(torch::kBFloat16);
   const double gemm_gflops = 2.0 * 2048 * 2048 * 2048 / 1e6 / MeanMs(repeats, [&] { torch::mm(a, b); });
 
   WriteFloats(folder / "images1.f32", images1);
@@ -121,15 +122,17 @@ int main(int argc, char** argv) {
                 note.c_str());
   };
   char note[160];
-  std::snprintf(note, sizeof(note), "max %.1e from ours %s", difference, difference <= 1e-4 ? "(<= 1e-4)" : "(EXCEEDS 1e-4)");
+  std::snprintf(note, sizeof(note), "max %.1e from ours %s", difference,
+                difference <= 1e-4 ? "(<= 1e-4)" : "(EXCEEDS 1e-4)");
   row("PyTorch-Python eager, fp32 NCHW", python_ms, note);
   row("LibTorch C++ (ours), fp32 NCHW", cpp_ms, "");
   std::snprintf(note, sizeof(note), "rotation vs ours fp32: median %.3f deg, max %.3f deg",
                 bf16_angles[bf16_angles.size() / 2], bf16_angles.back());
   row("LibTorch C++ (ours), bf16: backbone autocast + channels-last, pair stages bf16", bf16_ms, note);
-  std::printf("\nbf16 2048^3 matrix product on this CPU, same run: %.0f GFLOP/s; the bf16 network reaches %.0f%% of it "
-              "(%.2fx from it).\n",
-              gemm_gflops, 100.0 * flops / 1e6 / bf16_ms / gemm_gflops, gemm_gflops / (flops / 1e6 / bf16_ms));
+  std::printf(
+      "\nbf16 2048^3 matrix product on this CPU, same run: %.0f GFLOP/s; the bf16 network reaches %.0f%% of it "
+      "(%.2fx from it).\n",
+      gemm_gflops, 100.0 * flops / 1e6 / bf16_ms / gemm_gflops, gemm_gflops / (flops / 1e6 / bf16_ms));
   fs::remove_all(folder);
   return difference <= 1e-4 ? 0 : 1;
 }

@@ -161,10 +161,7 @@ TEST(PriorShards, DamagedOrShortShardsAreNamed) {
   EXPECT_NE(damaged("priors_gone", [&](const fs::path& f) { fs::remove(f / "rotation_priors.json"); })
                 .find("shard-0001-of-0002"),
             std::string::npos);
-  EXPECT_NE(damaged("renamed",
-                    [&](const fs::path& f) {
-                      fs::rename(f, f.parent_path() / "shard-0007-of-0002");
-                    })
+  EXPECT_NE(damaged("renamed", [&](const fs::path& f) { fs::rename(f, f.parent_path() / "shard-0007-of-0002"); })
                 .find("describes shard-0001-of-0002, not its folder"),
             std::string::npos);
 }
