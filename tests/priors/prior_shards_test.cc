@@ -134,22 +134,15 @@ TEST(PriorShards, DamagedOrShortShardsAreNamed) {
   EXPECT_NE(damaged("format", [&](const fs::path& f) { rewrite(f / "shard.json", "{\"format\": \"x\"}"); })
                 .find("not a prior shard"),
             std::string::npos);
-  EXPECT_NE(damaged("index",
-                    [&](const fs::path& f) {
-                      rewrite(f / "shard.json",
-                              R"({"format": "colmap-extended prior shard v1", "shard_index": 1.5, "num_shards": 2,
-                                  "num_pairs_of_run": 6, "pairs_digest": "x"})");
-                    })
-                .find("shard_index must be a count"),
-            std::string::npos);
-  EXPECT_NE(damaged("out_of_range",
-                    [&](const fs::path& f) {
-                      rewrite(f / "shard.json",
-                              R"({"format": "colmap-extended prior shard v1", "shard_index": 5, "num_shards": 2,
-                                  "num_pairs_of_run": 6, "pairs_digest": "x"})");
-                    })
-                .find("shard_index must be in [0, 1]"),
-            std::string::npos);
+  // A shard.json whose index is `index` (JSON text), otherwise whole.
+  const auto with_index = [&](const std::string& index) {
+    return [&, index](const fs::path& f) {
+      rewrite(f / "shard.json", R"({"format": "colmap-extended prior shard v1", "shard_index": )" + index +
+                                    R"(, "num_shards": 2, "num_pairs_of_run": 6, "pairs_digest": "x"})");
+    };
+  };
+  EXPECT_NE(damaged("index", with_index("1.5")).find("shard_index must be a count"), std::string::npos);
+  EXPECT_NE(damaged("out_of_range", with_index("5")).find("shard_index must be in [0, 1]"), std::string::npos);
   EXPECT_NE(damaged("short",
                     [&](const fs::path& f) {
                       const std::vector<NamedRotationPrior> fewer(priors.begin() + 3, priors.begin() + 5);
