@@ -62,8 +62,9 @@ ShardRange ShardOfItems(size_t num_items, int shard_index, int num_shards) {
 }
 
 void CheckShardOptions(int shard_index, int num_shards) {
-  if (num_shards < 1 || num_shards > 9999) {
-    throw std::invalid_argument("num_shards must be in [1, 9999], not " + std::to_string(num_shards));
+  if (num_shards < 1 || num_shards > kMaxPriorShards) {
+    throw std::invalid_argument("num_shards must be in [1, " + std::to_string(kMaxPriorShards) + "], not " +
+                                std::to_string(num_shards));
   }
   if (shard_index < 0 || shard_index >= num_shards) {
     throw std::invalid_argument("shard_index must be in [0, " + std::to_string(num_shards - 1) + "], not " +

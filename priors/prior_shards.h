@@ -25,7 +25,11 @@ struct ShardRange {
 // the pairs of one image stay together, so a job embeds fewer images). Requires 0 <= shard_index < num_shards.
 ShardRange ShardOfItems(size_t num_items, int shard_index, int num_shards);
 
-// Throws std::invalid_argument naming the options when the shard is not one of num_shards >= 1.
+// Folder names hold four digits of shard index and count.
+inline constexpr int kMaxPriorShards = 9999;
+
+// Throws std::invalid_argument naming the options when the shard is not one of num_shards in
+// [1, kMaxPriorShards].
 void CheckShardOptions(int shard_index, int num_shards);
 
 struct PriorShardInfo {

@@ -120,7 +120,7 @@ void RotationPriorEstimationOptions::Check() const {
   } catch (const std::invalid_argument& error) {
     throw std::invalid_argument(std::string("--PriorEstimation.precision: ") + error.what());
   }
-  CheckOptionInRange("PriorEstimation.num_shards", num_shards, 1, 9999);
+  CheckOptionInRange("PriorEstimation.num_shards", num_shards, 1, kMaxPriorShards);
   CheckOptionInRange("PriorEstimation.shard_index", shard_index, 0, num_shards - 1);
   if (num_shards > 1 && output_path.empty()) {
     throw std::invalid_argument(
