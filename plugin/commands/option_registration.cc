@@ -97,7 +97,7 @@ void AddRotationPriorEstimationOptions(colmap::OptionManager& options, RotationP
   options.AddDefaultOption("PriorEstimation.overwrite", &estimation->overwrite,
                            "replace stored priors from other sources (imported, surveyed) too");
   options.AddDefaultOption("PriorEstimation.precision", &estimation->precision,
-                           "the network's inference: fp32, or bf16 (autocast, channels-last)");
+                           "the network's inference: fp32, or bf16 (docs/experiments.md)");
 }
 
 void AddPriorShardingOptions(colmap::OptionManager& options, RotationPriorEstimationOptions* estimation) {
