@@ -27,6 +27,7 @@ add_library(colmapx_plugin
   sfm/bridged_model_refinement.cc
   sfm/camera_layout_drawing.cc
   sfm/colmap_database.cc
+  sfm/image_manhattan_frames.cc
   sfm/model_bridging.cc
   sfm/prior_bundle_adjustment.cc
   sfm/prior_pair_selection.cc

@@ -6,6 +6,8 @@ add_library(colmapx_priors
   connected_components.cc
   image_pair_list.cc
   known_rotation_translation.cc
+  manhattan_bridge_candidates.cc
+  manhattan_frame.cc
   prior_formats.cc
   prior_shards.cc
   prior_validation.cc

@@ -57,6 +57,8 @@ add_executable(fast_tests
   priors/bridge_rotation_consensus_test.cc
   priors/connected_components_test.cc
   priors/known_rotation_translation_test.cc
+  priors/manhattan_bridge_candidates_test.cc
+  priors/manhattan_frame_test.cc
   priors/prior_formats_test.cc
   priors/prior_shards_test.cc
   priors/rotation_averaging_test.cc)
@@ -76,7 +78,7 @@ foreach(scene room_turn tripod room_turn_90 room_uturn room_turn_with_frames)
   set_tests_properties(render_${scene} PROPERTIES FIXTURES_SETUP rendered_scenes LABELS full TIMEOUT 1200)
 endforeach()
 
-add_executable(scene_tests scenes/scene_ground_truth_test.cc)
+add_executable(scene_tests scenes/manhattan_frame_scene_test.cc scenes/scene_ground_truth_test.cc)
 target_link_libraries(scene_tests PRIVATE colmapx_test_support GTest::gtest_main)
 gtest_discover_tests(scene_tests PROPERTIES LABELS full FIXTURES_REQUIRED rendered_scenes DISCOVERY_TIMEOUT 60)
 

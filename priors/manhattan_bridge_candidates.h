@@ -1,0 +1,87 @@
+// Manhattan-frame candidates for the rotation across a bridge. The frames of a rigid camera group's
+// images, carried into the group's coordinates by its own rotations, agree up to the cube symmetry: they
+// combine into one frame per group with its spread. Two groups' frames then leave 24 candidates for the
+// rotation between the groups, 4 when both groups know which direction is up (a turn about the vertical);
+// the image pairs across the bridge only have to choose among them, each voting with its own sigma.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "priors/bridge_rotation_consensus.h"
+#include "priors/relative_rotation_edge.h"
+
+namespace colmapx {
+
+struct GroupImageFrame {
+  ImageId image_id = 0;
+  Eigen::Matrix3d cam_from_group = Eigen::Matrix3d::Identity();
+  Eigen::Matrix3d cam_from_frame = Eigen::Matrix3d::Identity();  // the image's Manhattan frame
+};
+
+struct GroupManhattanFrameOptions {
+  // An image's frame agrees with the group's when within this angle (up to the cube symmetry).
+  double agreement_deg = 5.0;
+  // The group has a frame when at least this many images agree on it ...
+  int min_agreeing_images = 2;
+  // ... and they are at least this share of the images with a frame.
+  double min_agreeing_fraction = 0.5;
+  // The smallest sigma (per axis) a group frame is given, whatever its spread.
+  double min_sigma_deg = 0.5;
+  // Up is the frame direction nearest to the images' mean up vector, when within this angle of it.
+  double max_up_angle_deg = 30.0;
+
+  void Check() const;
+};
+
+struct GroupManhattanFrame {
+  bool found = false;
+  std::string failure;
+  Eigen::Matrix3d group_from_frame = Eigen::Matrix3d::Identity();
+  int num_images = 0;  // images with a frame of their own
+  int num_agreeing = 0;
+  std::vector<ImageId> agreeing_images;
+  double median_deviation_deg = 0.0;  // of the agreeing images' frames from the group's
+  double sigma_deg = 0.0;             // per axis, of the group frame
+  bool has_up = false;
+  Eigen::Vector3d up = Eigen::Vector3d::Zero();  // the frame direction that is up, group coordinates
+};
+
+GroupManhattanFrame CombineGroupManhattanFrames(const std::vector<GroupImageFrame>& images,
+                                                const GroupManhattanFrameOptions& options);
+
+// The rotations b_from_a that map frame A onto frame B: 24, or the 4 that also map up onto up.
+std::vector<Eigen::Matrix3d> ManhattanBridgeCandidates(const GroupManhattanFrame& frame_a,
+                                                       const GroupManhattanFrame& frame_b);
+
+struct CandidateVoteOptions {
+  // Each pair's vote is a mixture: with this probability it says nothing (a wrong prior, a bad geometry).
+  double outlier_probability = 0.05;
+  // A candidate is chosen when its posterior probability reaches this (odds of 999 : 1 against all others
+  // together: a network prior of sigma 40 deg saying 30 deg from one candidate and 60 from the next must not
+  // choose on 6 images a side).
+  double min_probability = 0.999;
+
+  void Check() const;
+};
+
+struct CandidateVote {
+  std::vector<Eigen::Matrix3d> candidates;
+  std::vector<double> log_likelihood;  // per candidate, pairs counted as independent images (below)
+  std::vector<double> probability;     // posterior, uniform prior over the candidates
+  std::vector<int> votes;              // pairs nearest to each candidate
+  int winner = -1;
+  int runner_up = -1;
+  double candidate_sigma_deg = 0.0;  // per axis: the two group frames' sigmas combined
+  double num_independent = 0.0;      // distinct images on the thinner side
+  bool decisive = false;             // the winner's probability reaches min_probability
+};
+
+// Pairs sharing an image share its errors: their log-likelihoods are scaled by the number of distinct
+// images on the thinner side over the number of pairs.
+CandidateVote VoteOnBridgeCandidates(const std::vector<Eigen::Matrix3d>& candidates, double candidate_sigma_deg,
+                                     const std::vector<CrossPairRotation>& pairs, const CandidateVoteOptions& options);
+
+}  // namespace colmapx
