@@ -57,11 +57,12 @@ std::vector<Eigen::Matrix3d> ManhattanBridgeCandidates(const GroupManhattanFrame
                                                        const GroupManhattanFrame& frame_b);
 
 struct CandidateVoteOptions {
-  // Each pair's vote is a mixture: with this probability it says nothing (a wrong prior, a bad geometry).
-  double outlier_probability = 0.05;
-  // A candidate is chosen when its posterior probability reaches this (odds of 999 : 1 against all others
-  // together: a network prior of sigma 40 deg saying 30 deg from one candidate and 60 from the next must not
-  // choose on 6 images a side).
+  // Each pair's vote is a mixture: with this probability it says nothing (a wrong prior, a bad geometry),
+  // so that no pair counts more than log(1 / this) against a candidate.
+  double outlier_probability = 0.01;
+  // A candidate is chosen when its posterior probability reaches this: odds of 999 : 1 against all others
+  // together. Priors of sigma 5 deg choose with 3 images a side; priors of sigma 40 deg that lie 30 deg from
+  // one candidate and 60 from the next do not choose with up to 8.
   double min_probability = 0.999;
 
   void Check() const;

@@ -52,6 +52,35 @@ void AddPriorPairSelectionOptions(colmap::OptionManager& options, PriorPairSelec
   options.AddDefaultOption("PriorPairs.max_pairs", &selection->max_pairs);
 }
 
+namespace {
+
+void AddManhattanFrameOptions(colmap::OptionManager& options, ImageManhattanFrameOptions* image,
+                              GroupManhattanFrameOptions* group) {
+  options.AddDefaultOption("Manhattan.min_segment_length_fraction", &image->min_segment_length_fraction,
+                           "line segments shorter than this share of the image's larger side are left out");
+  ManhattanFrameOptions* frame = &image->frame;
+  options.AddDefaultOption("Manhattan.inlier_angle_deg", &frame->inlier_angle_deg,
+                           "largest angle between a segment's plane and its direction, degrees");
+  options.AddDefaultOption("Manhattan.endpoint_error_px", &frame->endpoint_error_px,
+                           "segment endpoint error: a segment's tolerance is 2 x this / its length");
+  options.AddDefaultOption("Manhattan.num_hypotheses", &frame->num_hypotheses, "RANSAC hypotheses per image");
+  options.AddDefaultOption("Manhattan.max_vertical_tilt_deg", &frame->max_vertical_tilt_deg,
+                           "one direction within this of the image's vertical; 90: no upright prior");
+  options.AddDefaultOption("Manhattan.min_segments_per_direction", &frame->min_segments_per_direction,
+                           "inlier segments needed on two of the three directions");
+  options.AddDefaultOption("Manhattan.min_inlier_length_fraction", &frame->min_inlier_length_fraction);
+  options.AddDefaultOption("Manhattan.agreement_deg", &group->agreement_deg,
+                           "an image's frame agrees with its model's within this angle");
+  options.AddDefaultOption("Manhattan.min_agreeing_images", &group->min_agreeing_images);
+  options.AddDefaultOption("Manhattan.min_agreeing_fraction", &group->min_agreeing_fraction);
+  options.AddDefaultOption("Manhattan.min_sigma_deg", &group->min_sigma_deg,
+                           "the smallest sigma a model's frame is given, degrees");
+  options.AddDefaultOption("Manhattan.max_up_angle_deg", &group->max_up_angle_deg,
+                           "a model's frame has an up direction within this of its images' mean up vector");
+}
+
+}  // namespace
+
 void AddModelBridgingOptions(colmap::OptionManager& options, ModelBridgingOptions* bridging) {
   AddViewGraphOptions(options, &bridging->view_graph);
   AddRotationAveragingOptions(options, &bridging->rotation_averaging);
@@ -83,6 +112,13 @@ void AddModelBridgingOptions(colmap::OptionManager& options, ModelBridgingOption
                            "RANSAC iterations");
   options.AddDefaultOption("Bridging.bundle_adjust", &bridging->bundle_adjust,
                            "prior-aware bundle adjustment at the end");
+  options.AddDefaultOption("Bridging.use_manhattan_frames", &bridging->use_manhattan_frames,
+                           "candidate rotations of each bridge from the images' Manhattan frames (line segments)");
+  options.AddDefaultOption("Bridging.min_candidate_probability", &decision->candidate_vote.min_probability,
+                           "bridge with candidates only when the pairs across give one this posterior probability");
+  options.AddDefaultOption("Bridging.candidate_outlier_probability", &decision->candidate_vote.outlier_probability,
+                           "in the candidates' vote, the chance that a pair across says nothing");
+  AddManhattanFrameOptions(options, &bridging->manhattan, &decision->group_frame);
 }
 
 void AddViewGraphAnalysisOptions(colmap::OptionManager& options, ViewGraphAnalysisOptions* analysis) {

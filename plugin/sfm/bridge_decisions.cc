@@ -2,10 +2,13 @@
 
 #include <algorithm>
 #include <iomanip>
+#include <cmath>
 #include <limits>
+#include <set>
 #include <sstream>
 
 #include "common/option_checks.h"
+#include "common/rotation_conventions.h"
 #include "common/units.h"
 
 namespace colmapx {
@@ -77,16 +80,16 @@ void CollectCrossPairs(const ViewGraph& graph, const std::unordered_map<ImageId,
   }
 }
 
-std::string RefusalReason(const BridgeRotationConsensus& consensus, const BridgeDecisionOptions& options) {
+std::string RefusalReason(const BridgeRotationConsensus& consensus, double sigma_deg,
+                          const BridgeDecisionOptions& options) {
   std::ostringstream reason;
   reason << std::fixed << std::setprecision(1);
   if (consensus.num_inliers == 0) {
     reason << "none of its " << consensus.num_pairs << " image pairs across the bridge agree with another";
     return reason.str();
   }
-  std::vector<std::string> parts;
-  if (consensus.sigma_deg > options.max_rotation_sigma_deg) {
-    reason << "the rotation across the bridge is too uncertain: sigma " << consensus.sigma_deg << " deg > "
+  if (sigma_deg > options.max_rotation_sigma_deg) {
+    reason << "the rotation across the bridge is too uncertain: sigma " << sigma_deg << " deg > "
            << options.max_rotation_sigma_deg << " (--Bridging.max_rotation_sigma_deg), from " << consensus.num_inliers
            << " agreeing pairs over " << consensus.num_images_a << " and " << consensus.num_images_b << " images";
   }
@@ -99,9 +102,124 @@ std::string RefusalReason(const BridgeRotationConsensus& consensus, const Bridge
   return reason.str();
 }
 
-bool Acceptable(const BridgeRotationConsensus& consensus, const BridgeDecisionOptions& options) {
-  return consensus.num_inliers > 0 && consensus.sigma_deg <= options.max_rotation_sigma_deg &&
+bool Acceptable(const BridgeRotationConsensus& consensus, double sigma_deg, const BridgeDecisionOptions& options) {
+  return consensus.num_inliers > 0 && sigma_deg <= options.max_rotation_sigma_deg &&
          consensus.inlier_fraction() >= options.min_inlier_fraction;
+}
+
+// The Manhattan frame of the images of a part (cam_from_part) that have one of their own.
+GroupManhattanFrame PartFrame(const std::unordered_map<ImageId, Eigen::Matrix3d>& cam_from_part,
+                              const std::unordered_map<ImageId, ManhattanFrameEstimate>& image_frames,
+                              const GroupManhattanFrameOptions& options) {
+  std::vector<GroupImageFrame> images;
+  for (const auto& [id, cam_from] : cam_from_part) {
+    const auto frame = image_frames.find(id);
+    if (frame != image_frames.end() && frame->second.found) {
+      images.push_back({id, cam_from, frame->second.cam_from_frame});
+    }
+  }
+  std::sort(images.begin(), images.end(),
+            [](const GroupImageFrame& a, const GroupImageFrame& b) { return a.image_id < b.image_id; });
+  return CombineGroupManhattanFrames(images, options);
+}
+
+// The consensus's residuals and inliers re-measured against the bridge's rotation when that is a candidate's.
+void ClassifyPairsAgainst(const Eigen::Matrix3d& b_from_a, const std::vector<CrossPairRotation>& pairs,
+                          double inlier_sigma_multiple, BridgeRotationConsensus* consensus) {
+  std::set<ImageId> images_a, images_b;
+  consensus->num_inliers = 0;
+  for (size_t k = 0; k < pairs.size(); ++k) {
+    const double residual = DegToRad(GeodesicErrorDeg(pairs[k].b_from_a, b_from_a));
+    consensus->residual_deg[k] = RadToDeg(residual);
+    consensus->is_inlier[k] = residual <= inlier_sigma_multiple * pairs[k].sigma_rad;
+    if (!consensus->is_inlier[k]) continue;
+    ++consensus->num_inliers;
+    images_a.insert(pairs[k].image_a);
+    images_b.insert(pairs[k].image_b);
+  }
+  consensus->num_images_a = static_cast<int>(images_a.size());
+  consensus->num_images_b = static_cast<int>(images_b.size());
+}
+
+std::string Fixed(double value, int digits) {
+  std::ostringstream text;
+  text << std::fixed << std::setprecision(digits) << value;
+  return text.str();
+}
+
+std::string NoFrameStatus(const ManhattanBridge& manhattan) {
+  std::string status = "not used: no Manhattan frame";
+  if (!manhattan.bridged_frame.found) status += " on the bridged side (" + manhattan.bridged_frame.failure + ")";
+  if (!manhattan.group_frame.found) {
+    status += std::string(manhattan.bridged_frame.found ? "" : " nor") + " on this side (" +
+              manhattan.group_frame.failure + ")";
+  }
+  return status;
+}
+
+// The consensus of the pairs across, then, with both sides' Manhattan frames, the candidates and their vote.
+// Returns whether the bridge is acceptable; sets the decision's rotation, sigma and reason.
+bool EvaluateBridge(const std::vector<CrossPairRotation>& pairs,
+                    const std::unordered_map<ImageId, Eigen::Matrix3d>& cam_from_bridged, const CameraGroup& group,
+                    const std::unordered_map<ImageId, ManhattanFrameEstimate>& image_frames,
+                    const BridgeDecisionOptions& options, BridgeDecision* decision) {
+  BridgeRotationConsensus& consensus = decision->consensus;
+  consensus = CombineCrossPairRotations(pairs, options.consensus);
+  decision->sigma_deg = consensus.sigma_deg;
+  decision->bridged_from_group = consensus.b_from_a.transpose();
+  const bool consensus_acceptable = Acceptable(consensus, consensus.sigma_deg, options);
+  decision->reason = RefusalReason(consensus, consensus.sigma_deg, options);
+  if (image_frames.empty()) return consensus_acceptable;
+
+  decision->has_manhattan = true;
+  ManhattanBridge& manhattan = decision->manhattan;
+  manhattan.bridged_frame = PartFrame(cam_from_bridged, image_frames, options.group_frame);
+  manhattan.group_frame = PartFrame(group.cam_from_group, image_frames, options.group_frame);
+  if (!manhattan.bridged_frame.found || !manhattan.group_frame.found) {
+    manhattan.status = NoFrameStatus(manhattan);
+    return consensus_acceptable;
+  }
+  manhattan.voted = true;
+  const std::vector<Eigen::Matrix3d> candidates = ManhattanBridgeCandidates(manhattan.bridged_frame, manhattan.group_frame);
+  const double candidate_sigma_deg = std::hypot(manhattan.bridged_frame.sigma_deg, manhattan.group_frame.sigma_deg);
+  CandidateVote& vote = manhattan.vote;
+  vote = VoteOnBridgeCandidates(candidates, candidate_sigma_deg, pairs, options.candidate_vote);
+  for (const Eigen::Matrix3d& candidate : candidates) {
+    manhattan.nearest_candidate_to_consensus_deg =
+        std::min(manhattan.nearest_candidate_to_consensus_deg, GeodesicErrorDeg(candidate, consensus.b_from_a));
+  }
+  // Three sigmas of an angle (sqrt(3) sigma per axis) between the consensus and a candidate.
+  const double tolerance_deg = 3.0 * std::sqrt(3.0) * std::hypot(consensus.sigma_deg, candidate_sigma_deg);
+  const std::string count = std::to_string(candidates.size()) + " Manhattan candidates";
+  const double winner_probability = vote.probability[vote.winner];
+  if (consensus_acceptable && manhattan.nearest_candidate_to_consensus_deg > tolerance_deg) {
+    manhattan.status = "not used: the pairs' consensus is " + Fixed(manhattan.nearest_candidate_to_consensus_deg, 1) +
+                       " deg from the nearest of the " + count + " (more than " + Fixed(tolerance_deg, 1) +
+                       "): the frames disagree with the images";
+    return true;
+  }
+  if (!vote.decisive) {
+    manhattan.status = "undecided among the " + count;
+    decision->reason = "the pairs across do not choose among the " + count + ": the best has probability " +
+                       Fixed(winner_probability, 3) + " < " + Fixed(options.candidate_vote.min_probability, 3) +
+                       " (--Bridging.min_candidate_probability)" +
+                       (decision->reason.empty() ? "" : "; " + decision->reason);
+    return false;
+  }
+  const Eigen::Matrix3d& winner = candidates[vote.winner];
+  manhattan.status = "candidate " + std::to_string(vote.winner + 1) + " of " + std::to_string(candidates.size()) +
+                     " chosen with probability " + Fixed(winner_probability, 4);
+  if (consensus_acceptable && consensus.sigma_deg <= candidate_sigma_deg &&
+      GeodesicErrorDeg(winner, consensus.b_from_a) <= tolerance_deg) {
+    manhattan.status += "; the pairs' consensus lies at it and is more precise";
+    return true;
+  }
+  manhattan.rotation_from_candidate = true;
+  decision->bridged_from_group = winner.transpose();
+  decision->sigma_deg = candidate_sigma_deg;
+  ClassifyPairsAgainst(winner, pairs, options.consensus.inlier_sigma_multiple, &consensus);
+  decision->reason = RefusalReason(consensus, candidate_sigma_deg, options);
+  return Acceptable(consensus, candidate_sigma_deg, options);
 }
 
 }  // namespace
@@ -110,6 +228,8 @@ void BridgeDecisionOptions::Check() const {
   CheckOptionPositive("Bridging.max_rotation_sigma_deg", max_rotation_sigma_deg);
   CheckOptionInRange("Bridging.min_inlier_fraction", min_inlier_fraction, 0.0, 1.0);
   consensus.Check();
+  group_frame.Check();
+  candidate_vote.Check();
 }
 
 const char* BridgeVerdictName(BridgeVerdict verdict) {
@@ -165,7 +285,9 @@ std::string NoLinkReason(const ViewGraph& graph, const std::unordered_map<ImageI
 }  // namespace
 
 BridgeDecisions DecideBridges(const std::vector<SparseModel>& models, const ViewGraph& graph,
-                              const RotationAveragingResult& rotations, const BridgeDecisionOptions& options) {
+                              const RotationAveragingResult& rotations,
+                              const std::unordered_map<ImageId, ManhattanFrameEstimate>& image_frames,
+                              const BridgeDecisionOptions& options) {
   BridgeDecisions bridges;
   bridges.groups = ModelGroups(models);
   for (CameraGroup& group : UnregisteredGroups(models, graph, rotations)) bridges.groups.push_back(std::move(group));
@@ -176,6 +298,7 @@ BridgeDecisions DecideBridges(const std::vector<SparseModel>& models, const View
   std::unordered_map<ImageId, Eigen::Matrix3d> cam_from_bridged = bridges.groups.front().cam_from_group;
   bridges.decisions.front().verdict = BridgeVerdict::kReference;
   bridges.decisions.front().order = 0;
+  std::vector<bool> acceptable(bridges.groups.size(), false);
   for (int order = 1;; ++order) {
     int chosen = -1;
     for (size_t g = 0; g < bridges.groups.size(); ++g) {
@@ -188,23 +311,18 @@ BridgeDecisions DecideBridges(const std::vector<SparseModel>& models, const View
         decision.reason = NoLinkReason(graph, cam_from_bridged, bridges.groups[g]);
         continue;
       }
-      decision.consensus = CombineCrossPairRotations(pairs, options.consensus);
-      decision.bridged_from_group = decision.consensus.b_from_a.transpose();
+      acceptable[g] = EvaluateBridge(pairs, cam_from_bridged, bridges.groups[g], image_frames, options, &decision);
       decision.verdict = BridgeVerdict::kRefused;
-      decision.reason = RefusalReason(decision.consensus, options);
-      const bool acceptable = Acceptable(decision.consensus, options);
-      if (!acceptable && !options.force) continue;
-      const BridgeDecision* best = chosen < 0 ? nullptr : &bridges.decisions[chosen];
-      const bool best_acceptable = best && Acceptable(best->consensus, options);
-      if (!best || (acceptable && !best_acceptable) ||
-          (acceptable == best_acceptable && decision.consensus.sigma_deg < best->consensus.sigma_deg)) {
+      if (!acceptable[g] && !options.force) continue;
+      if (chosen < 0 || (acceptable[g] && !acceptable[chosen]) ||
+          (acceptable[g] == acceptable[chosen] && decision.sigma_deg < bridges.decisions[chosen].sigma_deg)) {
         chosen = static_cast<int>(g);
       }
     }
     if (chosen < 0) break;
     BridgeDecision& decision = bridges.decisions[chosen];
     decision.order = order;
-    if (Acceptable(decision.consensus, options)) {
+    if (acceptable[chosen]) {
       decision.verdict = BridgeVerdict::kBridged;
       decision.reason.clear();
     } else {
@@ -221,6 +339,49 @@ BridgeDecisions DecideBridges(const std::vector<SparseModel>& models, const View
   }
   return bridges;
 }
+
+namespace {
+
+nlohmann::json GroupFrameToJson(const GroupManhattanFrame& frame) {
+  nlohmann::json entry = {{"found", frame.found},
+                          {"images_with_frame", frame.num_images},
+                          {"agreeing_images", frame.num_agreeing}};
+  if (!frame.found) {
+    entry["failure"] = frame.failure;
+    return entry;
+  }
+  const QuaternionWxyz q = QuaternionFromRotationMatrix(frame.group_from_frame);
+  entry["part_from_frame_qvec"] = {q[0], q[1], q[2], q[3]};
+  entry["median_deviation_deg"] = frame.median_deviation_deg;
+  entry["sigma_deg"] = frame.sigma_deg;
+  entry["has_up"] = frame.has_up;
+  return entry;
+}
+
+nlohmann::json ManhattanBridgeToJson(const ManhattanBridge& manhattan, const BridgeRotationConsensus& consensus) {
+  nlohmann::json entry = {{"status", manhattan.status},
+                          {"bridged_side", GroupFrameToJson(manhattan.bridged_frame)},
+                          {"this_side", GroupFrameToJson(manhattan.group_frame)}};
+  if (!manhattan.voted) return entry;
+  const CandidateVote& vote = manhattan.vote;
+  nlohmann::json candidates = nlohmann::json::array();
+  for (size_t c = 0; c < vote.candidates.size(); ++c) {
+    const QuaternionWxyz q = QuaternionFromRotationMatrix(vote.candidates[c]);
+    candidates.push_back({{"b_from_a_qvec", {q[0], q[1], q[2], q[3]}},
+                          {"angle_from_consensus_deg", GeodesicErrorDeg(vote.candidates[c], consensus.b_from_a)},
+                          {"probability", vote.probability[c]},
+                          {"nearest_pairs", vote.votes[c]}});
+  }
+  entry["candidates"] = candidates;
+  entry["candidate_sigma_deg"] = vote.candidate_sigma_deg;
+  entry["independent_images"] = vote.num_independent;
+  entry["winner"] = vote.winner;
+  entry["decisive"] = vote.decisive;
+  entry["rotation_from_candidate"] = manhattan.rotation_from_candidate;
+  return entry;
+}
+
+}  // namespace
 
 nlohmann::json BridgeDecisionsToJson(const BridgeDecisions& bridges, const ViewGraph& graph) {
   nlohmann::json entries = nlohmann::json::array();
@@ -243,6 +404,8 @@ nlohmann::json BridgeDecisionsToJson(const BridgeDecisions& bridges, const ViewG
                             {"sigma_deg", consensus.sigma_deg},
                             {"statistical_sigma_deg", consensus.statistical_sigma_deg},
                             {"spread_sigma_deg", consensus.spread_sigma_deg}};
+      entry["sigma_deg"] = decision.sigma_deg;
+      if (decision.has_manhattan) entry["manhattan"] = ManhattanBridgeToJson(decision.manhattan, consensus);
       nlohmann::json pairs = nlohmann::json::array();
       for (size_t k = 0; k < decision.pair_edges.size(); ++k) {
         const RelativeRotationEdge& edge = graph.edges[decision.pair_edges[k]];

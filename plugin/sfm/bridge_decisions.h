@@ -4,7 +4,10 @@
 // model; with no model, the largest group), each step evaluates every group not yet bridged against the
 // bridged part: one consensus rotation from every image pair across (bridge_rotation_consensus.h), and
 // bridges the most certain one whose consensus is certain enough and agreed on by enough of its pairs.
-// What is left is refused, with the reason; `force` bridges it anyway and marks it.
+// With Manhattan frames of the images (image_manhattan_frames.h), both sides' frames leave 4 (or 24)
+// candidate rotations and the pairs across only choose among them (manhattan_bridge_candidates.h): a
+// bridge then needs a decisive vote, and takes the candidate's rotation where it is more certain than the
+// pairs' consensus. What is left is refused, with the reason; `force` bridges it anyway and marks it.
 #pragma once
 
 #include <string>
@@ -17,6 +20,8 @@
 #include "plugin/sfm/sparse_models.h"
 #include "plugin/sfm/view_graph.h"
 #include "priors/bridge_rotation_consensus.h"
+#include "priors/manhattan_bridge_candidates.h"
+#include "priors/manhattan_frame.h"
 #include "priors/rotation_averaging.h"
 
 namespace colmapx {
@@ -30,6 +35,9 @@ struct BridgeDecisionOptions {
   // Bridge refused groups anyway (the most certain first) and mark them as forced.
   bool force = false;
   BridgeRotationConsensusOptions consensus;
+  // Manhattan-frame candidates, when the images' frames are given.
+  GroupManhattanFrameOptions group_frame;
+  CandidateVoteOptions candidate_vote;
 
   // Throws std::invalid_argument naming the first bad value.
   void Check() const;
@@ -49,10 +57,24 @@ inline bool IsInBridgedModel(BridgeVerdict verdict) {
   return verdict != BridgeVerdict::kRefused && verdict != BridgeVerdict::kNoEvidence;
 }
 
+// The Manhattan-frame candidates of one bridge: both sides' frames, and the pairs' vote among them.
+struct ManhattanBridge {
+  GroupManhattanFrame bridged_frame, group_frame;
+  bool voted = false;  // both frames found
+  CandidateVote vote;
+  double nearest_candidate_to_consensus_deg = 180.0;
+  bool rotation_from_candidate = false;  // else the consensus, which lies at the winning candidate
+  std::string status;                    // what the candidates did for this bridge, in words
+};
+
 struct BridgeDecision {
   BridgeVerdict verdict = BridgeVerdict::kNoEvidence;
   int order = -1;                     // position in the bridging sequence (0: the reference); -1 when not bridged
   BridgeRotationConsensus consensus;  // against the part bridged before it (empty for the reference)
+  bool has_manhattan = false;         // Manhattan frames were given
+  ManhattanBridge manhattan;
+  // The bridge's sigma (per axis, degrees): the consensus's, or the winning candidate's.
+  double sigma_deg = 180.0;
   std::vector<int> pair_edges;        // the view graph's edge of each consensus pair
   Eigen::Matrix3d bridged_from_group = Eigen::Matrix3d::Identity();  // x_bridged = R * x_group
   std::string reason;                                                // why it was refused or forced; empty otherwise
@@ -69,9 +91,12 @@ struct BridgeDecisions {
   std::unordered_map<ImageId, int> GroupOfImage() const;
 };
 
-// `models` largest first. Groups without any image pair to the rest are kNoEvidence.
+// `models` largest first. Groups without any image pair to the rest are kNoEvidence. `image_frames`: the
+// Manhattan frame estimate of every image, or empty for none.
 BridgeDecisions DecideBridges(const std::vector<SparseModel>& models, const ViewGraph& graph,
-                              const RotationAveragingResult& rotations, const BridgeDecisionOptions& options);
+                              const RotationAveragingResult& rotations,
+                              const std::unordered_map<ImageId, ManhattanFrameEstimate>& image_frames,
+                              const BridgeDecisionOptions& options);
 
 nlohmann::json BridgeDecisionsToJson(const BridgeDecisions& bridges, const ViewGraph& graph);
 

@@ -25,7 +25,7 @@ double MedianSceneDepth(const colmap::Reconstruction& reconstruction) {
 BridgePlacementState::BridgePlacementState(std::vector<SparseModel> models, const BridgeDecisionOptions& options,
                                            BridgingResult* result)
     : models_(std::move(models)), result_(result), name_rank_(NameOrderRanks(result->graph.image_names)) {
-  result_->bridges = DecideBridges(models_, result_->graph, result_->rotations, options);
+  result_->bridges = DecideBridges(models_, result_->graph, result_->rotations, result_->image_frames, options);
   group_of_image_ = result_->bridges.GroupOfImage();
   if (!models_.empty()) reference_depth_ = MedianSceneDepth(models_.front().reconstruction);
 }

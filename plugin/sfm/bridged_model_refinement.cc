@@ -73,7 +73,7 @@ BridgingResult BridgeModelsIntoFolder(const std::string& database_path, const st
   RequireOutputOutside(output_path, models_path);
   RequireReplaceableOutputFolder(output_path, {"cameras.bin", "images.bin", "points3D.bin", "cameras.txt", "images.txt",
                                                "points3D.txt", "bridges.json"});
-  BridgingResult result = BridgeModels(database_path, models_path, options);
+  BridgingResult result = BridgeModels(database_path, models_path, image_path, options);
   if (result.reconstruction.NumRegImages() == 0) throw std::runtime_error(models_path + ": nothing to bridge");
   PrintPlacements(result, std::cout);
   RemoveTemporariesOfEndedProcesses(output_path);

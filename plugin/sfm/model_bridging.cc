@@ -1,6 +1,7 @@
 #include "plugin/sfm/model_bridging.h"
 
 #include <algorithm>
+#include <filesystem>
 #include <iomanip>
 #include <limits>
 #include <stdexcept>
@@ -87,6 +88,23 @@ void RequirePureRotationScene(const std::string& database_path, const std::strin
       " % are needed to place every camera at one centre): run the mapper first, or bridged_reconstructor");
 }
 
+// The Manhattan frame of every image of the database that a model registered or the averaging rotated.
+std::unordered_map<ImageId, ManhattanFrameEstimate> EstimateFramesOfImages(
+    const std::string& database_path, const std::string& image_path, const std::vector<SparseModel>& models,
+    const RotationAveragingResult& rotations, const ImageManhattanFrameOptions& options) {
+  const colmap::Database database = OpenDatabaseForReading(database_path);
+  std::vector<ImageToAnalyze> images;
+  for (const colmap::Image& image : database.ReadAllImages()) {
+    const bool in_model = std::any_of(models.begin(), models.end(), [&](const SparseModel& model) {
+      return std::binary_search(model.registered_image_ids.begin(), model.registered_image_ids.end(), image.ImageId());
+    });
+    if (!in_model && !rotations.cam_from_world.count(image.ImageId())) continue;
+    images.push_back({image.ImageId(), (std::filesystem::path(image_path) / image.Name()).string(),
+                      BestCamera(image.CameraId(), models, database)});
+  }
+  return EstimateImageManhattanFrames(images, options);
+}
+
 }  // namespace
 
 void ModelBridgingOptions::Check() const {
@@ -96,6 +114,7 @@ void ModelBridgingOptions::Check() const {
                      std::numeric_limits<int>::max());
   decision.Check();
   weak_matches.Check();
+  manhattan.Check();
 }
 
 const char* PlacementMethodName(PlacementMethod method) {
@@ -115,7 +134,7 @@ const char* PlacementMethodName(PlacementMethod method) {
 }
 
 BridgingResult BridgeModels(const std::string& database_path, const std::string& models_path,
-                            const ModelBridgingOptions& options) {
+                            const std::string& image_path, const ModelBridgingOptions& options) {
   std::vector<SparseModel> models =
       ReadModelsOfDatabase(models_path, ReadDatabaseImageNames(database_path), database_path);
   std::stable_sort(models.begin(), models.end(), [](const SparseModel& a, const SparseModel& b) {
@@ -129,6 +148,10 @@ BridgingResult BridgeModels(const std::string& database_path, const std::string&
   }
   result.rotations =
       AverageRotations(result.graph.edges, options.rotation_averaging, result.graph.reference_cam_from_world);
+  if (options.use_manhattan_frames && !image_path.empty()) {
+    result.image_frames =
+        EstimateFramesOfImages(database_path, image_path, models, result.rotations, options.manhattan);
+  }
   BridgePlacementState state(std::move(models), options.decision, &result);
   if (state.models().empty()) {
     PlaceRotationOnly(&state);
@@ -190,8 +213,28 @@ nlohmann::json BridgesToJson(const BridgingResult& result) {
                             {"half_fov_deg", prior.half_fov_deg},
                             {"verified_inliers", prior.num_inliers}});
   }
+  nlohmann::json image_frames = nlohmann::json::array();
+  std::vector<ImageId> framed_ids;
+  for (const auto& [id, estimate] : result.image_frames) framed_ids.push_back(id);
+  std::sort(framed_ids.begin(), framed_ids.end());
+  for (const ImageId id : framed_ids) {
+    const ManhattanFrameEstimate& estimate = result.image_frames.at(id);
+    nlohmann::json entry = {{"image", result.graph.image_names.at(id)},
+                            {"found", estimate.found},
+                            {"segments", estimate.num_input_segments},
+                            {"segments_per_direction", estimate.num_segments},
+                            {"inlier_length_fraction", estimate.inlier_length_fraction}};
+    if (estimate.found) {
+      const QuaternionWxyz q = QuaternionFromRotationMatrix(estimate.cam_from_frame);
+      entry["cam_from_frame_qvec"] = {q[0], q[1], q[2], q[3]};
+    } else {
+      entry["failure"] = estimate.failure;
+    }
+    image_frames.push_back(entry);
+  }
   return {{"verdict", BridgingVerdict(result)},
           {"contradicted_network_priors", contradicted},
+          {"manhattan_frames", image_frames},
           {"all_bridged", result.bridges.AllBridged()},
           {"num_images", result.reconstruction.NumRegImages()},
           {"decisions", BridgeDecisionsToJson(result.bridges, result.graph)},
@@ -233,9 +276,11 @@ void PrintPlacements(const BridgingResult& result, std::ostream& out) {
         << std::setw(6) << result.bridges.groups[g].image_ids.size() << " | " << std::setw(5)
         << decision.consensus.num_pairs << " | " << std::setw(5) << decision.consensus.num_inliers << " | "
         << std::setw(9) << std::fixed << std::setprecision(2)
-        << (decision.verdict == BridgeVerdict::kReference || decision.pair_edges.empty() ? 0.0
-                                                                                         : decision.consensus.sigma_deg)
+        << (decision.verdict == BridgeVerdict::kReference || decision.pair_edges.empty() ? 0.0 : decision.sigma_deg)
         << " | " << result.bridges.groups[g].subject << "\n";
+    if (decision.has_manhattan && !decision.manhattan.status.empty()) {
+      out << "              Manhattan frames: " << decision.manhattan.status << "\n";
+    }
   }
   out << "Bridged model: " << result.reconstruction.NumRegImages() << " images\n";
   out << "  placement          | images | confidence |  scale | what\n";

@@ -27,6 +27,7 @@
 
 #include "base/reconstruction.h"
 #include "plugin/sfm/bridge_decisions.h"
+#include "plugin/sfm/image_manhattan_frames.h"
 #include "plugin/sfm/view_graph.h"
 #include "plugin/sfm/weak_match_bridging.h"
 #include "priors/rotation_averaging.h"
@@ -41,6 +42,10 @@ struct ModelBridgingOptions {
   int min_pose_priors_per_model = 2;
   bool use_weak_matches = true;
   WeakMatchOptions weak_matches;
+  // Manhattan frames of the images (line segments at full resolution) give each bridge its candidate
+  // rotations (bridge_decisions.h).
+  bool use_manhattan_frames = true;
+  ImageManhattanFrameOptions manhattan;
   // After triangulation, a bundle adjustment of the bridged model with the rotation priors that survived
   // averaging (RefineBridgedModel).
   bool bundle_adjust = true;
@@ -68,13 +73,15 @@ struct BridgingResult {
   std::vector<std::string> unbridged;  // models or images left out (refused, or no link to the reference)
   ViewGraph graph;
   RotationAveragingResult rotations;
+  std::unordered_map<ImageId, ManhattanFrameEstimate> image_frames;  // empty without Manhattan frames
   BridgeDecisions bridges;
   bool all_co_located = false;  // every camera at one centre: nothing to triangulate
 };
 
-// Throws std::runtime_error naming the file and the problem.
+// `image_path`: the images' folder, for their Manhattan frames; empty: no Manhattan frames. Throws
+// std::runtime_error naming the file and the problem.
 BridgingResult BridgeModels(const std::string& database_path, const std::string& models_path,
-                            const ModelBridgingOptions& options);
+                            const std::string& image_path, const ModelBridgingOptions& options);
 
 nlohmann::json BridgesToJson(const BridgingResult& result);
 

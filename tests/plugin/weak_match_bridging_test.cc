@@ -25,6 +25,8 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr double kFocal = 400.0, kWidth = 640.0, kHeight = 480.0;
+// The synthetic scene has no image files: no Manhattan frames.
+const std::string kNoImages;
 
 Eigen::Matrix3d Yaw(double degrees) {
   return Eigen::AngleAxisd(DegToRad(degrees), Eigen::Vector3d::UnitY()).toRotationMatrix().transpose();
@@ -194,7 +196,7 @@ class WeakMatchScene : public ::testing::Test {
 
 TEST_F(WeakMatchScene, WeakMatchesPlaceTheSecondModelWhereItIs) {
   ASSERT_GE(num_weak_matches_, 20);
-  const BridgingResult result = BridgeModels(database_, (folder_ / "sparse").string(), ModelBridgingOptions());
+  const BridgingResult result = BridgeModels(database_, (folder_ / "sparse").string(), kNoImages, ModelBridgingOptions());
   ASSERT_EQ(result.placements.size(), 2u);
   ASSERT_EQ(result.reconstruction.NumRegImages(), cameras_.size());
   const BridgePlacement& b = result.placements[1];
@@ -216,7 +218,7 @@ TEST_F(WeakMatchScene, WeakMatchesPlaceTheSecondModelWhereItIs) {
 TEST_F(WeakMatchScene, WithoutThemTheCoLocatedAssumptionMissesByTheBaseline) {
   ModelBridgingOptions options;
   options.use_weak_matches = false;
-  const BridgingResult result = BridgeModels(database_, (folder_ / "sparse").string(), options);
+  const BridgingResult result = BridgeModels(database_, (folder_ / "sparse").string(), kNoImages, options);
   ASSERT_EQ(result.placements.size(), 2u);
   EXPECT_EQ(result.placements[1].method, PlacementMethod::kCoLocatedBridge);
   EXPECT_GT(WorstCenterError(result), 1.0);

@@ -4,6 +4,8 @@
 
 #include <random>
 
+#include <Eigen/Geometry>
+
 #include <gtest/gtest.h>
 
 #include "common/rotation_conventions.h"
@@ -119,11 +121,14 @@ TEST(CandidateVote, PreciseEvidenceChoosesTheTrueCandidate) {
 TEST(CandidateVote, UninformativeEvidenceBetweenTwoCandidatesIsNotDecisive) {
   const TwoGroups groups = MakeTwoGroups(120.0);
   const auto candidates = ManhattanBridgeCandidates(groups.frame_a, groups.frame_b);
-  // "No rotation" with sigma 40 deg, as an untrained network: 30 and 60 deg from the nearest candidates.
-  const Eigen::Matrix3d measured = RelativeRotationFromYawPitchRoll(-30.0, 0.0, 0.0) * groups.b_from_a;
+  // A turn with sigma 40 deg, as an untrained network: 30 deg about the vertical from the true candidate,
+  // 60 from the next.
+  const Eigen::Matrix3d measured =
+      Eigen::AngleAxisd(DegToRad(30.0), groups.frame_b.up).toRotationMatrix() * groups.b_from_a;
   const CandidateVote vote = VoteOnBridgeCandidates(candidates, 1.0, PairsAcross(groups, measured, 40.0),
                                                     CandidateVoteOptions());
   EXPECT_FALSE(vote.decisive);
+  EXPECT_LT(AngleToTruth(vote, groups), 1.0);  // the nearest, but not by enough
   EXPECT_LT(vote.probability[vote.winner], CandidateVoteOptions().min_probability);
   double total = 0.0;
   for (const double p : vote.probability) total += p;

@@ -152,6 +152,11 @@ TEST_F(RoomTurnBridging, NoisyPriorsWithOutliersGiveABridgeWithinThreeDegrees) {
   const nlohmann::json& consensus = bridges["decisions"][1]["consensus"];
   EXPECT_EQ(consensus["pairs"], 25);
   EXPECT_LE(consensus["pairs"].get<int>() - consensus["inliers"].get<int>(), num_outliers + 1);
+  // Both models have a Manhattan frame with up: 4 candidates, and the priors choose one decisively.
+  const nlohmann::json& manhattan = bridges["decisions"][1]["manhattan"];
+  ASSERT_EQ(manhattan["candidates"].size(), 4u) << manhattan.dump(2);
+  EXPECT_TRUE(manhattan["decisive"].get<bool>());
+  EXPECT_EQ(manhattan["status"].get<std::string>().rfind("candidate ", 0), 0u) << manhattan["status"];
   const double error = MaxAcrossBridgeErrorDeg();
   std::cout << "25 priors, " << num_outliers << " outliers: bridge sigma " << consensus["sigma_deg"]
             << " deg, worst across-bridge error " << error << " deg\n";
@@ -166,6 +171,7 @@ TEST_F(RoomTurnBridging, UninformativePriorsAreRefusedAndSayWhy) {
   const std::string verdict = bridges["verdict"];
   EXPECT_EQ(verdict.rfind("not bridged: 1 of 2 parts kept apart", 0), 0u) << verdict;
   EXPECT_NE(verdict.find("too uncertain"), std::string::npos) << verdict;
+  EXPECT_NE(verdict.find("do not choose among the 4 Manhattan candidates"), std::string::npos) << verdict;
   EXPECT_NE(run.output.find(verdict), std::string::npos) << run.output;
   EXPECT_EQ(bridges["decisions"][1]["decision"], "refused");
   EXPECT_GT(bridges["decisions"][1]["consensus"]["sigma_deg"].get<double>(), 10.0);
@@ -175,6 +181,19 @@ TEST_F(RoomTurnBridging, UninformativePriorsAreRefusedAndSayWhy) {
   bridged.Read((folder_ / "bridged").string());
   EXPECT_EQ(bridged.NumRegImages(), 13u);  // the reference model only
   EXPECT_TRUE(std::isnan(MaxAcrossBridgeErrorDeg()));
+}
+
+TEST_F(RoomTurnBridging, WithoutManhattanFramesTheConsensusAloneDecides) {
+  testing::GroundTruthPriorOptions options;
+  options.outlier_ratio = 0.2;
+  testing::WriteGroundTruthPriors(database_, ground_truth_, WideBridgePairs(), options);
+  const auto run = Bridge(SparseModels(), "--Bridging.use_manhattan_frames 0");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const nlohmann::json bridges = Bridges();
+  EXPECT_TRUE(bridges["manhattan_frames"].empty());
+  EXPECT_FALSE(bridges["decisions"][1].contains("manhattan"));
+  EXPECT_EQ(bridges["decisions"][1]["sigma_deg"], bridges["decisions"][1]["consensus"]["sigma_deg"]);
+  EXPECT_LT(MaxAcrossBridgeErrorDeg(), 3.0);
 }
 
 TEST_F(RoomTurnBridging, ForceMergesARefusedBridgeAndMarksIt) {
