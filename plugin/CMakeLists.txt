@@ -21,6 +21,7 @@ add_library(colmapx_plugin
   pipeline/bridged_reconstruction.cc
   pipeline/bridged_reconstruction_summary.cc
   pipeline/stock_stages.cc
+  sfm/bridge_candidate_drawing.cc
   sfm/bridge_decisions.cc
   sfm/bridge_placement_state.cc
   sfm/bridge_placement_strategies.cc

@@ -28,8 +28,9 @@ struct GroupManhattanFrameOptions {
   int min_agreeing_images = 2;
   // ... and they are at least this share of the images with a frame.
   double min_agreeing_fraction = 0.5;
-  // The smallest sigma (per axis) a group frame is given, whatever its spread.
-  double min_sigma_deg = 0.5;
+  // The smallest sigma (per axis) a group frame is given, whatever its spread: the group frames of the
+  // rendered scenes are 1.1-1.9 deg from the truth (plugin/README.md).
+  double min_sigma_deg = 1.0;
   // Up is the frame direction nearest to the images' mean up vector, when within this angle of it.
   double max_up_angle_deg = 30.0;
 

@@ -12,6 +12,7 @@
 #include "common/atomic_file.h"
 #include "plugin/pipeline/bridged_reconstruction_summary.h"
 #include "plugin/pipeline/stock_stages.h"
+#include "plugin/sfm/bridge_candidate_drawing.h"
 #include "plugin/sfm/bridged_model_refinement.h"
 #include "plugin/sfm/camera_layout_drawing.h"
 #include "plugin/sfm/sparse_model_files.h"
@@ -200,6 +201,10 @@ BridgedReconstruction RunBridgedReconstruction(const std::string& image_path, co
   }
   std::vector<std::string> pictures = DrawViewGraphs(paths, bridging, stock_model_of_image);
   pictures.push_back(DrawCameraLayoutPicture(paths, stock_models, bridging, options.ground_truth_path));
+  if (HasBridgeCandidates(bridging.bridges)) {
+    pictures.push_back((paths.root / "bridge_candidates.png").string());
+    cv::imwrite(pictures.back(), DrawBridgeCandidates(bridging.bridges));
+  }
   result.summary["pictures"] = pictures;
   WriteFileAtomically((paths.root / "summary.json").string(), result.summary.dump(2) + "\n");
   result.summary_markdown = SummaryMarkdown(result.summary);

@@ -130,16 +130,17 @@ std::string SummaryMarkdown(const nlohmann::json& summary) {
         << " network priors that claim the images overlap by half or more, where exhaustive matching found no "
            "verified geometry)";
   }
-  out << "\n\n| part | images | decision | pairs across | agreeing | sigma° | reason "
-         "|\n|---|---:|---|---:|---:|---:|---|\n";
+  out << "\n\n| part | images | decision | pairs across | agreeing | sigma° | Manhattan candidates | reason "
+         "|\n|---|---:|---|---:|---:|---:|---|---|\n";
   for (const auto& decision : summary["decisions"]) {
     const bool has_consensus = decision.contains("consensus");
     out << "| " << decision["what"].get<std::string>() << " | " << decision["num_images"] << " | "
         << decision["decision"].get<std::string>() << " | "
         << (has_consensus ? decision["consensus"]["pairs"].dump() : "") << " | "
         << (has_consensus ? decision["consensus"]["inliers"].dump() : "") << " | ";
-    if (has_consensus) out << decision["consensus"]["sigma_deg"].get<double>();
-    out << " | " << decision.value("reason", "") << " |\n";
+    if (has_consensus) out << decision["sigma_deg"].get<double>();
+    out << " | " << (decision.contains("manhattan") ? decision["manhattan"]["status"].get<std::string>() : "") << " | "
+        << decision.value("reason", "") << " |\n";
   }
   out << "\n| bridge placement | images | confidence | what |\n|---|---:|---:|---|\n";
   for (const auto& placement : summary["bridges"]) {

@@ -192,13 +192,25 @@ bool EvaluateBridge(const std::vector<CrossPairRotation>& pairs,
   const double tolerance_deg = 3.0 * std::sqrt(3.0) * std::hypot(consensus.sigma_deg, candidate_sigma_deg);
   const std::string count = std::to_string(candidates.size()) + " Manhattan candidates";
   const double winner_probability = vote.probability[vote.winner];
-  if (consensus_acceptable && manhattan.nearest_candidate_to_consensus_deg > tolerance_deg) {
-    manhattan.status = "not used: the pairs' consensus is " + Fixed(manhattan.nearest_candidate_to_consensus_deg, 1) +
-                       " deg from the nearest of the " + count + " (more than " + Fixed(tolerance_deg, 1) +
-                       "): the frames disagree with the images";
-    return true;
-  }
-  if (!vote.decisive) {
+  const Eigen::Matrix3d& winner = candidates[vote.winner];
+  const std::string chosen = "candidate " + std::to_string(vote.winner + 1) + " of " +
+                             std::to_string(candidates.size()) + (vote.decisive ? " chosen" : " most probable") +
+                             " with probability " + Fixed(winner_probability, 4);
+  const double consensus_to_winner_deg = GeodesicErrorDeg(winner, consensus.b_from_a);
+  if (consensus_acceptable) {
+    // The pairs decide on their own; the candidates can only make the rotation more precise.
+    if (manhattan.nearest_candidate_to_consensus_deg > tolerance_deg) {
+      manhattan.status = "not used: the pairs' consensus is " +
+                         Fixed(manhattan.nearest_candidate_to_consensus_deg, 1) + " deg from the nearest of the " +
+                         count + " (more than " + Fixed(tolerance_deg, 1) + "): the frames disagree with the images";
+      return true;
+    }
+    if (!vote.decisive || consensus.sigma_deg <= candidate_sigma_deg || consensus_to_winner_deg > tolerance_deg) {
+      manhattan.status = chosen + "; the pairs' consensus lies " + Fixed(consensus_to_winner_deg, 1) +
+                         " deg from it and is kept (sigma " + Fixed(consensus.sigma_deg, 2) + " deg)";
+      return true;
+    }
+  } else if (!vote.decisive) {
     manhattan.status = "undecided among the " + count;
     decision->reason = "the pairs across do not choose among the " + count + ": the best has probability " +
                        Fixed(winner_probability, 3) + " < " + Fixed(options.candidate_vote.min_probability, 3) +
@@ -206,14 +218,7 @@ bool EvaluateBridge(const std::vector<CrossPairRotation>& pairs,
                        (decision->reason.empty() ? "" : "; " + decision->reason);
     return false;
   }
-  const Eigen::Matrix3d& winner = candidates[vote.winner];
-  manhattan.status = "candidate " + std::to_string(vote.winner + 1) + " of " + std::to_string(candidates.size()) +
-                     " chosen with probability " + Fixed(winner_probability, 4);
-  if (consensus_acceptable && consensus.sigma_deg <= candidate_sigma_deg &&
-      GeodesicErrorDeg(winner, consensus.b_from_a) <= tolerance_deg) {
-    manhattan.status += "; the pairs' consensus lies at it and is more precise";
-    return true;
-  }
+  manhattan.status = chosen + "; its rotation is used (sigma " + Fixed(candidate_sigma_deg, 2) + " deg)";
   manhattan.rotation_from_candidate = true;
   decision->bridged_from_group = winner.transpose();
   decision->sigma_deg = candidate_sigma_deg;
@@ -312,6 +317,7 @@ BridgeDecisions DecideBridges(const std::vector<SparseModel>& models, const View
         continue;
       }
       acceptable[g] = EvaluateBridge(pairs, cam_from_bridged, bridges.groups[g], image_frames, options, &decision);
+      decision.pairs = std::move(pairs);
       decision.verdict = BridgeVerdict::kRefused;
       if (!acceptable[g] && !options.force) continue;
       if (chosen < 0 || (acceptable[g] && !acceptable[chosen]) ||

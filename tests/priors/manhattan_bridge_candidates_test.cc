@@ -44,8 +44,8 @@ TEST(GroupManhattanFrame, AgreesWithTheWorldAxesUpToTheSymmetryAndFindsUp) {
   EXPECT_LT(ManhattanFrameDistanceDeg(group_from_world, frame.group_from_frame), 1.0);
   ASSERT_TRUE(frame.has_up);
   EXPECT_LT((frame.up - group_from_world * Eigen::Vector3d(0, -1, 0)).norm(), 0.02);
-  EXPECT_GE(frame.sigma_deg, 0.5);
-  EXPECT_LT(frame.sigma_deg, 1.0);
+  // The statistical sigma of 9 frames with 1 deg of noise is below the floor.
+  EXPECT_DOUBLE_EQ(frame.sigma_deg, GroupManhattanFrameOptions().min_sigma_deg);
 }
 
 TEST(GroupManhattanFrame, ImagesThatDisagreeGiveNoFrame) {

@@ -158,8 +158,9 @@ TEST_F(RoomTurnBridging, NoisyPriorsWithOutliersGiveABridgeWithinThreeDegrees) {
   EXPECT_TRUE(manhattan["decisive"].get<bool>());
   EXPECT_EQ(manhattan["status"].get<std::string>().rfind("candidate ", 0), 0u) << manhattan["status"];
   const double error = MaxAcrossBridgeErrorDeg();
-  std::cout << "25 priors, " << num_outliers << " outliers: bridge sigma " << consensus["sigma_deg"]
-            << " deg, worst across-bridge error " << error << " deg\n";
+  std::cout << "25 priors, " << num_outliers << " outliers: consensus sigma " << consensus["sigma_deg"]
+            << " deg, bridge sigma " << bridges["decisions"][1]["sigma_deg"] << " deg, " << manhattan["status"]
+            << ", worst across-bridge error " << error << " deg\n";
   EXPECT_LT(error, 3.0);
 }
 
@@ -175,12 +176,37 @@ TEST_F(RoomTurnBridging, UninformativePriorsAreRefusedAndSayWhy) {
   EXPECT_NE(run.output.find(verdict), std::string::npos) << run.output;
   EXPECT_EQ(bridges["decisions"][1]["decision"], "refused");
   EXPECT_GT(bridges["decisions"][1]["consensus"]["sigma_deg"].get<double>(), 10.0);
+  std::cout << "uninformative priors: " << bridges["decisions"][1]["manhattan"]["status"] << ", "
+            << bridges["decisions"][1]["reason"] << "\n";
   EXPECT_FALSE(bridges["all_bridged"].get<bool>());
   ASSERT_EQ(bridges["unbridged"].size(), 1u);
   colmap::Reconstruction bridged;
   bridged.Read((folder_ / "bridged").string());
   EXPECT_EQ(bridged.NumRegImages(), 13u);  // the reference model only
   EXPECT_TRUE(std::isnan(MaxAcrossBridgeErrorDeg()));
+}
+
+// Priors too coarse for the consensus alone (sigma 12 deg over 5 images a side: 5.9 deg > 3.5) still choose
+// among the 4 Manhattan candidates, and the bridge takes the candidate's rotation.
+TEST_F(RoomTurnBridging, CoarsePriorsChooseAManhattanCandidate) {
+  testing::GroundTruthPriorOptions options;
+  options.noise_deg = options.reported_sigma_deg = 12.0;
+  testing::WriteGroundTruthPriors(database_, ground_truth_, WideBridgePairs(), options);
+  const auto without = Bridge(SparseModels(), "--Bridging.use_manhattan_frames 0");
+  ASSERT_EQ(without.exit_code, 0) << without.output;
+  EXPECT_EQ(Bridges()["decisions"][1]["decision"], "refused") << Bridges()["decisions"][1].dump(2);
+  const auto run = Bridge(SparseModels());
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const nlohmann::json bridges = Bridges();
+  const nlohmann::json& decision = bridges["decisions"][1];
+  ASSERT_EQ(decision["decision"], "bridged") << decision.dump(2);
+  EXPECT_TRUE(decision["manhattan"]["rotation_from_candidate"].get<bool>());
+  EXPECT_LT(decision["sigma_deg"].get<double>(), 2.0);
+  const double error = MaxAcrossBridgeErrorDeg();
+  std::cout << "25 priors of sigma 12 deg: consensus sigma " << decision["consensus"]["sigma_deg"] << " deg, "
+            << decision["manhattan"]["status"] << ", bridge sigma " << decision["sigma_deg"]
+            << " deg, worst across-bridge error " << error << " deg\n";
+  EXPECT_LT(error, 5.0);  // the two models' frames are each 1-2 deg from the truth
 }
 
 TEST_F(RoomTurnBridging, WithoutManhattanFramesTheConsensusAloneDecides) {
