@@ -12,7 +12,7 @@
 namespace colmapx {
 namespace {
 
-constexpr int kPanelWidth = 460, kPanelHeight = 500;
+constexpr int kPanelWidth = 560, kPanelHeight = 500;
 constexpr double kDialRadius = 150.0;
 
 // The turn of `rotation` from `reference` about the vertical of side B (radians; the whole angle, unsigned,
@@ -39,7 +39,9 @@ void DrawPanel(const CameraGroup& group, const BridgeDecision& decision, cv::Mat
   const Eigen::Matrix3d& reference = vote.candidates[vote.winner];
   const cv::Point2d centre(kPanelWidth / 2.0, 250.0);
   const cv::Scalar black(0, 0, 0), grey(170, 170, 170), red(40, 39, 214);
-  cv::putText(panel, group.subject.substr(0, 48), {12, 24}, cv::FONT_HERSHEY_SIMPLEX, 0.5, black, 1, cv::LINE_AA);
+  const std::string& subject = group.subject;
+  const std::string shown = subject.size() <= 48 ? subject : "..." + subject.substr(subject.size() - 45);
+  cv::putText(panel, shown, {12, 24}, cv::FONT_HERSHEY_SIMPLEX, 0.5, black, 1, cv::LINE_AA);
   cv::putText(panel, std::string(BridgeVerdictName(decision.verdict)) + ", " + std::to_string(vote.candidates.size()) +
                          " candidates, " + std::to_string(decision.pairs.size()) + " pairs",
               {12, 46}, cv::FONT_HERSHEY_SIMPLEX, 0.5, black, 1, cv::LINE_AA);
@@ -62,7 +64,9 @@ void DrawPanel(const CameraGroup& group, const BridgeDecision& decision, cv::Mat
   const double consensus = TurnAboutVertical(decision.consensus.b_from_a, reference, manhattan.group_frame);
   cv::line(panel, OnDial(centre, consensus, kDialRadius - 12), OnDial(centre, consensus, kDialRadius + 12), red, 2,
            cv::LINE_AA);
-  cv::putText(panel, "chosen p " + Fixed(vote.probability[vote.winner], 4) + (vote.decisive ? "" : " (undecided)"),
+  cv::putText(panel,
+              (vote.decisive ? "chosen, p " : "most probable, p ") + Fixed(vote.probability[vote.winner], 4) +
+                  (vote.decisive ? "" : " (not decisive)"),
               {12, kPanelHeight - 40}, cv::FONT_HERSHEY_SIMPLEX, 0.5, black, 1, cv::LINE_AA);
   cv::putText(panel, "candidate sigma " + Fixed(vote.candidate_sigma_deg, 2) + " deg, " +
                          Fixed(vote.num_independent, 0) + " independent images",
@@ -84,13 +88,15 @@ cv::Mat DrawBridgeCandidates(const BridgeDecisions& bridges) {
     if (bridges.decisions[g].has_manhattan && bridges.decisions[g].manhattan.voted) drawn.push_back(g);
   }
   const int panels = std::max<int>(1, drawn.size());
-  cv::Mat image(kPanelHeight + 26, panels * kPanelWidth, CV_8UC3, cv::Scalar(255, 255, 255));
+  cv::Mat image(kPanelHeight + 44, panels * kPanelWidth, CV_8UC3, cv::Scalar(255, 255, 255));
   for (size_t k = 0; k < drawn.size(); ++k) {
     DrawPanel(bridges.groups[drawn[k]], bridges.decisions[drawn[k]],
               image(cv::Rect(static_cast<int>(k) * kPanelWidth, 0, kPanelWidth, kPanelHeight)));
   }
-  cv::putText(image, "turns about the vertical from the chosen candidate; rim dots: image pairs; red: their consensus",
-              {12, kPanelHeight + 16}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  cv::putText(image, "spokes: candidates as turns about the vertical from the most probable one",
+              {12, kPanelHeight + 14}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  cv::putText(image, "rim dots: image pairs across (grey: disagree); red tick: their consensus",
+              {12, kPanelHeight + 34}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   return image;
 }
 

@@ -4,10 +4,13 @@
 #include <iostream>
 #include <stdexcept>
 
+#include <opencv2/imgcodecs.hpp>
+
 #include "common/atomic_file.h"
 #include "common/file_checks.h"
 #include "common/rotation_conventions.h"
 #include "exe/sfm.h"
+#include "plugin/sfm/bridge_candidate_drawing.h"
 
 namespace colmapx {
 namespace {
@@ -72,7 +75,7 @@ BridgingResult BridgeModelsIntoFolder(const std::string& database_path, const st
   RequireOutputApartFromInputs(output_path, {database_path, image_path, models_path});
   RequireOutputOutside(output_path, models_path);
   RequireReplaceableOutputFolder(output_path, {"cameras.bin", "images.bin", "points3D.bin", "cameras.txt", "images.txt",
-                                               "points3D.txt", "bridges.json"});
+                                               "points3D.txt", "bridges.json", "bridge_candidates.png"});
   BridgingResult result = BridgeModels(database_path, models_path, image_path, options);
   if (result.reconstruction.NumRegImages() == 0) throw std::runtime_error(models_path + ": nothing to bridge");
   PrintPlacements(result, std::cout);
@@ -84,6 +87,9 @@ BridgingResult BridgeModelsIntoFolder(const std::string& database_path, const st
     TriangulateAndAdjust(database_path, image_path, staging, options, mapper_options, bundle_adjustment_options,
                          &result);
     WriteFileAtomically((fs::path(staging) / "bridges.json").string(), BridgesToJson(result).dump(2) + "\n");
+    if (HasBridgeCandidates(result.bridges)) {
+      cv::imwrite((fs::path(staging) / "bridge_candidates.png").string(), DrawBridgeCandidates(result.bridges));
+    }
     fs::remove_all(output_path);
     fs::rename(staging, output_path);
   } catch (...) {

@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include "base/database.h"
 #include "base/reconstruction.h"
@@ -202,6 +203,8 @@ TEST_F(RoomTurnBridging, CoarsePriorsChooseAManhattanCandidate) {
   ASSERT_EQ(decision["decision"], "bridged") << decision.dump(2);
   EXPECT_TRUE(decision["manhattan"]["rotation_from_candidate"].get<bool>());
   EXPECT_LT(decision["sigma_deg"].get<double>(), 2.0);
+  const cv::Mat picture = cv::imread((folder_ / "bridged" / "bridge_candidates.png").string());
+  EXPECT_FALSE(picture.empty());
   const double error = MaxAcrossBridgeErrorDeg();
   std::cout << "25 priors of sigma 12 deg: consensus sigma " << decision["consensus"]["sigma_deg"] << " deg, "
             << decision["manhattan"]["status"] << ", bridge sigma " << decision["sigma_deg"]
