@@ -71,10 +71,10 @@ GroupManhattanFrame CombineGroupManhattanFrames(const std::vector<GroupImageFram
   group.num_agreeing = static_cast<int>(agreeing.size());
   if (group.num_agreeing < options.min_agreeing_images ||
       group.num_agreeing < options.min_agreeing_fraction * group.num_images) {
-    group.failure = images.empty() ? "no image with a Manhattan frame"
-                                   : std::to_string(group.num_agreeing) + " of the " +
-                                         std::to_string(group.num_images) +
-                                         " images with a Manhattan frame agree on one";
+    group.failure = images.empty()
+                        ? "no image with a Manhattan frame"
+                        : std::to_string(group.num_agreeing) + " of the " + std::to_string(group.num_images) +
+                              " images with a Manhattan frame agree on one";
     return group;
   }
   std::vector<double> deviations;
@@ -149,8 +149,8 @@ CandidateVote VoteOnBridgeCandidates(const std::vector<Eigen::Matrix3d>& candida
     double nearest_angle = std::numeric_limits<double>::infinity();
     for (size_t c = 0; c < candidates.size(); ++c) {
       const double angle = AngleAxisFromRotationMatrix(candidates[c].transpose() * pair.b_from_a).norm();
-      const double likelihood = options.outlier_probability +
-                                (1.0 - options.outlier_probability) * std::exp(-0.5 * angle * angle / variance);
+      const double likelihood =
+          options.outlier_probability + (1.0 - options.outlier_probability) * std::exp(-0.5 * angle * angle / variance);
       vote.log_likelihood[c] += pair_weight * std::log(likelihood);
       if (angle < nearest_angle) {
         nearest_angle = angle;

@@ -202,7 +202,8 @@ BridgedReconstruction RunBridgedReconstruction(const std::string& image_path, co
   std::vector<std::string> pictures = DrawViewGraphs(paths, bridging, stock_model_of_image);
   pictures.push_back(DrawCameraLayoutPicture(paths, stock_models, bridging, options.ground_truth_path));
   // model_bridger drew the candidates of its bridges beside the bridged model.
-  if (HasBridgeCandidates(bridging.bridges)) pictures.push_back((fs::path(paths.bridged) / "bridge_candidates.png").string());
+  if (HasBridgeCandidates(bridging.bridges))
+    pictures.push_back((fs::path(paths.bridged) / "bridge_candidates.png").string());
   result.summary["pictures"] = pictures;
   WriteFileAtomically((paths.root / "summary.json").string(), result.summary.dump(2) + "\n");
   result.summary_markdown = SummaryMarkdown(result.summary);

@@ -42,8 +42,9 @@ void DrawPanel(const CameraGroup& group, const BridgeDecision& decision, cv::Mat
   const std::string& subject = group.subject;
   const std::string shown = subject.size() <= 48 ? subject : "..." + subject.substr(subject.size() - 45);
   cv::putText(panel, shown, {12, 24}, cv::FONT_HERSHEY_SIMPLEX, 0.5, black, 1, cv::LINE_AA);
-  cv::putText(panel, std::string(BridgeVerdictName(decision.verdict)) + ", " + std::to_string(vote.candidates.size()) +
-                         " candidates, " + std::to_string(decision.pairs.size()) + " pairs",
+  cv::putText(panel,
+              std::string(BridgeVerdictName(decision.verdict)) + ", " + std::to_string(vote.candidates.size()) +
+                  " candidates, " + std::to_string(decision.pairs.size()) + " pairs",
               {12, 46}, cv::FONT_HERSHEY_SIMPLEX, 0.5, black, 1, cv::LINE_AA);
   cv::circle(panel, centre, static_cast<int>(kDialRadius), grey, 1, cv::LINE_AA);
   for (size_t c = 0; c < vote.candidates.size(); ++c) {
@@ -68,8 +69,9 @@ void DrawPanel(const CameraGroup& group, const BridgeDecision& decision, cv::Mat
               (vote.decisive ? "chosen, p " : "most probable, p ") + Fixed(vote.probability[vote.winner], 4) +
                   (vote.decisive ? "" : " (not decisive)"),
               {12, kPanelHeight - 40}, cv::FONT_HERSHEY_SIMPLEX, 0.5, black, 1, cv::LINE_AA);
-  cv::putText(panel, "candidate sigma " + Fixed(vote.candidate_sigma_deg, 2) + " deg, " +
-                         Fixed(vote.num_independent, 0) + " independent images",
+  cv::putText(panel,
+              "candidate sigma " + Fixed(vote.candidate_sigma_deg, 2) + " deg, " + Fixed(vote.num_independent, 0) +
+                  " independent images",
               {12, kPanelHeight - 18}, cv::FONT_HERSHEY_SIMPLEX, 0.5, black, 1, cv::LINE_AA);
 }
 

@@ -1,8 +1,8 @@
 #include "plugin/sfm/bridge_decisions.h"
 
 #include <algorithm>
-#include <iomanip>
 #include <cmath>
+#include <iomanip>
 #include <limits>
 #include <set>
 #include <sstream>
@@ -180,7 +180,8 @@ bool EvaluateBridge(const std::vector<CrossPairRotation>& pairs,
     return consensus_acceptable;
   }
   manhattan.voted = true;
-  const std::vector<Eigen::Matrix3d> candidates = ManhattanBridgeCandidates(manhattan.bridged_frame, manhattan.group_frame);
+  const std::vector<Eigen::Matrix3d> candidates =
+      ManhattanBridgeCandidates(manhattan.bridged_frame, manhattan.group_frame);
   const double candidate_sigma_deg = std::hypot(manhattan.bridged_frame.sigma_deg, manhattan.group_frame.sigma_deg);
   CandidateVote& vote = manhattan.vote;
   vote = VoteOnBridgeCandidates(candidates, candidate_sigma_deg, pairs, options.candidate_vote);
@@ -200,9 +201,9 @@ bool EvaluateBridge(const std::vector<CrossPairRotation>& pairs,
   if (consensus_acceptable) {
     // The pairs decide on their own; the candidates can only make the rotation more precise.
     if (manhattan.nearest_candidate_to_consensus_deg > tolerance_deg) {
-      manhattan.status = "not used: the pairs' consensus is " +
-                         Fixed(manhattan.nearest_candidate_to_consensus_deg, 1) + " deg from the nearest of the " +
-                         count + " (more than " + Fixed(tolerance_deg, 1) + "): the frames disagree with the images";
+      manhattan.status = "not used: the pairs' consensus is " + Fixed(manhattan.nearest_candidate_to_consensus_deg, 1) +
+                         " deg from the nearest of the " + count + " (more than " + Fixed(tolerance_deg, 1) +
+                         "): the frames disagree with the images";
       return true;
     }
     if (!vote.decisive || consensus.sigma_deg <= candidate_sigma_deg || consensus_to_winner_deg > tolerance_deg) {
@@ -349,9 +350,8 @@ BridgeDecisions DecideBridges(const std::vector<SparseModel>& models, const View
 namespace {
 
 nlohmann::json GroupFrameToJson(const GroupManhattanFrame& frame) {
-  nlohmann::json entry = {{"found", frame.found},
-                          {"images_with_frame", frame.num_images},
-                          {"agreeing_images", frame.num_agreeing}};
+  nlohmann::json entry = {
+      {"found", frame.found}, {"images_with_frame", frame.num_images}, {"agreeing_images", frame.num_agreeing}};
   if (!frame.found) {
     entry["failure"] = frame.failure;
     return entry;

@@ -75,8 +75,8 @@ struct BridgeDecision {
   ManhattanBridge manhattan;
   // The bridge's sigma (per axis, degrees): the consensus's, or the winning candidate's.
   double sigma_deg = 180.0;
-  std::vector<int> pair_edges;        // the view graph's edge of each consensus pair
-  std::vector<CrossPairRotation> pairs;  // ... and its estimate of the rotation across
+  std::vector<int> pair_edges;                                       // the view graph's edge of each consensus pair
+  std::vector<CrossPairRotation> pairs;                              // ... and its estimate of the rotation across
   Eigen::Matrix3d bridged_from_group = Eigen::Matrix3d::Identity();  // x_bridged = R * x_group
   std::string reason;                                                // why it was refused or forced; empty otherwise
 };

@@ -89,9 +89,11 @@ void RequirePureRotationScene(const std::string& database_path, const std::strin
 }
 
 // The Manhattan frame of every image of the database that a model registered or the averaging rotated.
-std::unordered_map<ImageId, ManhattanFrameEstimate> EstimateFramesOfImages(
-    const std::string& database_path, const std::string& image_path, const std::vector<SparseModel>& models,
-    const RotationAveragingResult& rotations, const ImageManhattanFrameOptions& options) {
+std::unordered_map<ImageId, ManhattanFrameEstimate> EstimateFramesOfImages(const std::string& database_path,
+                                                                           const std::string& image_path,
+                                                                           const std::vector<SparseModel>& models,
+                                                                           const RotationAveragingResult& rotations,
+                                                                           const ImageManhattanFrameOptions& options) {
   const colmap::Database database = OpenDatabaseForReading(database_path);
   std::vector<ImageToAnalyze> images;
   for (const colmap::Image& image : database.ReadAllImages()) {

@@ -196,7 +196,8 @@ class WeakMatchScene : public ::testing::Test {
 
 TEST_F(WeakMatchScene, WeakMatchesPlaceTheSecondModelWhereItIs) {
   ASSERT_GE(num_weak_matches_, 20);
-  const BridgingResult result = BridgeModels(database_, (folder_ / "sparse").string(), kNoImages, ModelBridgingOptions());
+  const BridgingResult result =
+      BridgeModels(database_, (folder_ / "sparse").string(), kNoImages, ModelBridgingOptions());
   ASSERT_EQ(result.placements.size(), 2u);
   ASSERT_EQ(result.reconstruction.NumRegImages(), cameras_.size());
   const BridgePlacement& b = result.placements[1];

@@ -83,7 +83,8 @@ TEST(ManhattanBridgeCandidates, FourWithUpTwentyFourWithoutAndTheTruthAmongThem)
   const std::vector<Eigen::Matrix3d> four = ManhattanBridgeCandidates(groups.frame_a, groups.frame_b);
   ASSERT_EQ(four.size(), 4u);
   double nearest = 180.0;
-  for (const Eigen::Matrix3d& candidate : four) nearest = std::min(nearest, GeodesicErrorDeg(candidate, groups.b_from_a));
+  for (const Eigen::Matrix3d& candidate : four)
+    nearest = std::min(nearest, GeodesicErrorDeg(candidate, groups.b_from_a));
   EXPECT_LT(nearest, 1.0);
   groups.frame_a.has_up = false;
   EXPECT_EQ(ManhattanBridgeCandidates(groups.frame_a, groups.frame_b).size(), 24u);
@@ -109,8 +110,8 @@ TEST(CandidateVote, PreciseEvidenceChoosesTheTrueCandidate) {
   const auto candidates = ManhattanBridgeCandidates(groups.frame_a, groups.frame_b);
   // 8 deg off the truth, sigma 5 deg: 36 pairs over 6 images a side.
   const Eigen::Matrix3d measured = RelativeRotationFromYawPitchRoll(8.0, 0.0, 0.0) * groups.b_from_a;
-  const CandidateVote vote = VoteOnBridgeCandidates(candidates, 1.0, PairsAcross(groups, measured, 5.0),
-                                                    CandidateVoteOptions());
+  const CandidateVote vote =
+      VoteOnBridgeCandidates(candidates, 1.0, PairsAcross(groups, measured, 5.0), CandidateVoteOptions());
   EXPECT_TRUE(vote.decisive);
   EXPECT_LT(AngleToTruth(vote, groups), 1.0);
   EXPECT_EQ(vote.votes[vote.winner], 36);
@@ -125,8 +126,8 @@ TEST(CandidateVote, UninformativeEvidenceBetweenTwoCandidatesIsNotDecisive) {
   // 60 from the next.
   const Eigen::Matrix3d measured =
       Eigen::AngleAxisd(DegToRad(30.0), groups.frame_b.up).toRotationMatrix() * groups.b_from_a;
-  const CandidateVote vote = VoteOnBridgeCandidates(candidates, 1.0, PairsAcross(groups, measured, 40.0),
-                                                    CandidateVoteOptions());
+  const CandidateVote vote =
+      VoteOnBridgeCandidates(candidates, 1.0, PairsAcross(groups, measured, 40.0), CandidateVoteOptions());
   EXPECT_FALSE(vote.decisive);
   EXPECT_LT(AngleToTruth(vote, groups), 1.0);  // the nearest, but not by enough
   EXPECT_LT(vote.probability[vote.winner], CandidateVoteOptions().min_probability);

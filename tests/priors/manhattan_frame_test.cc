@@ -84,8 +84,8 @@ TEST(ManhattanFrame, LongSegmentsOutvoteManyShortOnes) {
   const Eigen::Matrix3d truth = UprightCamera(20.0, 0.0);
   std::vector<LineSegmentPlane> segments = SyntheticSegments(truth, 12, 0.2, 0, 3);
   // Three times as many short segments of a second, 12 deg turned, box (a poster in its own perspective).
-  for (LineSegmentPlane segment : SyntheticSegments(RelativeRotationFromYawPitchRoll(12.0, 0.0, 0.0) * truth, 36,
-                                                    0.2, 0, 4)) {
+  for (LineSegmentPlane segment :
+       SyntheticSegments(RelativeRotationFromYawPitchRoll(12.0, 0.0, 0.0) * truth, 36, 0.2, 0, 4)) {
     segment.length_px = 8.0;
     segments.push_back(segment);
   }
@@ -100,8 +100,8 @@ TEST(ManhattanFrame, SaysWhyWithoutEnoughStructure) {
   EXPECT_FALSE(two.found);
   EXPECT_EQ(two.failure, "only 2 line segments");
   // Segments along one direction only: no second direction.
-  const ManhattanFrameEstimate one_direction = EstimateManhattanFrame(
-      SyntheticSegments(UprightCamera(0, 0), 20, 0.1, 0, 1), [] {
+  const ManhattanFrameEstimate one_direction =
+      EstimateManhattanFrame(SyntheticSegments(UprightCamera(0, 0), 20, 0.1, 0, 1), [] {
         ManhattanFrameOptions options;
         options.min_segments_per_direction = 25;
         return options;

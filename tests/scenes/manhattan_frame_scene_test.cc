@@ -71,7 +71,8 @@ TEST_P(ManhattanFramesOnScene, ImageAndGroupFramesAndBridgeCandidatesMatchTheGro
     const bool expected = !GroupWithoutFrame(GetParam(), letter);
     EXPECT_EQ(frame.found, expected) << GetParam() << " group " << letter << ": " << frame.failure;
     if (!frame.found) {
-      groups_without_frame += std::string(groups_without_frame.empty() ? "" : ", ") + letter + " (" + frame.failure + ")";
+      groups_without_frame +=
+          std::string(groups_without_frame.empty() ? "" : ", ") + letter + " (" + frame.failure + ")";
       continue;
     }
     EXPECT_TRUE(frame.has_up) << GetParam() << " group " << letter;
