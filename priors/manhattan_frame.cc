@@ -26,7 +26,7 @@ struct FrameScore {
 };
 
 // How far a segment's plane may miss a direction it is parallel to: its endpoints' error over its length,
-// at most `max_angle_rad`.
+// at most `inlier_angle_deg`.
 double Tolerance(const LineSegmentPlane& segment, const ManhattanFrameOptions& options) {
   return std::min(DegToRad(options.inlier_angle_deg), 2.0 * options.endpoint_error_px / segment.length_px);
 }
