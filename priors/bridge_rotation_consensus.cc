@@ -70,6 +70,25 @@ Eigen::Matrix3d ModelToModelRotation(const Eigen::Matrix3d& cam_a_from_a, const 
   return cam_b_from_b.transpose() * cam_b_from_cam_a * cam_a_from_a;
 }
 
+void ClassifyCrossPairs(const std::vector<CrossPairRotation>& pairs, const Eigen::Matrix3d& b_from_a,
+                        double inlier_sigma_multiple, BridgeRotationConsensus* consensus) {
+  std::set<ImageId> images_a, images_b;
+  consensus->residual_deg.assign(pairs.size(), 0.0);
+  consensus->is_inlier.assign(pairs.size(), false);
+  consensus->num_inliers = 0;
+  for (size_t k = 0; k < pairs.size(); ++k) {
+    const double residual = LogBetween(b_from_a, pairs[k].b_from_a).norm();
+    consensus->residual_deg[k] = RadToDeg(residual);
+    consensus->is_inlier[k] = residual <= inlier_sigma_multiple * pairs[k].sigma_rad;
+    if (!consensus->is_inlier[k]) continue;
+    ++consensus->num_inliers;
+    images_a.insert(pairs[k].image_a);
+    images_b.insert(pairs[k].image_b);
+  }
+  consensus->num_images_a = static_cast<int>(images_a.size());
+  consensus->num_images_b = static_cast<int>(images_b.size());
+}
+
 BridgeRotationConsensus CombineCrossPairRotations(const std::vector<CrossPairRotation>& pairs,
                                                   const BridgeRotationConsensusOptions& options) {
   CheckPairs(pairs);
@@ -92,23 +111,15 @@ BridgeRotationConsensus CombineCrossPairRotations(const std::vector<CrossPairRot
   }
   consensus.b_from_a = NearestRotation(R);
 
-  std::set<ImageId> images_a, images_b;
+  ClassifyCrossPairs(pairs, consensus.b_from_a, options.inlier_sigma_multiple, &consensus);
+  if (consensus.num_inliers == 0) return consensus;
   double inverse_variance_sum = 0.0, squared_residual_sum = 0.0;
-  for (const CrossPairRotation& pair : pairs) {
-    const double residual = LogBetween(consensus.b_from_a, pair.b_from_a).norm();
-    const bool inlier = residual <= options.inlier_sigma_multiple * pair.sigma_rad;
-    consensus.residual_deg.push_back(RadToDeg(residual));
-    consensus.is_inlier.push_back(inlier);
-    if (!inlier) continue;
-    ++consensus.num_inliers;
-    images_a.insert(pair.image_a);
-    images_b.insert(pair.image_b);
-    inverse_variance_sum += 1.0 / (pair.sigma_rad * pair.sigma_rad);
+  for (size_t k = 0; k < pairs.size(); ++k) {
+    if (!consensus.is_inlier[k]) continue;
+    const double residual = DegToRad(consensus.residual_deg[k]);
+    inverse_variance_sum += 1.0 / (pairs[k].sigma_rad * pairs[k].sigma_rad);
     squared_residual_sum += residual * residual;
   }
-  consensus.num_images_a = static_cast<int>(images_a.size());
-  consensus.num_images_b = static_cast<int>(images_b.size());
-  if (consensus.num_inliers == 0) return consensus;
   // Pairs that share an image share its errors: count as many independent measurements as the thinner
   // side has images.
   const double independent = std::min(consensus.num_images_a, consensus.num_images_b);

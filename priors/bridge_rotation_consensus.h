@@ -57,6 +57,12 @@ struct BridgeRotationConsensus {
 BridgeRotationConsensus CombineCrossPairRotations(const std::vector<CrossPairRotation>& pairs,
                                                   const BridgeRotationConsensusOptions& options);
 
+// Re-measures every pair against `b_from_a` (the consensus's, or another rotation chosen for the bridge):
+// residual_deg, is_inlier (within inlier_sigma_multiple of the pair's sigma), num_inliers and the distinct
+// images behind the inliers. The sigmas are left as they are.
+void ClassifyCrossPairs(const std::vector<CrossPairRotation>& pairs, const Eigen::Matrix3d& b_from_a,
+                        double inlier_sigma_multiple, BridgeRotationConsensus* consensus);
+
 // The estimate of b_from_a of one pair: R_j^T * R_ji * R_i.
 Eigen::Matrix3d ModelToModelRotation(const Eigen::Matrix3d& cam_a_from_a, const Eigen::Matrix3d& cam_b_from_cam_a,
                                      const Eigen::Matrix3d& cam_b_from_b);

@@ -1,11 +1,10 @@
 #include "plugin/sfm/bridge_candidate_drawing.h"
 
 #include <cmath>
-#include <iomanip>
-#include <sstream>
 
 #include <opencv2/imgproc.hpp>
 
+#include "common/number_format.h"
 #include "common/rotation_conventions.h"
 #include "common/units.h"
 
@@ -25,12 +24,6 @@ double TurnAboutVertical(const Eigen::Matrix3d& rotation, const Eigen::Matrix3d&
 
 cv::Point2d OnDial(const cv::Point2d& centre, double angle_rad, double radius) {
   return centre + cv::Point2d(std::sin(angle_rad), -std::cos(angle_rad)) * radius;
-}
-
-std::string Fixed(double value, int digits) {
-  std::ostringstream text;
-  text << std::fixed << std::setprecision(digits) << value;
-  return text.str();
 }
 
 void DrawPanel(const CameraGroup& group, const BridgeDecision& decision, cv::Mat panel) {
@@ -53,7 +46,7 @@ void DrawPanel(const CameraGroup& group, const BridgeDecision& decision, cv::Mat
     const int shade = static_cast<int>(200 * (1.0 - p));
     const cv::Point2d tip = OnDial(centre, angle, kDialRadius * (0.2 + 0.8 * p));
     cv::line(panel, centre, tip, cv::Scalar(shade, shade, shade), 2 + static_cast<int>(4 * p), cv::LINE_AA);
-    cv::putText(panel, "p " + Fixed(p, 3), OnDial(centre, angle, kDialRadius + 28) - cv::Point2d(22, -4),
+    cv::putText(panel, "p " + FixedDecimals(p, 3), OnDial(centre, angle, kDialRadius + 28) - cv::Point2d(22, -4),
                 cv::FONT_HERSHEY_SIMPLEX, 0.42, black, 1, cv::LINE_AA);
   }
   for (size_t k = 0; k < decision.pairs.size(); ++k) {
@@ -66,12 +59,12 @@ void DrawPanel(const CameraGroup& group, const BridgeDecision& decision, cv::Mat
   cv::line(panel, OnDial(centre, consensus, kDialRadius - 12), OnDial(centre, consensus, kDialRadius + 12), red, 2,
            cv::LINE_AA);
   cv::putText(panel,
-              (vote.decisive ? "chosen, p " : "most probable, p ") + Fixed(vote.probability[vote.winner], 4) +
+              (vote.decisive ? "chosen, p " : "most probable, p ") + FixedDecimals(vote.probability[vote.winner], 4) +
                   (vote.decisive ? "" : " (not decisive)"),
               {12, kPanelHeight - 40}, cv::FONT_HERSHEY_SIMPLEX, 0.5, black, 1, cv::LINE_AA);
   cv::putText(panel,
-              "candidate sigma " + Fixed(vote.candidate_sigma_deg, 2) + " deg, " + Fixed(vote.num_independent, 0) +
-                  " independent images",
+              "candidate sigma " + FixedDecimals(vote.candidate_sigma_deg, 2) + " deg, " +
+                  FixedDecimals(vote.num_independent, 0) + " independent images",
               {12, kPanelHeight - 18}, cv::FONT_HERSHEY_SIMPLEX, 0.5, black, 1, cv::LINE_AA);
 }
 

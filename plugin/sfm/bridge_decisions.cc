@@ -4,9 +4,9 @@
 #include <cmath>
 #include <iomanip>
 #include <limits>
-#include <set>
 #include <sstream>
 
+#include "common/number_format.h"
 #include "common/option_checks.h"
 #include "common/rotation_conventions.h"
 #include "common/units.h"
@@ -123,30 +123,6 @@ GroupManhattanFrame PartFrame(const std::unordered_map<ImageId, Eigen::Matrix3d>
   return CombineGroupManhattanFrames(images, options);
 }
 
-// The consensus's residuals and inliers re-measured against the bridge's rotation when that is a candidate's.
-void ClassifyPairsAgainst(const Eigen::Matrix3d& b_from_a, const std::vector<CrossPairRotation>& pairs,
-                          double inlier_sigma_multiple, BridgeRotationConsensus* consensus) {
-  std::set<ImageId> images_a, images_b;
-  consensus->num_inliers = 0;
-  for (size_t k = 0; k < pairs.size(); ++k) {
-    const double residual = DegToRad(GeodesicErrorDeg(pairs[k].b_from_a, b_from_a));
-    consensus->residual_deg[k] = RadToDeg(residual);
-    consensus->is_inlier[k] = residual <= inlier_sigma_multiple * pairs[k].sigma_rad;
-    if (!consensus->is_inlier[k]) continue;
-    ++consensus->num_inliers;
-    images_a.insert(pairs[k].image_a);
-    images_b.insert(pairs[k].image_b);
-  }
-  consensus->num_images_a = static_cast<int>(images_a.size());
-  consensus->num_images_b = static_cast<int>(images_b.size());
-}
-
-std::string Fixed(double value, int digits) {
-  std::ostringstream text;
-  text << std::fixed << std::setprecision(digits) << value;
-  return text.str();
-}
-
 std::string NoFrameStatus(const ManhattanBridge& manhattan) {
   std::string status = "not used: no Manhattan frame";
   if (!manhattan.bridged_frame.found) status += " on the bridged side (" + manhattan.bridged_frame.failure + ")";
@@ -196,34 +172,35 @@ bool EvaluateBridge(const std::vector<CrossPairRotation>& pairs,
   const Eigen::Matrix3d& winner = candidates[vote.winner];
   const std::string chosen = "candidate " + std::to_string(vote.winner + 1) + " of " +
                              std::to_string(candidates.size()) + (vote.decisive ? " chosen" : " most probable") +
-                             " with probability " + Fixed(winner_probability, 4);
+                             " with probability " + FixedDecimals(winner_probability, 4);
   const double consensus_to_winner_deg = GeodesicErrorDeg(winner, consensus.b_from_a);
   if (consensus_acceptable) {
     // The pairs decide on their own; the candidates can only make the rotation more precise.
     if (manhattan.nearest_candidate_to_consensus_deg > tolerance_deg) {
-      manhattan.status = "not used: the pairs' consensus is " + Fixed(manhattan.nearest_candidate_to_consensus_deg, 1) +
-                         " deg from the nearest of the " + count + " (more than " + Fixed(tolerance_deg, 1) +
+      manhattan.status = "not used: the pairs' consensus is " +
+                         FixedDecimals(manhattan.nearest_candidate_to_consensus_deg, 1) +
+                         " deg from the nearest of the " + count + " (more than " + FixedDecimals(tolerance_deg, 1) +
                          "): the frames disagree with the images";
       return true;
     }
     if (!vote.decisive || consensus.sigma_deg <= candidate_sigma_deg || consensus_to_winner_deg > tolerance_deg) {
-      manhattan.status = chosen + "; the pairs' consensus lies " + Fixed(consensus_to_winner_deg, 1) +
-                         " deg from it and is kept (sigma " + Fixed(consensus.sigma_deg, 2) + " deg)";
+      manhattan.status = chosen + "; the pairs' consensus lies " + FixedDecimals(consensus_to_winner_deg, 1) +
+                         " deg from it and is kept (sigma " + FixedDecimals(consensus.sigma_deg, 2) + " deg)";
       return true;
     }
   } else if (!vote.decisive) {
     manhattan.status = "undecided among the " + count;
-    decision->reason = "the pairs across do not choose among the " + count + ": the best has probability " +
-                       Fixed(winner_probability, 3) + " < " + Fixed(options.candidate_vote.min_probability, 3) +
-                       " (--Bridging.min_candidate_probability)" +
-                       (decision->reason.empty() ? "" : "; " + decision->reason);
+    decision->reason =
+        "the pairs across do not choose among the " + count + ": the best has probability " +
+        FixedDecimals(winner_probability, 3) + " < " + FixedDecimals(options.candidate_vote.min_probability, 3) +
+        " (--Bridging.min_candidate_probability)" + (decision->reason.empty() ? "" : "; " + decision->reason);
     return false;
   }
-  manhattan.status = chosen + "; its rotation is used (sigma " + Fixed(candidate_sigma_deg, 2) + " deg)";
+  manhattan.status = chosen + "; its rotation is used (sigma " + FixedDecimals(candidate_sigma_deg, 2) + " deg)";
   manhattan.rotation_from_candidate = true;
   decision->bridged_from_group = winner.transpose();
   decision->sigma_deg = candidate_sigma_deg;
-  ClassifyPairsAgainst(winner, pairs, options.consensus.inlier_sigma_multiple, &consensus);
+  ClassifyCrossPairs(pairs, winner, options.consensus.inlier_sigma_multiple, &consensus);
   decision->reason = RefusalReason(consensus, candidate_sigma_deg, options);
   return Acceptable(consensus, candidate_sigma_deg, options);
 }
