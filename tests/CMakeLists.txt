@@ -6,7 +6,7 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 set(COLMAPX_SCENES ${CMAKE_BINARY_DIR}/scenes)
 
 add_library(colmapx_test_support STATIC support/ground_truth_priors.cc support/synthetic_crops.cc
-            support/synthetic_view_graph.cc support/test_support.cc)
+            support/synthetic_view_graph.cc support/synthetic_workspace.cc support/test_support.cc)
 target_link_libraries(colmapx_test_support PUBLIC colmapx_plugin GTest::gtest)
 target_compile_definitions(colmapx_test_support PUBLIC
   COLMAPX_BINARY="$<TARGET_FILE:colmap-extended>"
@@ -19,6 +19,7 @@ add_executable(fast_tests
   bad_input/bad_input_test.cc
   common/atomic_file_test.cc
   common/name_order_test.cc
+  common/parallel_for_test.cc
   common/rotation_conventions_test.cc
   model/attention_map_test.cc
   model/cube_map_test.cc
@@ -51,6 +52,7 @@ add_executable(fast_tests
   plugin/rotation_prior_io_test.cc
   plugin/rotation_priors_database_test.cc
   plugin/sparse_models_test.cc
+  plugin/synthetic_workspace_test.cc
   plugin/view_graph_analyzer_test.cc
   plugin/view_graph_test.cc
   plugin/weak_match_bridging_test.cc
@@ -134,6 +136,10 @@ set_tests_properties(patch_series PROPERTIES LABELS "fast;full")
 # Benchmarks print tables; they are run by scripts/bench_*.sh, not by CTest.
 add_executable(bench_rotation_averaging bench/bench_rotation_averaging.cc)
 target_link_libraries(bench_rotation_averaging PRIVATE colmapx_test_support)
+
+add_executable(bench_workspace_stages bench/bench_workspace_stages.cc)
+target_link_libraries(bench_workspace_stages PRIVATE colmapx_test_support)
+add_dependencies(bench_workspace_stages colmap-extended)
 
 add_executable(bench_rotation_network bench/bench_rotation_network.cc)
 target_link_libraries(bench_rotation_network PRIVATE colmapx_model)

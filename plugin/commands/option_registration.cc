@@ -21,6 +21,8 @@ void AddViewGraphOptions(colmap::OptionManager& options, ViewGraphOptions* view_
   options.AddDefaultOption("ViewGraph.use_rotation_priors", &view_graph->use_rotation_priors);
   options.AddDefaultOption("ViewGraph.drop_contradicted_priors", &view_graph->drop_contradicted_priors,
                            "leave out network priors claiming an overlap that failed matching contradicts");
+  options.AddDefaultOption("ViewGraph.num_threads", &view_graph->num_threads,
+                           "threads decomposing the two-view geometries; -1: all");
 }
 
 void AddRotationAveragingOptions(colmap::OptionManager& options, RotationAveragingOptions* averaging) {
@@ -59,6 +61,9 @@ void AddManhattanFrameOptions(colmap::OptionManager& options, ImageManhattanFram
   options.AddDefaultOption("Manhattan.min_segment_length_fraction", &image->min_segment_length_fraction,
                            "line segments shorter than this share of the image's larger side are left out");
   ManhattanFrameOptions* frame = &image->frame;
+  options.AddDefaultOption("Manhattan.max_images_per_part", &image->max_images_per_part,
+                           "images analyzed per part to be bridged (those of pairs across first)");
+  options.AddDefaultOption("Manhattan.num_threads", &image->num_threads, "images analyzed at once; -1: all");
   options.AddDefaultOption("Manhattan.inlier_angle_deg", &frame->inlier_angle_deg,
                            "largest angle between a segment's plane and its direction, degrees");
   options.AddDefaultOption("Manhattan.endpoint_error_px", &frame->endpoint_error_px,

@@ -50,8 +50,9 @@ void BundleAdjustWithPriors(const BridgingResult& result, const colmap::BundleAd
 void TriangulateAndAdjust(const std::string& database_path, const std::string& image_path, const std::string& folder,
                           const ModelBridgingOptions& options, const colmap::IncrementalMapperOptions& mapper_options,
                           const colmap::BundleAdjustmentOptions& bundle_adjustment_options, BridgingResult* result) {
-  if (result->all_co_located || result->reconstruction.NumRegImages() < 2) {
-    result->reconstruction.Write(folder);  // no baseline: nothing to triangulate
+  // Nothing bridged: the reference model as the mapper left it. No baseline: nothing to triangulate.
+  if (result->reference_only || result->all_co_located || result->reconstruction.NumRegImages() < 2) {
+    result->reconstruction.Write(folder);
     return;
   }
   if (colmap::RunPointTriangulatorImpl(result->reconstruction, database_path, image_path, folder, mapper_options,

@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "common/option_checks.h"
+#include "common/threads.h"
 
 namespace colmapx {
 namespace {
@@ -22,6 +23,7 @@ Eigen::Vector3d RayOfPixel(const colmap::Camera& camera, float x, float y) {
 
 void ImageManhattanFrameOptions::Check() const {
   CheckOptionInRange("Manhattan.min_segment_length_fraction", min_segment_length_fraction, 0.0, 1.0);
+  CheckOptionPositive("Manhattan.max_images_per_part", max_images_per_part);
   frame.Check();
 }
 
@@ -50,11 +52,13 @@ std::vector<LineSegmentPlane> DetectLineSegmentPlanes(const std::string& image_f
 
 std::unordered_map<ImageId, ManhattanFrameEstimate> EstimateImageManhattanFrames(
     const std::vector<ImageToAnalyze>& images, const ImageManhattanFrameOptions& options) {
+  std::vector<ManhattanFrameEstimate> found(images.size());
+  ParallelFor(images.size(), options.num_threads, [&](size_t k) {
+    found[k] = EstimateManhattanFrame(
+        DetectLineSegmentPlanes(images[k].file, images[k].camera, options.min_segment_length_fraction), options.frame);
+  });
   std::unordered_map<ImageId, ManhattanFrameEstimate> estimates;
-  for (const ImageToAnalyze& image : images) {
-    estimates[image.image_id] = EstimateManhattanFrame(
-        DetectLineSegmentPlanes(image.file, image.camera, options.min_segment_length_fraction), options.frame);
-  }
+  for (size_t k = 0; k < images.size(); ++k) estimates[images[k].image_id] = std::move(found[k]);
   return estimates;
 }
 

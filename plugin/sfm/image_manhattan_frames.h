@@ -15,6 +15,10 @@ namespace colmapx {
 struct ImageManhattanFrameOptions {
   // Segments shorter than this share of the image's larger side are left out (texture, not structure).
   double min_segment_length_fraction = 0.03;
+  // A part's frame is the consensus of its images' frames: a few dozen decide it as well as thousands.
+  // At most this many images of each part are analyzed (those of pairs across parts first).
+  int max_images_per_part = 40;
+  int num_threads = -1;  // images analyzed at once; -1: all hardware threads
   ManhattanFrameOptions frame;
 
   void Check() const;
@@ -31,7 +35,7 @@ struct ImageToAnalyze {
   colmap::Camera camera;
 };
 
-// Every image's estimate (found or with its failure), keyed by image id.
+// Every image's estimate (found or with its failure), keyed by image id; the images in parallel.
 std::unordered_map<ImageId, ManhattanFrameEstimate> EstimateImageManhattanFrames(
     const std::vector<ImageToAnalyze>& images, const ImageManhattanFrameOptions& options);
 

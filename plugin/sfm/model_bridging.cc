@@ -4,6 +4,8 @@
 #include <filesystem>
 #include <iomanip>
 #include <limits>
+#include <map>
+#include <set>
 #include <stdexcept>
 
 #include "base/database.h"
@@ -88,20 +90,55 @@ void RequirePureRotationScene(const std::string& database_path, const std::strin
       " % are needed to place every camera at one centre): run the mapper first, or bridged_reconstructor");
 }
 
-// The Manhattan frame of every image of the database that a model registered or the averaging rotated.
+// The images whose Manhattan frames can decide a bridge. A part is a model, or an image no model registered
+// that the averaging rotated; only parts with an edge to another part are ever bridged. Of each, at most
+// `max_per_part` images: those of the edges across first, then the others evenly spread.
+std::vector<ImageId> ImagesForManhattanFrames(const std::vector<SparseModel>& models, const ViewGraph& graph,
+                                              const RotationAveragingResult& rotations, int max_per_part) {
+  std::unordered_map<ImageId, int64_t> part_of_image;
+  std::map<int64_t, std::vector<ImageId>> images_of_part;
+  for (size_t m = 0; m < models.size(); ++m) {
+    for (const ImageId id : models[m].registered_image_ids) part_of_image.emplace(id, static_cast<int64_t>(m));
+  }
+  for (const auto& [id, rotation] : rotations.cam_from_world) {
+    part_of_image.emplace(id, static_cast<int64_t>(models.size()) + id);
+  }
+  for (const auto& [id, part] : part_of_image) images_of_part[part].push_back(id);
+  std::map<int64_t, std::set<ImageId>> across;
+  for (const RelativeRotationEdge& edge : graph.edges) {
+    const auto part1 = part_of_image.find(edge.image_id1), part2 = part_of_image.find(edge.image_id2);
+    if (part1 == part_of_image.end() || part2 == part_of_image.end() || part1->second == part2->second) continue;
+    across[part1->second].insert(edge.image_id1);
+    across[part2->second].insert(edge.image_id2);
+  }
+  std::vector<ImageId> chosen;
+  for (auto& [part, ends] : across) {
+    std::vector<ImageId> part_chosen(ends.begin(), ends.end());
+    if (static_cast<int>(part_chosen.size()) > max_per_part) part_chosen.resize(max_per_part);
+    std::vector<ImageId>& images = images_of_part.at(part);
+    std::sort(images.begin(), images.end());
+    const size_t room = max_per_part - part_chosen.size();
+    for (size_t k = 0; k < room && k < images.size(); ++k) {
+      const ImageId id = images[k * images.size() / std::min(room, images.size())];
+      if (!ends.count(id)) part_chosen.push_back(id);
+    }
+    chosen.insert(chosen.end(), part_chosen.begin(), part_chosen.end());
+  }
+  std::sort(chosen.begin(), chosen.end());
+  return chosen;
+}
+
 std::unordered_map<ImageId, ManhattanFrameEstimate> EstimateFramesOfImages(const std::string& database_path,
                                                                            const std::string& image_path,
                                                                            const std::vector<SparseModel>& models,
-                                                                           const RotationAveragingResult& rotations,
+                                                                           const BridgingResult& result,
                                                                            const ImageManhattanFrameOptions& options) {
   const colmap::Database database = OpenDatabaseForReading(database_path);
   std::vector<ImageToAnalyze> images;
-  for (const colmap::Image& image : database.ReadAllImages()) {
-    const bool in_model = std::any_of(models.begin(), models.end(), [&](const SparseModel& model) {
-      return std::binary_search(model.registered_image_ids.begin(), model.registered_image_ids.end(), image.ImageId());
-    });
-    if (!in_model && !rotations.cam_from_world.count(image.ImageId())) continue;
-    images.push_back({image.ImageId(), (std::filesystem::path(image_path) / image.Name()).string(),
+  for (const ImageId id :
+       ImagesForManhattanFrames(models, result.graph, result.rotations, options.max_images_per_part)) {
+    const colmap::Image image = database.ReadImage(id);
+    images.push_back({id, (std::filesystem::path(image_path) / image.Name()).string(),
                       BestCamera(image.CameraId(), models, database)});
   }
   return EstimateImageManhattanFrames(images, options);
@@ -152,7 +189,7 @@ BridgingResult BridgeModels(const std::string& database_path, const std::string&
       AverageRotations(result.graph.edges, options.rotation_averaging, result.graph.reference_cam_from_world);
   if (options.use_manhattan_frames && !image_path.empty()) {
     result.image_frames =
-        EstimateFramesOfImages(database_path, image_path, models, result.rotations, options.manhattan);
+        EstimateFramesOfImages(database_path, image_path, models, result, options.manhattan);
   }
   BridgePlacementState state(std::move(models), options.decision, &result);
   if (state.models().empty()) {
@@ -164,7 +201,13 @@ BridgingResult BridgeModels(const std::string& database_path, const std::string&
     PlaceUnregisteredImages(&state);
   }
   ListUnbridged(state, &result);
-  BuildReconstruction(database_path, state, &result);
+  result.reference_only =
+      result.placements.size() == 1 && result.placements.front().method == PlacementMethod::kReference;
+  if (result.reference_only) {
+    result.reconstruction = state.models().front().reconstruction;
+  } else {
+    BuildReconstruction(database_path, state, &result);
+  }
   return result;
 }
 

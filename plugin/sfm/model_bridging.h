@@ -68,7 +68,8 @@ struct BridgePlacement {
 };
 
 struct BridgingResult {
-  colmap::Reconstruction reconstruction;  // poses only (no points): triangulate next
+  // Poses only (no points): triangulate next; unless reference_only.
+  colmap::Reconstruction reconstruction;
   std::vector<BridgePlacement> placements;
   std::vector<std::string> unbridged;  // models or images left out (refused, or no link to the reference)
   ViewGraph graph;
@@ -76,6 +77,8 @@ struct BridgingResult {
   std::unordered_map<ImageId, ManhattanFrameEstimate> image_frames;  // empty without Manhattan frames
   BridgeDecisions bridges;
   bool all_co_located = false;  // every camera at one centre: nothing to triangulate
+  // Nothing joined the reference model: `reconstruction` is that model as it was read, points included.
+  bool reference_only = false;
 };
 
 // `image_path`: the images' folder, for their Manhattan frames; empty: no Manhattan frames. Throws

@@ -7,6 +7,7 @@
 #include "common/defaults.h"
 #include "common/option_checks.h"
 #include "common/rotation_conventions.h"
+#include "common/threads.h"
 #include "common/units.h"
 #include "plugin/sfm/colmap_database.h"
 #include "plugin/sfm/stored_rotation_priors.h"
@@ -20,60 +21,82 @@ bool HasPose(const colmap::TwoViewGeometry& geometry) {
   return geometry.qvec.norm() > 0.5 && !(geometry.qvec.tail<3>().norm() == 0.0 && geometry.tvec.norm() == 0.0);
 }
 
-// Keypoint positions per image, read from the database once.
-class KeypointCache {
- public:
-  explicit KeypointCache(const colmap::Database& database) : database_(database) {}
-  const std::vector<Eigen::Vector2d>& Points(ImageId image_id) {
-    auto it = points_.find(image_id);
-    if (it == points_.end()) {
-      std::vector<Eigen::Vector2d> points;
-      for (const colmap::FeatureKeypoint& keypoint : database_.ReadKeypoints(image_id)) {
-        points.emplace_back(keypoint.x, keypoint.y);
-      }
-      it = points_.emplace(image_id, std::move(points)).first;
-    }
-    return it->second;
-  }
+// COLMAP picks the decomposition of E (or H) with the most correspondences in front of both cameras; the
+// choice among the four needs a few well-spread correspondences, not every inlier: at most this many, evenly
+// strided. The rotation is E's own, so it is unchanged; the decomposition is this many times cheaper.
+constexpr size_t kMaxCheiralityInliers = 64;
 
- private:
-  const colmap::Database& database_;
-  std::unordered_map<ImageId, std::vector<Eigen::Vector2d>> points_;
+colmap::FeatureMatches EvenlySpacedMatches(const colmap::FeatureMatches& matches, size_t max_count) {
+  if (matches.size() <= max_count) return matches;
+  colmap::FeatureMatches spaced;
+  for (size_t k = 0; k < max_count; ++k) spaced.push_back(matches[k * matches.size() / max_count]);
+  return spaced;
+}
+
+struct TwoViewCandidate {
+  RelativeRotationEdge edge;
+  colmap::TwoViewGeometry geometry;
 };
 
-// The rotation of a verified pair, from the stored pose or from COLMAP's decomposition of E or H.
-bool TwoViewRotation(colmap::TwoViewGeometry geometry, const colmap::Database& database, KeypointCache* keypoints,
-                     const colmap::Image& image1, const colmap::Image& image2, Eigen::Matrix3d* cam2_from_cam1) {
-  if (!HasPose(geometry) &&
-      !geometry.EstimateRelativePose(database.ReadCamera(image1.CameraId()), keypoints->Points(image1.ImageId()),
-                                     database.ReadCamera(image2.CameraId()), keypoints->Points(image2.ImageId()))) {
-    return false;
+// The verified pairs with a metric rotation, and the keypoints of their images (read once, sequentially:
+// one database connection).
+std::vector<TwoViewCandidate> ReadTwoViewCandidates(
+    const colmap::Database& database, const ViewGraphOptions& options,
+    std::unordered_map<ImageId, std::vector<Eigen::Vector2d>>* keypoints) {
+  std::vector<colmap::image_pair_t> pair_ids;
+  std::vector<colmap::TwoViewGeometry> geometries;
+  database.ReadTwoViewGeometries(&pair_ids, &geometries);
+  std::vector<TwoViewCandidate> candidates;
+  for (size_t k = 0; k < pair_ids.size(); ++k) {
+    TwoViewCandidate candidate{{}, std::move(geometries[k])};
+    RelativeRotationEdge& edge = candidate.edge;
+    colmap::Database::PairIdToImagePair(pair_ids[k], &edge.image_id1, &edge.image_id2);
+    edge.num_inliers = static_cast<int>(candidate.geometry.inlier_matches.size());
+    if (!IsVerifiedPair({edge.image_id1, edge.image_id2, edge.num_inliers, candidate.geometry.config},
+                        options.min_num_inliers) ||
+        !HasMetricRotation(candidate.geometry.config)) {
+      continue;
+    }
+    if (!HasPose(candidate.geometry)) {
+      for (const ImageId id : {edge.image_id1, edge.image_id2}) {
+        if (keypoints->count(id)) continue;
+        std::vector<Eigen::Vector2d>& points = (*keypoints)[id];
+        for (const colmap::FeatureKeypoint& keypoint : database.ReadKeypoints(id)) {
+          points.emplace_back(keypoint.x, keypoint.y);
+        }
+      }
+      candidate.geometry.inlier_matches = EvenlySpacedMatches(candidate.geometry.inlier_matches, kMaxCheiralityInliers);
+    }
+    candidates.push_back(std::move(candidate));
   }
-  *cam2_from_cam1 = RotationMatrixFromQuaternion(geometry.qvec);
-  return true;
+  return candidates;
 }
 
 void AddTwoViewEdges(const colmap::Database& database, const std::map<ImageId, colmap::Image>& images,
                      const ViewGraphOptions& options, ViewGraph* graph) {
-  std::vector<colmap::image_pair_t> pair_ids;
-  std::vector<colmap::TwoViewGeometry> geometries;
-  database.ReadTwoViewGeometries(&pair_ids, &geometries);
-  KeypointCache keypoints(database);
-  for (size_t k = 0; k < pair_ids.size(); ++k) {
-    const colmap::TwoViewGeometry& geometry = geometries[k];
-    const int num_inliers = static_cast<int>(geometry.inlier_matches.size());
-    RelativeRotationEdge edge;
-    colmap::Database::PairIdToImagePair(pair_ids[k], &edge.image_id1, &edge.image_id2);
-    if (!IsVerifiedPair({edge.image_id1, edge.image_id2, num_inliers, geometry.config}, options.min_num_inliers) ||
-        !HasMetricRotation(geometry.config)) {
-      continue;
+  std::unordered_map<ImageId, std::vector<Eigen::Vector2d>> keypoints;
+  std::vector<TwoViewCandidate> candidates = ReadTwoViewCandidates(database, options, &keypoints);
+  std::unordered_map<colmap::camera_t, colmap::Camera> cameras;
+  for (const auto& [id, image] : images) {
+    if (!cameras.count(image.CameraId())) cameras.emplace(image.CameraId(), database.ReadCamera(image.CameraId()));
+  }
+  // The rotation of each pair: the stored pose, or COLMAP's decomposition of E or H (in parallel).
+  std::vector<char> has_rotation(candidates.size(), 0);
+  ParallelFor(candidates.size(), options.num_threads, [&](size_t k) {
+    TwoViewCandidate& candidate = candidates[k];
+    const ImageId id1 = candidate.edge.image_id1, id2 = candidate.edge.image_id2;
+    if (!HasPose(candidate.geometry) &&
+        !candidate.geometry.EstimateRelativePose(cameras.at(images.at(id1).CameraId()), keypoints.at(id1),
+                                                 cameras.at(images.at(id2).CameraId()), keypoints.at(id2))) {
+      return;
     }
-    if (!TwoViewRotation(geometry, database, &keypoints, images.at(edge.image_id1), images.at(edge.image_id2),
-                         &edge.cam2_from_cam1)) {
-      continue;
-    }
-    edge.num_inliers = num_inliers;
-    edge.sigma_rad = TwoViewSigmaRad(num_inliers, options);
+    candidate.edge.cam2_from_cam1 = RotationMatrixFromQuaternion(candidate.geometry.qvec);
+    has_rotation[k] = 1;
+  });
+  for (size_t k = 0; k < candidates.size(); ++k) {
+    if (!has_rotation[k]) continue;
+    RelativeRotationEdge edge = candidates[k].edge;
+    edge.sigma_rad = TwoViewSigmaRad(edge.num_inliers, options);
     edge.source = EdgeSource::kTwoViewGeometry;
     graph->edges.push_back(edge);
   }

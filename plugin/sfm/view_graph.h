@@ -33,6 +33,8 @@ struct ViewGraphOptions {
   // images overlap by at least half; when exhaustive matching tried the pair and could not verify it, the
   // images contradict the claim and the prior is left out (ViewGraph::contradicted_priors).
   bool drop_contradicted_priors = true;
+  // Threads decomposing the two-view geometries (-1: all).
+  int num_threads = -1;
 
   // Throws std::invalid_argument naming the first bad value.
   void Check() const;

@@ -6,6 +6,7 @@
 #include "common/rotation_conventions.h"
 #include "common/units.h"
 #include "plugin/sfm/view_graph.h"
+#include "tests/support/synthetic_workspace.h"
 #include "tests/support/test_support.h"
 
 namespace colmapx {
@@ -116,6 +117,30 @@ TEST(ViewGraph, NetworkPriorsThatFailedMatchingContradictsAreLeftOut) {
   }
   options.drop_contradicted_priors = false;
   EXPECT_NE(FindEdge(BuildViewGraph(database_path, {}, options), 1, 2, EdgeSource::kRotationPrior), nullptr);
+}
+
+// Pairs stored as COLMAP 3.8's matchers leave them (E and F, no pose): the graph decomposes E from a sample
+// of the inliers, on several threads, and must choose the true one of its four decompositions every time.
+TEST(ViewGraph, DecomposedEssentialMatricesGiveTheTrueRotations) {
+  testing::SyntheticWorkspaceOptions options;
+  options.num_images = 60;
+  options.num_walks = 2;
+  const testing::SyntheticWorkspace workspace =
+      MakeSyntheticWorkspace(testing::ScratchFolder("view_graph_decomposition"), options);
+  for (const int num_threads : {1, 2}) {
+    ViewGraphOptions graph_options;
+    graph_options.num_threads = num_threads;
+    const ViewGraph graph = BuildViewGraph(workspace.database.string(), {}, graph_options);
+    ASSERT_EQ(static_cast<int>(graph.edges.size()), workspace.num_verified_pairs);
+    double worst_deg = 0.0;
+    for (const RelativeRotationEdge& edge : graph.edges) {
+      ASSERT_EQ(edge.source, EdgeSource::kTwoViewGeometry);
+      worst_deg = std::max(worst_deg, GeodesicErrorDeg(edge.cam2_from_cam1,
+                                                       RelativeRotation(workspace.cam_from_world.at(edge.image_id1),
+                                                                        workspace.cam_from_world.at(edge.image_id2))));
+    }
+    EXPECT_LT(worst_deg, 1e-3) << num_threads << " threads";  // the twisted decomposition is 180 deg off
+  }
 }
 
 }  // namespace
