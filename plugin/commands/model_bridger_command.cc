@@ -17,7 +17,7 @@ int RunModelBridger(int argc, char** argv) {
   options.AddRequiredOption("output_path", &output_path, "folder for the bridged model and bridges.json");
   AddModelBridgingOptions(options, &bridging);
   options.AddMapperOptions();
-  options.AddBundleAdjustmentOptions();
+  AddBridgedModelAdjustmentOptions(options);
   options.Parse(argc, argv);
   return RunCommandBody("model_bridger", [&] {
     bridging.Check();

@@ -2,6 +2,7 @@
 
 #include "base/image_reader.h"
 #include "feature/sift.h"
+#include "optim/bundle_adjustment.h"
 
 namespace colmapx {
 
@@ -160,6 +161,11 @@ void AddRotationPriorImportOptions(colmap::OptionManager& options, RotationPrior
   options.AddDefaultOption("source", &importing->source, "source written for priors that name none");
 }
 
+void AddBridgedModelAdjustmentOptions(colmap::OptionManager& options) {
+  options.bundle_adjustment->solver_options.function_tolerance = 1e-6;
+  options.AddBundleAdjustmentOptions();
+}
+
 void AddBridgedReconstructionOptions(colmap::OptionManager& options, BridgedReconstructionOptions* reconstruction) {
   options.image_reader->single_camera = true;
   options.sift_extraction->use_gpu = false;
@@ -167,7 +173,7 @@ void AddBridgedReconstructionOptions(colmap::OptionManager& options, BridgedReco
   options.AddExtractionOptions();
   options.AddExhaustiveMatchingOptions();
   options.AddMapperOptions();
-  options.AddBundleAdjustmentOptions();
+  AddBridgedModelAdjustmentOptions(options);
   options.AddDefaultOption("camera_model", &reconstruction->camera_model, "shorthand for ImageReader.camera_model");
   options.AddDefaultOption("camera_params", &reconstruction->camera_params,
                            "shorthand for ImageReader.camera_params: known intrinsics, e.g. fx,fy,cx,cy for PINHOLE");

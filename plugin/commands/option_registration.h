@@ -37,6 +37,11 @@ void AddRotationPriorEstimationOptions(colmap::OptionManager& options, RotationP
 void AddPriorShardingOptions(colmap::OptionManager& options, RotationPriorEstimationOptions* estimation);
 void AddRotationPriorExportOptions(colmap::OptionManager& options, RotationPriorExportOptions* exporting);
 void AddRotationPriorImportOptions(colmap::OptionManager& options, RotationPriorImportOptions* importing);
+// COLMAP's BundleAdjustment.* options, for the adjustment of a bridged model: its parts arrive already
+// adjusted, so the solver stops when an iteration improves the cost by less than a millionth (Ceres's own
+// default; COLMAP's 0 runs until the parameters stop moving, 30 iterations on a 1,000-image model for a
+// 5e-5 gain). --BundleAdjustment.function_tolerance overrides it.
+void AddBridgedModelAdjustmentOptions(colmap::OptionManager& options);
 // Every section of bridged_reconstructor: COLMAP's stages' (ImageReader, SiftExtraction, SiftMatching,
 // ExhaustiveMatching, Mapper, BundleAdjustment; GPU SIFT off and one camera by default) and ours.
 void AddBridgedReconstructionOptions(colmap::OptionManager& options, BridgedReconstructionOptions* reconstruction);

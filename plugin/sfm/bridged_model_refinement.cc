@@ -1,5 +1,6 @@
 #include "plugin/sfm/bridged_model_refinement.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <stdexcept>
@@ -11,19 +12,52 @@
 #include "common/rotation_conventions.h"
 #include "exe/sfm.h"
 #include "plugin/sfm/bridge_candidate_drawing.h"
+#include "priors/connected_components.h"
 
 namespace colmapx {
 namespace {
 
 namespace fs = std::filesystem;
 
+// The registered images in groups that share 3-D points, the group of the first image first.
+std::vector<std::vector<ImageId>> ImagesLinkedByPoints(const colmap::Reconstruction& reconstruction) {
+  std::vector<std::pair<ImageId, ImageId>> links;
+  for (const auto& [id, point] : reconstruction.Points3D()) {
+    const auto& track = point.Track().Elements();
+    for (size_t k = 1; k < track.size(); ++k) links.emplace_back(track[0].image_id, track[k].image_id);
+  }
+  const std::vector<ImageId>& ids = reconstruction.RegImageIds();
+  ConnectedComponents linked = FindConnectedComponents(ids, links);
+  std::vector<ImageId>& first = linked.components[linked.component_of.at(ids[0])];
+  const auto gauge_image = std::find(first.begin(), first.end(), ids[0]);
+  std::rotate(first.begin(), gauge_image, gauge_image + 1);  // the first image first, as COLMAP's gauge
+  std::swap(linked.components.front(), first);
+  return linked.components;
+}
+
+// COLMAP's gauge (the first image's pose, one coordinate of the second's position) fixes the part that
+// shares points with the first image. A part bridged by rotation alone shares none: its position and scale
+// would be free, and the solver would wander along them for dozens of iterations. Each such part gets its
+// own position and scale fixed the same way, its rotation left to the priors.
+void FixGauge(const colmap::Reconstruction& reconstruction, colmap::BundleAdjustmentConfig* config) {
+  const std::vector<std::vector<ImageId>> parts = ImagesLinkedByPoints(reconstruction);
+  for (size_t p = 0; p < parts.size(); ++p) {
+    const std::vector<ImageId>& part = parts[p];
+    if (p == 0) {
+      config->SetConstantPose(part[0]);
+    } else {
+      config->SetConstantTvec(part[0], {0, 1, 2});
+    }
+    if (part.size() > 1) config->SetConstantTvec(part[1], {0});
+  }
+}
+
 void BundleAdjustWithPriors(const BridgingResult& result, const colmap::BundleAdjustmentOptions& options,
                             colmap::Reconstruction* reconstruction) {
   const std::vector<colmap::image_t>& ids = reconstruction->RegImageIds();
   colmap::BundleAdjustmentConfig config;
   for (const colmap::image_t id : ids) config.AddImage(id);
-  config.SetConstantPose(ids[0]);
-  config.SetConstantTvec(ids[1], {0});
+  FixGauge(*reconstruction, &config);
   int num_priors = 0;
   for (size_t e = 0; e < result.graph.edges.size(); ++e) {
     const RelativeRotationEdge& edge = result.graph.edges[e];

@@ -17,7 +17,7 @@ struct ImageManhattanFrameOptions {
   double min_segment_length_fraction = 0.03;
   // A part's frame is the consensus of its images' frames: a few dozen decide it as well as thousands.
   // At most this many images of each part are analyzed (those of pairs across parts first).
-  int max_images_per_part = 40;
+  int max_images_per_part = 20;
   int num_threads = -1;  // images analyzed at once; -1: all hardware threads
   ManhattanFrameOptions frame;
 

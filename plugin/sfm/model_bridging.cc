@@ -43,7 +43,35 @@ colmap::Camera BestCamera(colmap::camera_t camera_id, const std::vector<SparseMo
   return database.ReadCamera(camera_id);
 }
 
-// The placed cameras, with the database's keypoints, as a reconstruction without points.
+// Each placed model's own points, carried into the bridged frame by its placement, on the images that model
+// placed: the triangulation after bridging then only adds what the bridges allow (tracks across), instead of
+// re-triangulating every model. A model whose images do not hold the database's keypoints (it was made from
+// another database) keeps no points.
+void CarryModelPoints(const BridgePlacementState& state, colmap::Reconstruction* reconstruction) {
+  std::unordered_map<ImageId, const SparseModel*> placer;
+  for (const PlacedModelFrame& frame : state.placed_frames()) {
+    for (const ImageId id : frame.model->registered_image_ids) placer.emplace(id, frame.model);
+  }
+  for (const PlacedModelFrame& frame : state.placed_frames()) {
+    const colmap::Reconstruction& model = frame.model->reconstruction;
+    const bool same_keypoints =
+        std::all_of(frame.model->registered_image_ids.begin(), frame.model->registered_image_ids.end(),
+                    [&](ImageId id) {
+                      return reconstruction->Image(id).NumPoints2D() == model.Image(id).NumPoints2D();
+                    });
+    if (!same_keypoints) continue;
+    for (const auto& [point_id, point] : model.Points3D()) {
+      colmap::Track track;
+      for (const colmap::TrackElement& element : point.Track().Elements()) {
+        if (placer.at(element.image_id) == frame.model) track.AddElement(element);
+      }
+      if (track.Length() < 2) continue;
+      reconstruction->AddPoint3D(frame.scale * frame.rotation * point.XYZ() + frame.offset, track, point.Color());
+    }
+  }
+}
+
+// The placed cameras, with the database's keypoints and the placed models' points.
 void BuildReconstruction(const std::string& database_path, const BridgePlacementState& state, BridgingResult* result) {
   const colmap::Database database = OpenDatabaseForReading(database_path);
   colmap::Reconstruction& reconstruction = result->reconstruction;
@@ -62,6 +90,7 @@ void BuildReconstruction(const std::string& database_path, const BridgePlacement
     reconstruction.AddImage(image);
     reconstruction.RegisterImage(id);
   }
+  CarryModelPoints(state, &reconstruction);
   double spread = 0.0;
   for (const auto& [id, pose] : state.placed()) {
     spread = std::max(spread, (pose.center - state.placed().begin()->second.center).norm());

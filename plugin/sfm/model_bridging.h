@@ -68,7 +68,7 @@ struct BridgePlacement {
 };
 
 struct BridgingResult {
-  // Poses only (no points): triangulate next; unless reference_only.
+  // The placed poses and the placed models' own points: triangulate and adjust next, unless reference_only.
   colmap::Reconstruction reconstruction;
   std::vector<BridgePlacement> placements;
   std::vector<std::string> unbridged;  // models or images left out (refused, or no link to the reference)

@@ -24,7 +24,7 @@ bool HasPose(const colmap::TwoViewGeometry& geometry) {
 // COLMAP picks the decomposition of E (or H) with the most correspondences in front of both cameras; the
 // choice among the four needs a few well-spread correspondences, not every inlier: at most this many, evenly
 // strided. The rotation is E's own, so it is unchanged; the decomposition is this many times cheaper.
-constexpr size_t kMaxCheiralityInliers = 64;
+constexpr size_t kMaxCheiralityInliers = 32;
 
 colmap::FeatureMatches EvenlySpacedMatches(const colmap::FeatureMatches& matches, size_t max_count) {
   if (matches.size() <= max_count) return matches;

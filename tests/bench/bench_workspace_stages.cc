@@ -1,6 +1,9 @@
 // Benchmark: the plugin's stages on a synthetic workspace (tests/support/synthetic_workspace.h) against the
 // stock mapper on the same database, in one run. Each stage is the colmap-extended command a user runs, in
-// its own process: wall time and the process's peak resident memory. Prints a Markdown table.
+// its own process: wall time and the process's peak resident memory. Prints a Markdown table. The network's
+// priors across the walls of dots rarely convince the bridger, so model_bridger runs a second time on a copy
+// of the database whose priors on the same pairs are the ground truth (sigma 2 deg): every bridge is made and
+// the whole model triangulated and adjusted, the bridger's most expensive case.
 //   bench_workspace_stages [NUM_IMAGES [NUM_WALKS]]     (default: 1000 5)
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -10,10 +13,15 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <map>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "base/database.h"
+#include "common/rotation_conventions.h"
+#include "common/units.h"
 #include "tests/support/synthetic_workspace.h"
 #include "tests/support/test_support.h"
 
@@ -55,6 +63,29 @@ int CountModels(const fs::path& sparse) {
   int models = 0;
   for (const auto& entry : fs::directory_iterator(sparse)) models += fs::exists(entry.path() / "images.bin");
   return models;
+}
+
+// A copy of the database with the true rotation on every pair of `pairs_file` as its only priors.
+void WriteTruePriors(const colmapx::testing::SyntheticWorkspace& workspace, const fs::path& pairs_file,
+                     const fs::path& database_copy) {
+  fs::copy_file(workspace.database, database_copy, fs::copy_options::overwrite_existing);
+  colmap::Database database(database_copy.string());
+  colmap::DatabaseTransaction transaction(&database);
+  database.ClearRotationPriors();
+  std::map<std::string, colmapx::ImageId> id_of_name;
+  for (const colmap::Image& image : database.ReadAllImages()) id_of_name[image.Name()] = image.ImageId();
+  for (const std::string& line : colmapx::testing::ReadDataLines(pairs_file)) {
+    std::istringstream fields(line);
+    std::string name1, name2;
+    fields >> name1 >> name2;
+    const colmapx::ImageId id1 = id_of_name.at(name1), id2 = id_of_name.at(name2);
+    colmap::RotationPrior prior;
+    prior.qvec = colmapx::QuaternionFromRotationMatrix(
+        colmapx::RelativeRotation(workspace.cam_from_world.at(id1), workspace.cam_from_world.at(id2)));
+    prior.sigma = colmapx::DegToRad(2.0);
+    prior.source = "ground_truth";
+    database.WriteRotationPrior(id1, id2, prior);
+  }
 }
 
 }  // namespace
@@ -100,6 +131,13 @@ int main(int argc, char** argv) {
            "--output_path", (root / "bridged").string()},
           log("model_bridger")),
   };
+  const fs::path true_priors = root / "true_priors.db";
+  WriteTruePriors(workspace, root / "pairs.txt", true_priors);
+  const StageRun bridged =
+      Run("model_bridger, true priors (every bridge made)",
+          {x, "model_bridger", "--database_path", true_priors.string(), "--image_path", images, "--input_path",
+           sparse, "--output_path", (root / "bridged_true_priors").string()},
+          log("model_bridger_true_priors"));
 
   std::printf("\n%d images in %d walks, %d wall points, %d verified pairs (mean %.0f inliers); made in %.1f s; "
               "the stock mapper left %d models. Logs: %s\n\n",
@@ -116,5 +154,10 @@ int main(int argc, char** argv) {
   }
   std::printf("| **our stages, total** | **%.2f** | %.0f (largest) | **%.1f %%** |\n", total, peak,
               100.0 * total / mapper.seconds);
+  const double total_bridged = total - stages.back().seconds + bridged.seconds;
+  std::printf("| %s | %.2f | %.0f | %.1f %% |\n", bridged.name.c_str(), bridged.seconds, bridged.peak_mb,
+              100.0 * bridged.seconds / mapper.seconds);
+  std::printf("| **our stages, total, with it** | **%.2f** | %.0f (largest) | **%.1f %%** |\n", total_bridged,
+              std::max(peak, bridged.peak_mb), 100.0 * total_bridged / mapper.seconds);
   return 0;
 }
