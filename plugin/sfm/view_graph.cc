@@ -21,9 +21,10 @@ bool HasPose(const colmap::TwoViewGeometry& geometry) {
   return geometry.qvec.norm() > 0.5 && !(geometry.qvec.tail<3>().norm() == 0.0 && geometry.tvec.norm() == 0.0);
 }
 
-// COLMAP picks the decomposition of E (or H) with the most correspondences in front of both cameras; the
-// choice among the four needs a few well-spread correspondences, not every inlier: at most this many, evenly
-// strided. The rotation is E's own, so it is unchanged; the decomposition is this many times cheaper.
+// COLMAP picks the decomposition of E (or H) with the most correspondences in front of both cameras. The
+// candidate rotations come from the matrix alone and only the choice among them uses the correspondences,
+// which a few well-spread ones make as surely as all: at most this many, evenly strided, instead of every
+// inlier triangulated for every candidate.
 constexpr size_t kMaxCheiralityInliers = 32;
 
 colmap::FeatureMatches EvenlySpacedMatches(const colmap::FeatureMatches& matches, size_t max_count) {
