@@ -39,12 +39,14 @@ bool FitPosePriorFrame(const SparseModel& model, const PositionPriors& priors, c
 }
 
 // The unplaced model with the best weak-match bridge to the placed models, placed; false when none has one.
-bool PlaceByWeakMatches(const colmap::Database& database, const std::vector<const SparseModel*>& unplaced,
-                        const WeakMatchOptions& options, BridgePlacementState* state) {
+bool PlaceByWeakMatches(const colmap::Database& database, const MatchCounts& match_counts,
+                        const std::vector<const SparseModel*>& unplaced, const WeakMatchOptions& options,
+                        BridgePlacementState* state) {
   WeakMatchBridge best;
   for (const SparseModel* model : unplaced) {
-    WeakMatchBridge bridge = FindWeakMatchBridge(database, *model, state->ModelToBridgedRotation(*model),
-                                                 state->DepthRatioScale(*model), state->placed_frames(), options);
+    WeakMatchBridge bridge =
+        FindWeakMatchBridge(database, match_counts, *model, state->ModelToBridgedRotation(*model),
+                            state->DepthRatioScale(*model), state->placed_frames(), options);
     if (bridge.found && (!best.found || bridge.num_inliers > best.num_inliers)) best = bridge;
   }
   if (!best.found) return false;
@@ -121,6 +123,7 @@ void PlaceRemainingModels(const std::string& database_path, const ModelBridgingO
   state->PlaceModel(reference, {&reference, Eigen::Matrix3d::Identity(), 1.0, Eigen::Vector3d::Zero()},
                     BridgePlacement());
   const colmap::Database database = OpenDatabaseForReading(database_path);
+  const MatchCounts match_counts = options.use_weak_matches ? ReadMatchCounts(database_path) : MatchCounts();
   while (true) {
     std::unordered_map<ImageId, const SparseModel*> unplaced_model_of;
     std::vector<const SparseModel*> unplaced;
@@ -131,7 +134,9 @@ void PlaceRemainingModels(const std::string& database_path, const ModelBridgingO
     }
     std::sort(unplaced.begin(), unplaced.end(),
               [](const SparseModel* a, const SparseModel* b) { return a->path < b->path; });
-    if (options.use_weak_matches && PlaceByWeakMatches(database, unplaced, options.weak_matches, state)) continue;
+    if (options.use_weak_matches && PlaceByWeakMatches(database, match_counts, unplaced, options.weak_matches, state)) {
+      continue;
+    }
     if (!PlaceByCoLocatedBridge(unplaced_model_of, state)) break;
   }
 }

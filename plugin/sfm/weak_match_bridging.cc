@@ -1,13 +1,14 @@
 #include "plugin/sfm/weak_match_bridging.h"
 
-#include <limits>
-
-#include "common/option_checks.h"
-
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <memory>
+#include <stdexcept>
 
+#include "common/option_checks.h"
 #include "common/statistics.h"
+#include "plugin/sfm/colmap_database.h"
 
 namespace colmapx {
 namespace {
@@ -101,22 +102,50 @@ WeakMatchBridge TryPair(const CandidatePair& pair, const SparseModel& candidate,
 
 }  // namespace
 
-WeakMatchBridge FindWeakMatchBridge(const colmap::Database& database, const SparseModel& candidate,
-                                    const Eigen::Matrix3d& candidate_rotation, double fallback_scale,
-                                    const std::vector<PlacedModelFrame>& placed, const WeakMatchOptions& options) {
-  std::vector<CandidatePair> pairs;
-  for (const ImageId i : candidate.registered_image_ids) {
-    for (const PlacedModelFrame& frame : placed) {
-      for (const ImageId j : frame.model->registered_image_ids) {
-        if (i == j || !database.ExistsMatches(i, j)) continue;
-        colmap::FeatureMatches matches = database.ReadMatches(i, j);  // oriented (i, j)
-        if (static_cast<int>(matches.size()) >= options.min_matches)
-          pairs.push_back({i, &frame, j, std::move(matches)});
-      }
+MatchCounts ReadMatchCounts(const std::string& database_path) {
+  const SqliteHandle database = OpenSqliteForReading(database_path);
+  sqlite3* handle = database.get();
+  sqlite3_stmt* statement = nullptr;
+  if (sqlite3_prepare_v2(handle, "SELECT pair_id, rows FROM matches;", -1, &statement, nullptr) != SQLITE_OK) {
+    throw std::runtime_error(database_path + ": no matches table (" + sqlite3_errmsg(handle) + ")");
+  }
+  const std::unique_ptr<sqlite3_stmt, int (*)(sqlite3_stmt*)> finalize(statement, sqlite3_finalize);
+  MatchCounts counts;
+  int status;
+  while ((status = sqlite3_step(statement)) == SQLITE_ROW) {
+    counts[static_cast<colmap::image_pair_t>(sqlite3_column_int64(statement, 0))] = sqlite3_column_int(statement, 1);
+  }
+  if (status != SQLITE_DONE) throw std::runtime_error(database_path + ": " + sqlite3_errmsg(handle));
+  return counts;
+}
+
+WeakMatchBridge FindWeakMatchBridge(const colmap::Database& database, const MatchCounts& match_counts,
+                                    const SparseModel& candidate, const Eigen::Matrix3d& candidate_rotation,
+                                    double fallback_scale, const std::vector<PlacedModelFrame>& placed,
+                                    const WeakMatchOptions& options) {
+  std::unordered_map<ImageId, const PlacedModelFrame*> anchor_frame;  // an image in two models: its first
+  for (const PlacedModelFrame& frame : placed) {
+    for (const ImageId j : frame.model->registered_image_ids) anchor_frame.emplace(j, &frame);
+  }
+  const auto in_candidate = [&](ImageId id) {
+    return std::binary_search(candidate.registered_image_ids.begin(), candidate.registered_image_ids.end(), id);
+  };
+  std::vector<std::pair<ImageId, ImageId>> tried;  // (candidate image, anchor image)
+  for (const auto& [pair_id, count] : match_counts) {
+    if (count < options.min_matches) continue;
+    ImageId a = 0, b = 0;
+    colmap::Database::PairIdToImagePair(pair_id, &a, &b);
+    for (const auto& [i, j] : {std::make_pair(a, b), std::make_pair(b, a)}) {
+      if (in_candidate(i) && !in_candidate(j) && anchor_frame.count(j)) tried.emplace_back(i, j);
     }
   }
-  std::sort(pairs.begin(), pairs.end(),
-            [](const auto& a, const auto& b) { return a.matches.size() > b.matches.size(); });
+  std::sort(tried.begin(), tried.end());
+  std::vector<CandidatePair> pairs;
+  for (const auto& [i, j] : tried) {
+    pairs.push_back({i, anchor_frame.at(j), j, database.ReadMatches(i, j)});  // oriented (i, j)
+  }
+  std::stable_sort(pairs.begin(), pairs.end(),
+                   [](const auto& a, const auto& b) { return a.matches.size() > b.matches.size(); });
   if (static_cast<int>(pairs.size()) > options.max_pairs_tried) pairs.resize(options.max_pairs_tried);
   WeakMatchBridge best;
   for (const CandidatePair& pair : pairs) {

@@ -6,6 +6,8 @@
 // falls back to the ratio of median scene depths (as the co-located bridge).
 #pragma once
 
+#include <string>
+#include <unordered_map>
 #include <vector>
 
 #include <Eigen/Core>
@@ -42,12 +44,19 @@ struct WeakMatchBridge {
   double confidence = 0.0;
 };
 
+// The number of raw matches of every image pair in the database's matches table, by pair id (the rows column
+// alone: no match is read). Throws std::runtime_error naming the database.
+using MatchCounts = std::unordered_map<colmap::image_pair_t, int>;
+MatchCounts ReadMatchCounts(const std::string& database_path);
+
 // Tries every image pair (candidate model image, placed model image) with enough raw matches in the
-// database and returns the one with most inliers whose baseline length could be measured.
+// database (`match_counts`: which pairs to read, without a query per pair) and returns the one with most
+// inliers whose baseline length could be measured.
 // `candidate_rotation` is the candidate model's rotation into the bridged frame, `fallback_scale` its scale when
 // its own points cannot fix it.
-WeakMatchBridge FindWeakMatchBridge(const colmap::Database& database, const SparseModel& candidate,
-                                    const Eigen::Matrix3d& candidate_rotation, double fallback_scale,
+WeakMatchBridge FindWeakMatchBridge(const colmap::Database& database, const MatchCounts& match_counts,
+                                    const SparseModel& candidate, const Eigen::Matrix3d& candidate_rotation,
+                                    double fallback_scale,
                                     const std::vector<PlacedModelFrame>& placed, const WeakMatchOptions& options);
 
 }  // namespace colmapx
