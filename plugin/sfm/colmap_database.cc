@@ -46,6 +46,22 @@ SqliteHandle OpenSqliteForReading(const std::string& path) {
   return handle;
 }
 
+void ForEachRow(const std::string& path, const std::string& table, const std::string& sql,
+                const std::function<void(sqlite3_stmt*)>& row) {
+  const SqliteHandle database = OpenSqliteForReading(path);
+  sqlite3* handle = database.get();
+  sqlite3_stmt* statement = nullptr;
+  if (sqlite3_prepare_v2(handle, sql.c_str(), -1, &statement, nullptr) != SQLITE_OK) {
+    const std::string message = sqlite3_errmsg(handle);
+    sqlite3_finalize(statement);
+    throw std::runtime_error(path + ": no " + table + " table (" + message + ")");
+  }
+  const std::unique_ptr<sqlite3_stmt, int (*)(sqlite3_stmt*)> finalize(statement, sqlite3_finalize);
+  int status;
+  while ((status = sqlite3_step(statement)) == SQLITE_ROW) row(statement);
+  if (status != SQLITE_DONE) throw std::runtime_error(path + ": " + sqlite3_errmsg(handle));
+}
+
 void RequireColmapDatabase(const std::string& path) {
   const SqliteHandle handle = OpenSqliteForReading(path);
   QueryInteger(handle.get(), path, "SELECT count(*) FROM sqlite_master;");

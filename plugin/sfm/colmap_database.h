@@ -2,6 +2,7 @@
 // that COLMAP can read), then read-only for every command that only reads it.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -25,5 +26,11 @@ using SqliteHandle = std::unique_ptr<sqlite3, int (*)(sqlite3*)>;
 // A plain SQLite connection that cannot write (query_only), for reading columns COLMAP's API does not expose.
 // Throws std::runtime_error when the file is missing or not an SQLite database.
 SqliteHandle OpenSqliteForReading(const std::string& path);
+
+// Calls `row` for every result row of `sql`, a query of `table` on a connection that cannot write. Throws
+// std::runtime_error naming the database: "no TABLE table (...)" when the query cannot be prepared, SQLite's
+// message when a step fails.
+void ForEachRow(const std::string& path, const std::string& table, const std::string& sql,
+                const std::function<void(sqlite3_stmt*)>& row);
 
 }  // namespace colmapx

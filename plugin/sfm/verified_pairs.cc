@@ -1,8 +1,5 @@
 #include "plugin/sfm/verified_pairs.h"
 
-#include <memory>
-#include <stdexcept>
-
 #include <sqlite3.h>
 
 #include "base/database.h"
@@ -29,25 +26,16 @@ bool IsPureRotationConfiguration(int config) {
 }
 
 std::vector<TwoViewPair> ReadTwoViewPairs(const std::string& database_path) {
-  const SqliteHandle database = OpenSqliteForReading(database_path);
-  sqlite3* handle = database.get();
-  sqlite3_stmt* statement = nullptr;
-  if (sqlite3_prepare_v2(handle, "SELECT pair_id, rows, config FROM two_view_geometries;", -1, &statement, nullptr) !=
-      SQLITE_OK) {
-    throw std::runtime_error(database_path + ": no two_view_geometries table (" + sqlite3_errmsg(handle) + ")");
-  }
-  const std::unique_ptr<sqlite3_stmt, int (*)(sqlite3_stmt*)> finalize(statement, sqlite3_finalize);
   std::vector<TwoViewPair> pairs;
-  int status;
-  while ((status = sqlite3_step(statement)) == SQLITE_ROW) {
-    TwoViewPair pair;
-    colmap::Database::PairIdToImagePair(static_cast<colmap::image_pair_t>(sqlite3_column_int64(statement, 0)),
-                                        &pair.image_id1, &pair.image_id2);
-    pair.num_inliers = sqlite3_column_int(statement, 1);
-    pair.config = sqlite3_column_int(statement, 2);
-    pairs.push_back(pair);
-  }
-  if (status != SQLITE_DONE) throw std::runtime_error(database_path + ": " + sqlite3_errmsg(handle));
+  ForEachRow(database_path, "two_view_geometries", "SELECT pair_id, rows, config FROM two_view_geometries;",
+             [&](sqlite3_stmt* row) {
+               TwoViewPair pair;
+               colmap::Database::PairIdToImagePair(static_cast<colmap::image_pair_t>(sqlite3_column_int64(row, 0)),
+                                                   &pair.image_id1, &pair.image_id2);
+               pair.num_inliers = sqlite3_column_int(row, 1);
+               pair.config = sqlite3_column_int(row, 2);
+               pairs.push_back(pair);
+             });
   return pairs;
 }
 

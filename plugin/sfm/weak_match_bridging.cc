@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <memory>
-#include <stdexcept>
 
 #include "common/option_checks.h"
 #include "common/statistics.h"
@@ -103,19 +101,10 @@ WeakMatchBridge TryPair(const CandidatePair& pair, const SparseModel& candidate,
 }  // namespace
 
 MatchCounts ReadMatchCounts(const std::string& database_path) {
-  const SqliteHandle database = OpenSqliteForReading(database_path);
-  sqlite3* handle = database.get();
-  sqlite3_stmt* statement = nullptr;
-  if (sqlite3_prepare_v2(handle, "SELECT pair_id, rows FROM matches;", -1, &statement, nullptr) != SQLITE_OK) {
-    throw std::runtime_error(database_path + ": no matches table (" + sqlite3_errmsg(handle) + ")");
-  }
-  const std::unique_ptr<sqlite3_stmt, int (*)(sqlite3_stmt*)> finalize(statement, sqlite3_finalize);
   MatchCounts counts;
-  int status;
-  while ((status = sqlite3_step(statement)) == SQLITE_ROW) {
-    counts[static_cast<colmap::image_pair_t>(sqlite3_column_int64(statement, 0))] = sqlite3_column_int(statement, 1);
-  }
-  if (status != SQLITE_DONE) throw std::runtime_error(database_path + ": " + sqlite3_errmsg(handle));
+  ForEachRow(database_path, "matches", "SELECT pair_id, rows FROM matches;", [&](sqlite3_stmt* row) {
+    counts[static_cast<colmap::image_pair_t>(sqlite3_column_int64(row, 0))] = sqlite3_column_int(row, 1);
+  });
   return counts;
 }
 
