@@ -1,5 +1,6 @@
 # model/: the rotation networks (LibTorch), their data, training and evaluation. Knows no COLMAP.
 add_library(colmapx_model
+  attention_correspondence.cc
   attention_map_rendering.cc
   attention_maps.cc
   cross_image_encoder.cc

@@ -1,11 +1,31 @@
 #include "model/positional_encoding.h"
 
+#include <cmath>
+
 namespace colmapx {
 
-LearnedPositionalEncoding2dImpl::LearnedPositionalEncoding2dImpl(int height, int width, int model_dim)
+namespace {
+
+// (size, dim): row p holds sin and cos of (p + 0.5) / size * 2 pi * 10000^(-2k / dim), k < dim / 2.
+torch::Tensor SinusoidTable(int size, int dim) {
+  const torch::Tensor position = (torch::arange(size, torch::kDouble) + 0.5) / size * (2.0 * M_PI);
+  const torch::Tensor frequency = torch::pow(10000.0, -torch::arange(0, dim, 2, torch::kDouble) / dim);
+  const torch::Tensor angle = position.unsqueeze(1) * frequency.unsqueeze(0);
+  return torch::stack({angle.sin(), angle.cos()}, 2).flatten(1).to(torch::kFloat32);
+}
+
+}  // namespace
+
+LearnedPositionalEncoding2dImpl::LearnedPositionalEncoding2dImpl(int height, int width, int model_dim,
+                                                                 bool sinusoid_init)
     : height(height), width(width) {
   rows = register_module("rows", torch::nn::Embedding(height, model_dim / 2));
   columns = register_module("columns", torch::nn::Embedding(width, model_dim / 2));
+  if (sinusoid_init) {
+    torch::NoGradGuard no_grad;
+    rows->weight.copy_(SinusoidTable(height, model_dim / 2));
+    columns->weight.copy_(SinusoidTable(width, model_dim / 2));
+  }
 }
 
 torch::Tensor LearnedPositionalEncoding2dImpl::forward() {

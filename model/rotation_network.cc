@@ -22,7 +22,8 @@ RotationNetworkImpl::RotationNetworkImpl(const RotationNetworkConfig& network_co
   projection = register_module(
       "projection", torch::nn::Conv2d(torch::nn::Conv2dOptions(config.feature_channels, config.model_dim, 1)));
   positional_encoding = register_module(
-      "positional_encoding", LearnedPositionalEncoding2d(config.FeatureSize(), config.FeatureSize(), config.model_dim));
+      "positional_encoding", LearnedPositionalEncoding2d(config.FeatureSize(), config.FeatureSize(), config.model_dim,
+                                                         config.positional_init == "sinusoid"));
   decoder0 = register_module("decoder0", Decoder(config, config.decoder0_layers));
   image_identity = register_parameter("image_identity", torch::randn({2, 1, 1, config.model_dim}));
   encoder = register_module("encoder", CrossImageEncoder(config.encoder_layers, config.model_dim, config.num_heads,

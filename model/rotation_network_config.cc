@@ -63,6 +63,10 @@ void RotationNetworkConfig::Check() const {
   require(model_dim % num_heads == 0, "model_dim must be divisible by num_heads");
   require(dropout >= 0.0 && dropout < 1.0, "dropout must be in [0, 1)");
   require(upsampling_stages >= 0 && upsampling_stages <= 2, "upsampling_stages must be 0, 1 or 2");
+  require(positional_init == "normal" || positional_init == "sinusoid",
+          "positional_init must be normal or sinusoid, not '" + positional_init + "'");
+  require(positional_init != "sinusoid" || model_dim % 4 == 0,
+          "positional_init sinusoid needs model_dim divisible by 4 (a sine and a cosine per frequency and axis)");
   require(head == "quaternion" || head == "yaw_pitch_bins",
           "head must be quaternion or yaw_pitch_bins, not '" + head + "'");
   require(angle_bins >= 2 * kYawPitchRefinementHalfWindow + 1 && angle_bins <= 3600,
@@ -85,6 +89,7 @@ void VisitFields(Config& config, Visit visit) {
   visit("feature_channels", config.feature_channels);
   visit("upsampling_stages", config.upsampling_stages);
   visit("model_dim", config.model_dim);
+  visit("positional_init", config.positional_init);
   visit("num_heads", config.num_heads);
   visit("dropout", config.dropout);
   visit("decoder0_layers", config.decoder0_layers);

@@ -32,6 +32,11 @@ struct RotationNetworkConfig {
   int upsampling_stages = 2;
 
   int model_dim = 128;  // after the 1x1 projection; the learned 2-D positional encoding has model_dim / 2 per axis
+  // How the learned positions start: "normal" (N(0, 1) per entry, LibTorch's embedding default) or
+  // "sinusoid" (sines and cosines of the row and column at geometric frequencies, DETR's fixed encoding),
+  // whose low frequencies are nearly linear in the position, so that a displacement between two tokens is
+  // readable from the start. Initialization only: trained weights load over it.
+  std::string positional_init = "normal";
   int num_heads = 4;
   double dropout = 0.1;
 

@@ -11,6 +11,7 @@
 #include "common/option_checks.h"
 #include "common/rotation_conventions.h"
 #include "common/statistics.h"
+#include "model/attention_correspondence.h"
 #include "model/image_io.h"
 #include "model/mixed_precision.h"
 #include "model/network_input.h"
@@ -65,7 +66,7 @@ std::string ValidationSummary(TrainableNetwork& network, const PairDataset& val,
     log_csv << "," << median << "," << share_within(10.0) << "," << share_within(30.0);
   }
   log_csv << "," << ms_per_pair << std::endl;
-  return text.str();
+  return text.str() + network.ValidationDiagnostics(val);
 }
 
 }  // namespace
@@ -330,6 +331,29 @@ torch::Tensor CascadedAttentionTrainee::Loss(const torch::Tensor& images1, const
 
 torch::Tensor CascadedAttentionTrainee::Predict(const torch::Tensor& images1, const torch::Tensor& images2) {
   return network_(images1, images2);
+}
+
+std::string CascadedAttentionTrainee::ValidationDiagnostics(const PairDataset& val) {
+  std::vector<int64_t> large;
+  for (int64_t k = 0; k < val.size() && large.size() < 100; ++k) {
+    if (val.overlap[k] == OverlapClass::kLarge) large.push_back(k);
+  }
+  if (large.empty()) return "";
+  const torch::Tensor index = torch::tensor(large, torch::kLong);
+  PairDataset pairs;
+  pairs.images1 = val.images1.index_select(0, index);
+  pairs.images2 = val.images2.index_select(0, index);
+  pairs.cam2_from_cam1 = val.cam2_from_cam1.index_select(0, index);
+  const bool was_training = network_->is_training();
+  const std::vector<AttentionCorrespondence> stages = MeasureAttentionCorrespondence(network_, pairs);
+  network_->train(was_training);
+  std::ostringstream text;
+  text << std::fixed << std::setprecision(0) << " | Large pairs' attention at the true match (argmax / mass, chance "
+       << 100.0 * stages.front().chance_fraction << " %):";
+  for (const AttentionCorrespondence& stage : stages) {
+    text << " " << stage.stage << " " << 100.0 * stage.hit_fraction << " / " << 100.0 * stage.mass_near << " %";
+  }
+  return text.str();
 }
 
 void CascadedAttentionTrainee::Save(const std::string& weights_path, const nlohmann::json& sidecar) {

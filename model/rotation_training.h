@@ -83,6 +83,8 @@ class TrainableNetwork {
   // Weights file + sidecar (model/rotation_weights.h); LoadCheckpoint restores only the parameters.
   virtual void Save(const std::string& weights_path, const nlohmann::json& sidecar) = 0;
   virtual void LoadCheckpoint(const std::string& weights_path) = 0;
+  // Appended to each validation line of the training log: what else the network can say about `val`.
+  virtual std::string ValidationDiagnostics(const PairDataset& /*val*/) { return ""; }
 };
 
 // What both trainees share: the network holder, its module and checkpoint parameters.
@@ -105,6 +107,9 @@ class CascadedAttentionTrainee : public NetworkTrainee<RotationNetwork> {
                      const torch::Tensor& views_deg) override;
   torch::Tensor Predict(const torch::Tensor& images1, const torch::Tensor& images2) override;
   void Save(const std::string& weights_path, const nlohmann::json& sidecar) override;
+  // Whether the cross-image attention finds corresponding tokens (model/attention_correspondence.h), on
+  // the overlapping validation pairs.
+  std::string ValidationDiagnostics(const PairDataset& val) override;
 };
 
 // The DenseCorrVol baseline: three angle cross-entropies on the views, bin decoding.

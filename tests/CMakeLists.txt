@@ -21,6 +21,7 @@ add_executable(fast_tests
   common/name_order_test.cc
   common/parallel_for_test.cc
   common/rotation_conventions_test.cc
+  model/attention_correspondence_test.cc
   model/attention_map_test.cc
   model/cube_map_test.cc
   model/dense_correlation_network_test.cc

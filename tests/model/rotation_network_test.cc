@@ -3,6 +3,8 @@
 // reaches every parameter (the released code never gave its transformers to the optimizer).
 #include "model/rotation_network.h"
 
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "model/quaternion_loss.h"
@@ -46,6 +48,35 @@ TEST(RotationNetwork, TokensAreRowMajorPositions) {
   ASSERT_EQ(tokens.sizes(), torch::IntArrayRef({H * W, 1, C}));
   for (int64_t k = 0; k < H * W; ++k)
     for (int64_t c = 0; c < C; ++c) EXPECT_EQ(tokens[k][0][c].item<float>(), 1000 * c + 10 * (k / W) + k % W);
+}
+
+TEST(RotationNetwork, SinusoidPositionsStartAsSinesAndCosinesOfTheTokenCentre) {
+  const int side = 8, dim = 96;
+  LearnedPositionalEncoding2d positions(side, side, dim, /*sinusoid_init=*/true);
+  const torch::Tensor encoding = positions();  // (64, 1, 96): rows' table, then columns'
+  ASSERT_EQ(encoding.sizes(), torch::IntArrayRef({side * side, 1, dim}));
+  const int k = 2 * side + 5;  // row 2, column 5
+  for (int f = 0; f < dim / 4; ++f) {
+    const double frequency = std::pow(10000.0, -2.0 * f / (dim / 2));
+    const double row_angle = (2 + 0.5) / side * 2.0 * M_PI * frequency;
+    const double column_angle = (5 + 0.5) / side * 2.0 * M_PI * frequency;
+    EXPECT_NEAR(encoding[k][0][2 * f].item<double>(), std::sin(row_angle), 1e-6);
+    EXPECT_NEAR(encoding[k][0][2 * f + 1].item<double>(), std::cos(row_angle), 1e-6);
+    EXPECT_NEAR(encoding[k][0][dim / 2 + 2 * f].item<double>(), std::sin(column_angle), 1e-6);
+    EXPECT_NEAR(encoding[k][0][dim / 2 + 2 * f + 1].item<double>(), std::cos(column_angle), 1e-6);
+  }
+  // Still learned: the tables are parameters.
+  EXPECT_TRUE(positions->rows->weight.requires_grad());
+
+  RotationNetworkConfig config = RotationNetworkConfig::Compact();
+  config.positional_init = "sinusoid";
+  EXPECT_NO_THROW(config.Check());
+  config.positional_init = "random";
+  EXPECT_THROW(config.Check(), std::invalid_argument);
+  config.positional_init = "sinusoid";
+  config.model_dim = 98;
+  config.num_heads = 2;
+  EXPECT_THROW(config.Check(), std::invalid_argument);  // a sine and a cosine per frequency and axis
 }
 
 TEST(RotationNetwork, CrossAttentionEncoderEqualsTheMaskedForm) {
