@@ -17,15 +17,17 @@ torch::Tensor SinusoidTable(int size, int dim) {
 }  // namespace
 
 LearnedPositionalEncoding2dImpl::LearnedPositionalEncoding2dImpl(int height, int width, int model_dim,
-                                                                 bool sinusoid_init)
+                                                                 bool sinusoid_init, double init_scale)
     : height(height), width(width) {
   rows = register_module("rows", torch::nn::Embedding(height, model_dim / 2));
   columns = register_module("columns", torch::nn::Embedding(width, model_dim / 2));
+  torch::NoGradGuard no_grad;
   if (sinusoid_init) {
-    torch::NoGradGuard no_grad;
     rows->weight.copy_(SinusoidTable(height, model_dim / 2));
     columns->weight.copy_(SinusoidTable(width, model_dim / 2));
   }
+  rows->weight.mul_(init_scale);
+  columns->weight.mul_(init_scale);
 }
 
 torch::Tensor LearnedPositionalEncoding2dImpl::forward() {

@@ -8,8 +8,9 @@ namespace colmapx {
 
 struct LearnedPositionalEncoding2dImpl : torch::nn::Module {
   // `sinusoid_init`: the tables start as sines and cosines of (position + 0.5) / size * 2 pi at frequencies
-  // 10000^(-2k / (model_dim / 2)) (DETR's), else N(0, 1).
-  LearnedPositionalEncoding2dImpl(int height, int width, int model_dim, bool sinusoid_init = false);
+  // 10000^(-2k / (model_dim / 2)) (DETR's), else N(0, 1); either times `init_scale`.
+  LearnedPositionalEncoding2dImpl(int height, int width, int model_dim, bool sinusoid_init = false,
+                                  double init_scale = 1.0);
   // (H * W, 1, D), to add to sequence-first tokens (H * W, B, D).
   torch::Tensor forward();
 

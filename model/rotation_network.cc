@@ -14,7 +14,43 @@ torch::nn::TransformerDecoder Decoder(const RotationNetworkConfig& config, int n
       torch::nn::TransformerDecoderOptions(torch::nn::TransformerDecoderLayer(layer), num_layers));
 }
 
+// Query and key projections = identity: each head's logit is the scaled dot product of its slice of the
+// two tokens.
+void InitializeQueryAndKeyAsIdentity(torch::nn::MultiheadAttentionImpl& attention, int model_dim) {
+  torch::NoGradGuard no_grad;
+  const torch::Tensor identity = torch::eye(model_dim);
+  attention.in_proj_weight.slice(0, 0, model_dim).copy_(identity);
+  attention.in_proj_weight.slice(0, model_dim, 2 * model_dim).copy_(identity);
+}
+
+// LibTorch's post-norm TransformerDecoderLayer forward, with the cross-attention's weights per head
+// (B, H, N, S) beside its output.
+std::pair<torch::Tensor, torch::Tensor> DecoderLayerWithCrossAttention(torch::nn::TransformerDecoderLayerImpl& layer,
+                                                                       torch::Tensor x, const torch::Tensor& memory) {
+  x = layer.norm1(x + layer.dropout1(std::get<0>(layer.self_attn(x, x, x))));
+  auto [attended, weights] = layer.multihead_attn(x, memory, memory, torch::Tensor(), /*need_weights=*/true,
+                                                  torch::Tensor(), /*average_attn_weights=*/false);
+  x = layer.norm2(x + layer.dropout2(attended));
+  x = layer.norm3(x + layer.dropout3(layer.linear2(layer.dropout(torch::relu(layer.linear1(x))))));
+  return {x, weights};
+}
+
 }  // namespace
+
+torch::Tensor TokenCentres(int side, const torch::TensorOptions& options) {
+  const torch::Tensor centres = (torch::arange(side, options) + 0.5) / side * 2.0 - 1.0;
+  const std::vector<torch::Tensor> grid = torch::meshgrid({centres, centres}, "ij");  // rows, columns
+  return torch::stack({grid[1].flatten(), grid[0].flatten()}, 1);
+}
+
+torch::Tensor MatchDisplacement(const torch::Tensor& weights, int side) {
+  const torch::Tensor centres = TokenCentres(side, weights.options());  // (S, 2) = (N, 2)
+  const torch::Tensor mean = torch::matmul(weights, centres);           // (B, H, N, 2)
+  const torch::Tensor second_moment = torch::matmul(weights, centres.pow(2).sum(1, true));
+  const torch::Tensor spread = (second_moment - mean.pow(2).sum(-1, true)).clamp_min(0.0);
+  const torch::Tensor features = torch::cat({mean - centres, spread}, -1);  // (B, H, N, 3)
+  return features.permute({2, 0, 1, 3}).flatten(2);
+}
 
 RotationNetworkImpl::RotationNetworkImpl(const RotationNetworkConfig& network_config) : config(network_config) {
   config.Check();
@@ -23,8 +59,12 @@ RotationNetworkImpl::RotationNetworkImpl(const RotationNetworkConfig& network_co
       "projection", torch::nn::Conv2d(torch::nn::Conv2dOptions(config.feature_channels, config.model_dim, 1)));
   positional_encoding = register_module(
       "positional_encoding", LearnedPositionalEncoding2d(config.FeatureSize(), config.FeatureSize(), config.model_dim,
-                                                         config.positional_init == "sinusoid"));
+                                                         config.positional_init == "sinusoid",
+                                                         config.positional_init_scale));
   decoder0 = register_module("decoder0", Decoder(config, config.decoder0_layers));
+  if (config.match_displacement) {
+    match_embedding = register_module("match_embedding", torch::nn::Linear(3 * config.num_heads, config.model_dim));
+  }
   image_identity = register_parameter("image_identity", torch::randn({2, 1, 1, config.model_dim}));
   encoder = register_module("encoder", CrossImageEncoder(config.encoder_layers, config.model_dim, config.num_heads,
                                                          config.encoder_ffn_dim, config.dropout));
@@ -35,6 +75,16 @@ RotationNetworkImpl::RotationNetworkImpl(const RotationNetworkConfig& network_co
   head1 = register_module("head1", torch::nn::Linear(config.model_dim, config.head_hidden_dim));
   head2 = register_module(
       "head2", torch::nn::Linear(config.head_hidden_dim, config.UsesYawPitchBins() ? 3 * config.angle_bins : 4));
+  if (config.attention_init == "identity") {
+    for (const auto& layer : *decoder0->layers) {
+      auto* decoder_layer = layer->as<torch::nn::TransformerDecoderLayerImpl>();
+      InitializeQueryAndKeyAsIdentity(*decoder_layer->self_attn, config.model_dim);
+      InitializeQueryAndKeyAsIdentity(*decoder_layer->multihead_attn, config.model_dim);
+    }
+    for (const auto& layer : *encoder->layers) {
+      InitializeQueryAndKeyAsIdentity(*layer->as<CrossImageEncoderLayer>()->attention, config.model_dim);
+    }
+  }
 }
 
 torch::Tensor RotationNetworkImpl::Embed(const torch::Tensor& images) {
@@ -46,7 +96,17 @@ std::pair<torch::Tensor, torch::Tensor> RotationNetworkImpl::DecodeAgainstEachOt
   // Decoder-0, one set of weights for both directions: each image's tokens query the other's.
   // Then which image each token came from: every later stage treats the tokens as a set, so without this
   // the output would be the same for (I1, I2) and (I2, I1) and could not tell R from R^-1.
-  return {decoder0(tokens1, tokens2) + image_identity[0], decoder0(tokens2, tokens1) + image_identity[1]};
+  return {Decode0(tokens1, tokens2) + image_identity[0], Decode0(tokens2, tokens1) + image_identity[1]};
+}
+
+torch::Tensor RotationNetworkImpl::Decode0(const torch::Tensor& tokens, const torch::Tensor& memory) {
+  if (!config.match_displacement) return decoder0(tokens, memory);
+  torch::Tensor x = tokens, weights;
+  for (const auto& layer : *decoder0->layers) {
+    std::tie(x, weights) =
+        DecoderLayerWithCrossAttention(*layer->as<torch::nn::TransformerDecoderLayerImpl>(), x, memory);
+  }
+  return x + match_embedding(MatchDisplacement(weights, config.FeatureSize()));
 }
 
 torch::Tensor RotationNetworkImpl::PairHead(const torch::Tensor& tokens1, const torch::Tensor& tokens2,
@@ -95,6 +155,7 @@ void RotationNetworkImpl::CastPairStagesTo(torch::ScalarType dtype) {
                                                  decoder2.get(), head1.get(), head2.get()}) {
     stage->to(dtype);
   }
+  if (match_embedding) match_embedding->to(dtype);
   image_identity.set_data(image_identity.to(dtype));
   quaternion_query.set_data(quaternion_query.to(dtype));
 }

@@ -18,6 +18,12 @@
 
 namespace colmapx {
 
+// (side * side, 2): the token centres, x then y, in [-1, 1], row-major as FeatureMapToTokens.
+torch::Tensor TokenCentres(int side, const torch::TensorOptions& options);
+// Per token and head, where its attention lands: the weighted mean of the other image's token centres
+// minus its own centre (x, y), and the weighted spread around that mean. (B, H, N, N) -> (N, B, H * 3).
+torch::Tensor MatchDisplacement(const torch::Tensor& attention_weights, int side);
+
 struct RotationNetworkImpl : torch::nn::Module {
   explicit RotationNetworkImpl(const RotationNetworkConfig& config);
 
@@ -36,6 +42,9 @@ struct RotationNetworkImpl : torch::nn::Module {
   // Decoder-0 in both directions plus the image identities: the tokens the encoder reads, (N, B, D) each.
   std::pair<torch::Tensor, torch::Tensor> DecodeAgainstEachOther(const torch::Tensor& tokens1,
                                                                  const torch::Tensor& tokens2);
+  // Decoder-0 of `tokens` against `memory`, plus (config.match_displacement) each token's embedded match
+  // displacement from its last cross-attention.
+  torch::Tensor Decode0(const torch::Tensor& tokens, const torch::Tensor& memory);
   // The cross-image encoder's attention weights per layer for a pair (CrossImageEncoderImpl::AttentionWeights).
   std::vector<std::pair<torch::Tensor, torch::Tensor>> EncoderAttention(const torch::Tensor& images1,
                                                                         const torch::Tensor& images2);
@@ -50,6 +59,7 @@ struct RotationNetworkImpl : torch::nn::Module {
   torch::nn::Conv2d projection{nullptr};
   LearnedPositionalEncoding2d positional_encoding{nullptr};
   torch::nn::TransformerDecoder decoder0{nullptr};
+  torch::nn::Linear match_embedding{nullptr};  // with config.match_displacement: (heads x 3) -> D
   torch::Tensor image_identity;  // learned, (2, 1, 1, D): added to image 1's and image 2's decoded tokens
   CrossImageEncoder encoder{nullptr};
   torch::Tensor quaternion_query;  // learned, (1, 1, 4)

@@ -65,6 +65,9 @@ void RotationNetworkConfig::Check() const {
   require(upsampling_stages >= 0 && upsampling_stages <= 2, "upsampling_stages must be 0, 1 or 2");
   require(positional_init == "normal" || positional_init == "sinusoid",
           "positional_init must be normal or sinusoid, not '" + positional_init + "'");
+  require(attention_init == "default" || attention_init == "identity",
+          "attention_init must be default or identity, not '" + attention_init + "'");
+  require(positional_init_scale > 0.0 && positional_init_scale <= 10.0, "positional_init_scale must be in (0, 10]");
   require(positional_init != "sinusoid" || model_dim % 4 == 0,
           "positional_init sinusoid needs model_dim divisible by 4 (a sine and a cosine per frequency and axis)");
   require(head == "quaternion" || head == "yaw_pitch_bins",
@@ -90,6 +93,9 @@ void VisitFields(Config& config, Visit visit) {
   visit("upsampling_stages", config.upsampling_stages);
   visit("model_dim", config.model_dim);
   visit("positional_init", config.positional_init);
+  visit("positional_init_scale", config.positional_init_scale);
+  visit("attention_init", config.attention_init);
+  visit("match_displacement", config.match_displacement);
   visit("num_heads", config.num_heads);
   visit("dropout", config.dropout);
   visit("decoder0_layers", config.decoder0_layers);

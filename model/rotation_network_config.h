@@ -37,6 +37,19 @@ struct RotationNetworkConfig {
   // whose low frequencies are nearly linear in the position, so that a displacement between two tokens is
   // readable from the start. Initialization only: trained weights load over it.
   std::string positional_init = "normal";
+  // ... times this. The positions and the features share every attention logit; with positions of N(0, 1)
+  // and projected features of about 0.5 the logits start mostly position against position.
+  double positional_init_scale = 1.0;
+  // How the cross-image stages' attention (Decoder-0 and the encoder) starts: "default" (LibTorch's
+  // Xavier-uniform query, key and value projections) or "identity" (query and key projections start as the
+  // identity, so that each head's logits start as the dot products of the two tokens: similar tokens
+  // attend to each other from the first step, as a correlation volume compares them; values as default).
+  std::string attention_init = "default";
+  // Decoder-0 also hands each token where its cross-attention lands in the other image: per head, the
+  // attention-weighted mean token position there minus the token's own, and the spread around it, embedded
+  // by a linear layer and added to the decoded token. A first-order path from matching to the rotation,
+  // as a correlation volume has; off in the paper's network.
+  bool match_displacement = false;
   int num_heads = 4;
   double dropout = 0.1;
 

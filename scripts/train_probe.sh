@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# A probe of whether a rotation network learns to match: it trains on crop pairs of panoramas of random
-# blobs (scripts/data/make_blob_panoramas.py), which have no horizon, so that only matching the two crops
-# lowers the loss (docs/training.md, "A probe without a horizon"). Large pairs (< 45 deg), lr 5e-4 flat
+# A probe of whether a rotation network learns to match: it trains on pairs of level crops (pitch 0, so
+# the relative rotation is a yaw) of panoramas of random blobs (scripts/data/make_blob_panoramas.py), which
+# have no horizon: one crop says nothing about the pair, and only matching the two lowers the loss
+# (docs/training.md, "A probe without a horizon"). Large pairs (yaw < 45 deg), lr 5e-4 flat
 # after 100 warm-up steps, batch 20, bf16 + channels-last, one thread; validation on 200 Large and 200
 # Small pairs of 20 held-out panoramas every 250 steps (the cascade's lines also say how often its
 # attention lands on the true match). The data take about a minute and are made on first use.
@@ -23,7 +24,7 @@ for split in train val; do
   [[ $split == train ]] && count=3000 || count=200
   [[ -f $P/$split/pairs.csv ]] ||
     "$X" panorama_pair_generator --input_path "$B/panoramas.csv" --output_path "$P/$split" --split "$split" \
-      --num_large "$count" --num_small "$count" --num_none 0 | grep -v " pairs$"
+      --num_large "$count" --num_small "$count" --num_none 0 --max_pitch_deg 0.01 | grep -v " pairs$"
 done
 mkdir -p "$R"
 # The probe's settings, each unless the command line gives it (an option may be given once only).

@@ -79,6 +79,68 @@ TEST(RotationNetwork, SinusoidPositionsStartAsSinesAndCosinesOfTheTokenCentre) {
   EXPECT_THROW(config.Check(), std::invalid_argument);  // a sine and a cosine per frequency and axis
 }
 
+TEST(RotationNetwork, IdentityAttentionInitMakesLogitsTheTokensDotProducts) {
+  RotationNetworkConfig config = testing::SmallCompactConfig();
+  config.attention_init = "identity";
+  RotationNetwork network(config);
+  const int d = config.model_dim;
+  auto* cross = network->decoder0->layers[0]->as<torch::nn::TransformerDecoderLayerImpl>()->multihead_attn.get();
+  const torch::Tensor identity = torch::eye(d);
+  EXPECT_TRUE(torch::equal(cross->in_proj_weight.slice(0, 0, d), identity));
+  EXPECT_TRUE(torch::equal(cross->in_proj_weight.slice(0, d, 2 * d), identity));
+  EXPECT_FALSE(torch::equal(cross->in_proj_weight.slice(0, 2 * d, 3 * d), identity));  // values as default
+  auto* encoder_attention = network->encoder->layers[1]->as<CrossImageEncoderLayer>()->attention.get();
+  EXPECT_TRUE(torch::equal(encoder_attention->in_proj_weight.slice(0, d, 2 * d), identity));
+  // The default leaves LibTorch's initialization.
+  RotationNetwork plain(testing::SmallCompactConfig());
+  EXPECT_FALSE(torch::equal(
+      plain->decoder0->layers[0]->as<torch::nn::TransformerDecoderLayerImpl>()->multihead_attn->in_proj_weight.slice(
+          0, 0, d),
+      identity));
+  config.attention_init = "eye";
+  EXPECT_THROW(config.Check(), std::invalid_argument);
+}
+
+TEST(RotationNetwork, MatchDisplacementIsWhereTheAttentionLandsMinusWhereTheTokenIs) {
+  const int side = 4, n = side * side;
+  const torch::Tensor centres = TokenCentres(side, torch::kFloat32);
+  EXPECT_TRUE(torch::allclose(centres[side + 2], torch::tensor({0.25f, -0.25f})));  // row 1, column 2
+  // Head 0 of token 5 looks at token 7 only; head 1 halves its attention between tokens 0 and 15.
+  torch::Tensor weights = torch::full({1, 2, n, n}, 1.0 / n);
+  weights[0][0][5].zero_();
+  weights[0][0][5][7] = 1.0;
+  weights[0][1][5].zero_();
+  weights[0][1][5][0] = 0.5;
+  weights[0][1][5][15] = 0.5;
+  const torch::Tensor features = MatchDisplacement(weights, side);  // (N, B, H * 3)
+  ASSERT_EQ(features.sizes(), torch::IntArrayRef({n, 1, 6}));
+  const torch::Tensor at5 = features[5][0];
+  EXPECT_NEAR(at5[0].item<double>(), 1.0, 1e-6);   // token 7 is two columns right: +2 * 0.5
+  EXPECT_NEAR(at5[1].item<double>(), 0.0, 1e-6);   // same row
+  EXPECT_NEAR(at5[2].item<double>(), 0.0, 1e-6);   // no spread
+  EXPECT_NEAR(at5[3].item<double>(), 0.25, 1e-6);  // mean of tokens 0 and 15 is the centre; token 5 is at -0.25
+  EXPECT_NEAR(at5[4].item<double>(), 0.25, 1e-6);
+  EXPECT_NEAR(at5[5].item<double>(), 2 * 0.75 * 0.75, 1e-6);  // both at (+-0.75, +-0.75) from the mean
+}
+
+TEST(RotationNetwork, MatchDisplacementLeavesDecoderZeroAsLibTorchComputesIt) {
+  torch::manual_seed(2);
+  RotationNetworkConfig config = testing::SmallCompactConfig();
+  config.match_displacement = true;
+  RotationNetwork network(config);
+  network->eval();
+  torch::NoGradGuard no_grad;
+  network->match_embedding->weight.zero_();
+  network->match_embedding->bias.zero_();
+  const torch::Tensor tokens1 = torch::randn({16, 3, config.model_dim}), tokens2 = torch::randn({16, 3, config.model_dim});
+  EXPECT_LT((network->Decode0(tokens1, tokens2) - network->decoder0(tokens1, tokens2)).abs().max().item<double>(),
+            1e-5);
+  // And the embedded displacement is added: with it, the output changes.
+  network->match_embedding->bias.fill_(1.0);
+  EXPECT_GT((network->Decode0(tokens1, tokens2) - network->decoder0(tokens1, tokens2)).abs().max().item<double>(), 0.5);
+  EXPECT_EQ(network(torch::randn({2, 3, 64, 64}), torch::randn({2, 3, 64, 64})).sizes(), torch::IntArrayRef({2, 4}));
+}
+
 TEST(RotationNetwork, CrossAttentionEncoderEqualsTheMaskedForm) {
   torch::manual_seed(1);
   CrossImageEncoder encoder(2, 32, 4, 64, 0.1);
