@@ -9,12 +9,13 @@ render_panoramas.py, with an explicit split: the first TRAIN panoramas train, th
   make_blob_panoramas.py OUTPUT [--count 200] [--train 180] [--width 512] [--seed 1]
 """
 import argparse
-import csv
 import os
 from pathlib import Path
 
 import numpy as np
 from PIL import Image, ImageDraw
+
+from render_panoramas import write_panorama_list
 
 
 def blob_panorama(rng: np.random.Generator, width: int) -> Image.Image:
@@ -55,13 +56,7 @@ def main() -> None:
             os.replace(path.with_suffix(".tmp.png"), path)
         rows.append({"panorama_id": name, "scene_id": name, "kind": "indoor", "view": 0,
                      "file": f"panoramas/{name}.png", "split": "train" if k < args.train else "val"})
-    manifest = args.output / "panoramas.csv"
-    partial = manifest.with_suffix(".csv.tmp")
-    with open(partial, "w", newline="") as stream:
-        writer = csv.DictWriter(stream, fieldnames=list(rows[0]))
-        writer.writeheader()
-        writer.writerows(rows)
-    os.replace(partial, manifest)
+    write_panorama_list(args.output / "panoramas.csv", rows)
     print(f"[make_blob_panoramas] {args.count} panoramas ({args.train} train) in {folder}")
 
 

@@ -226,6 +226,16 @@ def generate_scene(scene_id, kind, seed, root, surfaces, posters, views):
     return header + "".join(writer.text), cameras
 
 
+def write_panorama_list(manifest, rows):
+    """The panorama list (model/panorama_list.h's columns) through a temporary file and a rename."""
+    partial = manifest.with_suffix(".csv.tmp")
+    with open(partial, "w", newline="") as stream:
+        writer = csv.DictWriter(stream, fieldnames=list(rows[0]))
+        writer.writeheader()
+        writer.writerows(rows)
+    os.replace(partial, manifest)
+
+
 def render(scene_text, camera, output, width):
     look_at = (camera[0], camera[1], camera[2] + 1.0)
     text = scene_text + f"camera {{ spherical angle 360, 180 location {vec(camera)} look_at {vec(look_at)} }}\n"
@@ -289,12 +299,7 @@ def main():
         print(f"render_panoramas.py: {error}", file=sys.stderr)
         return 1
     manifest = args.output / "panoramas.csv"
-    partial = manifest.with_suffix(".csv.tmp")
-    with open(partial, "w", newline="") as stream:
-        writer = csv.DictWriter(stream, fieldnames=list(rows[0]))
-        writer.writeheader()
-        writer.writerows(rows)
-    os.replace(partial, manifest)
+    write_panorama_list(manifest, rows)
     print(f"[render_panoramas] wrote {manifest}")
     return 0
 
