@@ -6,6 +6,7 @@
 #include <fstream>
 #include <limits>
 #include <regex>
+#include <set>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -131,8 +132,11 @@ TEST_F(RoomTurnBridging, TwoModelsBecomeOneWithEveryImage) {
   ASSERT_EQ(bridges["placements"].size(), 2u);
   EXPECT_EQ(bridges["placements"][0]["method"], "reference");
   EXPECT_EQ(bridges["placements"][1]["method"], "co_located_bridge");
-  EXPECT_EQ(bridges["placements"][1]["bridge"]["image1"], "012_A.png");
-  EXPECT_EQ(bridges["placements"][1]["bridge"]["image2"], "013_B.png");
+  // The turn: the last frame before it and the first after, placed side first (which of the two the mapper
+  // numbered first decides which side is the reference; it has varied between runs on a loaded machine).
+  const std::set<std::string> bridge_images = {bridges["placements"][1]["bridge"]["image1"].get<std::string>(),
+                                               bridges["placements"][1]["bridge"]["image2"].get<std::string>()};
+  EXPECT_EQ(bridge_images, (std::set<std::string>{"012_A.png", "013_B.png"}));
   EXPECT_TRUE(bridges["unbridged"].empty());
 
   const auto analyzed =
@@ -252,7 +256,8 @@ TEST_F(RoomTurnBridging, PriorPairsStartAtTheTurn) {
   ASSERT_EQ(run.exit_code, 0) << run.output;
   const std::vector<std::string> lines = testing::ReadDataLines(pairs);
   ASSERT_EQ(lines.size(), 10u);                     // max_pairs_per_component_pair between the two models
-  EXPECT_EQ(lines.front(), "012_A.png 013_B.png");  // the last frame before the turn and the first after
+  // The last frame before the turn and the first after, in the order of the models the mapper numbered.
+  EXPECT_TRUE(lines.front() == "012_A.png 013_B.png" || lines.front() == "013_B.png 012_A.png") << lines.front();
   for (const std::string& pair : lines) {           // every pair joins the two models
     EXPECT_NE(pair.find("_A.png"), std::string::npos) << pair;
     EXPECT_NE(pair.find("_B.png"), std::string::npos) << pair;
