@@ -3,8 +3,8 @@
 # the relative rotation is a yaw) of panoramas of random blobs (scripts/data/make_blob_panoramas.py), which
 # have no horizon: one crop says nothing about the pair, and only matching the two lowers the loss
 # (docs/training.md, "A probe without a horizon"). Large pairs (yaw < 45 deg), lr 5e-4 flat
-# after 100 warm-up steps, batch 20, bf16 + channels-last, one thread; validation on 200 Large and 200
-# Small pairs of 20 held-out panoramas every 250 steps (the cascade's lines also say how often its
+# after 100 warm-up steps, batch 20, bf16 + channels-last, one thread; validation on 300 pairs (150 Large,
+# 150 Small) of 20 held-out panoramas every 250 steps (the cascade's lines also say how often its
 # attention lands on the true match). The data take about a minute and are made on first use.
 #   scripts/train_probe.sh NAME STEPS [rotation_model_trainer options, e.g. --architecture densecorrvol]
 # Writes ${COLMAP_EXTENDED_CACHE:-/var/cache/colmap-extended}/probe/runs/NAME/ (train.log, out.pt);
