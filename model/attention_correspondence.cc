@@ -3,20 +3,18 @@
 #include <cmath>
 
 #include "common/rotation_conventions.h"
+#include "model/decoder_layer_attention.h"
 #include "model/network_input.h"
 #include "model/panorama_crops.h"
 
 namespace colmapx {
 namespace {
 
-// Head-averaged weights of Decoder-0's first cross-attention, image 1's tokens querying image 2's:
-// (B, N, N). The layer's own forward up to that attention (post-norm, as LibTorch's layer computes it).
+// Head-averaged weights of Decoder-0's first cross-attention, image 1's tokens querying image 2's: (B, N, N).
 torch::Tensor Decoder0CrossAttention(RotationNetworkImpl& network, const torch::Tensor& tokens1,
                                      const torch::Tensor& tokens2) {
   auto* layer = network.decoder0->layers[0]->as<torch::nn::TransformerDecoderLayerImpl>();
-  const torch::Tensor self_attended = std::get<0>(layer->self_attn(tokens1, tokens1, tokens1));
-  const torch::Tensor queries = layer->norm1(tokens1 + self_attended);
-  return std::get<1>(layer->multihead_attn(queries, tokens2, tokens2, torch::Tensor(), /*need_weights=*/true));
+  return DecoderLayerWithCrossAttention(*layer, tokens1, tokens2).second.mean(1);
 }
 
 struct Accumulator {
@@ -90,7 +88,8 @@ std::vector<AttentionCorrespondence> MeasureAttentionCorrespondence(RotationNetw
     const torch::Tensor images2 = NormalizeForNetwork(data.images2.slice(0, begin, end));
     const torch::Tensor tokens1 = network->Embed(images1), tokens2 = network->Embed(images2);
     std::vector<torch::Tensor> weights = {Decoder0CrossAttention(*network, tokens1, tokens2)};
-    for (const auto& layer : network->EncoderAttention(images1, images2)) weights.push_back(layer.first);
+    const auto [decoded1, decoded2] = network->DecodeAgainstEachOther(tokens1, tokens2);
+    for (const auto& layer : network->encoder->AttentionWeights(decoded1, decoded2)) weights.push_back(layer.first);
     for (int64_t b = begin; b < end; ++b) {
       const torch::Tensor q = data.cam2_from_cam1[b].to(torch::kDouble);
       const Eigen::Matrix3d rotation = RotationMatrixFromQuaternion(

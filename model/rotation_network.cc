@@ -1,5 +1,6 @@
 #include "model/rotation_network.h"
 
+#include "model/decoder_layer_attention.h"
 #include "model/mixed_precision.h"
 #include "model/yaw_pitch_bins.h"
 
@@ -23,8 +24,8 @@ void InitializeQueryAndKeyAsIdentity(torch::nn::MultiheadAttentionImpl& attentio
   attention.in_proj_weight.slice(0, model_dim, 2 * model_dim).copy_(identity);
 }
 
-// LibTorch's post-norm TransformerDecoderLayer forward, with the cross-attention's weights per head
-// (B, H, N, S) beside its output.
+}  // namespace
+
 std::pair<torch::Tensor, torch::Tensor> DecoderLayerWithCrossAttention(torch::nn::TransformerDecoderLayerImpl& layer,
                                                                        torch::Tensor x, const torch::Tensor& memory) {
   x = layer.norm1(x + layer.dropout1(std::get<0>(layer.self_attn(x, x, x))));
@@ -34,8 +35,6 @@ std::pair<torch::Tensor, torch::Tensor> DecoderLayerWithCrossAttention(torch::nn
   x = layer.norm3(x + layer.dropout3(layer.linear2(layer.dropout(torch::relu(layer.linear1(x))))));
   return {x, weights};
 }
-
-}  // namespace
 
 torch::Tensor TokenCentres(int side, const torch::TensorOptions& options) {
   const torch::Tensor centres = (torch::arange(side, options) + 0.5) / side * 2.0 - 1.0;
