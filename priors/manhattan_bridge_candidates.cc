@@ -6,6 +6,8 @@
 #include <set>
 #include <stdexcept>
 
+#include <Eigen/Geometry>
+
 #include "common/option_checks.h"
 #include "common/rotation_conventions.h"
 #include "common/statistics.h"
@@ -16,8 +18,8 @@ namespace colmapx {
 namespace {
 
 // The image's up vector (camera -y) in group coordinates.
-Eigen::Vector3d ImageUp(const GroupImageFrame& image) {
-  return image.cam_from_group.transpose() * Eigen::Vector3d(0.0, -1.0, 0.0);
+Eigen::Vector3d ImageUp(const Eigen::Matrix3d& cam_from_group) {
+  return cam_from_group.transpose() * Eigen::Vector3d(0.0, -1.0, 0.0);
 }
 
 Eigen::Matrix3d GroupFromFrame(const GroupImageFrame& image) {
@@ -36,6 +38,33 @@ Eigen::Matrix3d MeanOfAgreeing(const std::vector<Eigen::Matrix3d>& frames, const
     agreeing->push_back(k);
   }
   return agreeing->empty() ? reference : NearestRotation(sum);
+}
+
+// A rotation whose second column is the unit vector y.
+Eigen::Matrix3d BasisWithYAxis(const Eigen::Vector3d& y) {
+  const Eigen::Vector3d helper = std::abs(y.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitZ();
+  Eigen::Matrix3d basis;
+  basis.col(1) = y;
+  basis.col(2) = helper.cross(y).normalized();
+  basis.col(0) = basis.col(1).cross(basis.col(2));
+  return basis;
+}
+
+// Up is the frame direction nearest to the images' mean up, when within max_up_angle_deg of it.
+void SetUp(const Eigen::Vector3d& mean_up, const GroupManhattanFrameOptions& options, GroupManhattanFrame* group) {
+  int up_axis = 0;
+  for (int i = 1; i < 3; ++i) {
+    if (std::abs(group->group_from_frame.col(i).dot(mean_up)) >
+        std::abs(group->group_from_frame.col(up_axis).dot(mean_up))) {
+      up_axis = i;
+    }
+  }
+  const Eigen::Vector3d axis = group->group_from_frame.col(up_axis);
+  const Eigen::Vector3d up = axis.dot(mean_up) >= 0 ? axis : Eigen::Vector3d(-axis);
+  if (std::acos(std::clamp(up.dot(mean_up), -1.0, 1.0)) <= DegToRad(options.max_up_angle_deg)) {
+    group->has_up = true;
+    group->up = up;
+  }
 }
 
 }  // namespace
@@ -85,28 +114,90 @@ GroupManhattanFrame CombineGroupManhattanFrames(const std::vector<GroupImageFram
     const double deviation = ManhattanFrameDistanceDeg(group.group_from_frame, frames[k]);
     deviations.push_back(deviation);
     squared_sum += deviation * deviation;
-    up_sum += ImageUp(images[k]);
+    up_sum += ImageUp(images[k].cam_from_group);
   }
   group.median_deviation_deg = Median(deviations);
   // Per axis, of a mean of the agreeing frames (an isotropic error has a mean squared angle of 3 sigma^2).
   group.sigma_deg = std::max(options.min_sigma_deg, std::sqrt(squared_sum / 3.0) / group.num_agreeing);
   group.found = true;
 
+  SetUp(up_sum.normalized(), options, &group);
+  return group;
+}
+
+GroupManhattanFrame EstimatePooledGroupManhattanFrame(const std::vector<GroupImageSegments>& images,
+                                                      const ManhattanFrameOptions& frame_options,
+                                                      const GroupManhattanFrameOptions& options) {
+  GroupManhattanFrame group;
+  group.from_pooled_segments = true;
+  Eigen::Vector3d up_sum = Eigen::Vector3d::Zero();
+  for (const GroupImageSegments& image : images) {
+    up_sum += ImageUp(image.cam_from_group);
+    group.num_images += image.has_frame ? 1 : 0;
+  }
+  if (static_cast<int>(images.size()) < options.min_agreeing_images) {
+    group.failure = "pooled segments: " + std::to_string(images.size()) + " images (< " +
+                    std::to_string(options.min_agreeing_images) + ")";
+    return group;
+  }
   const Eigen::Vector3d mean_up = up_sum.normalized();
-  int up_axis = 0;
-  for (int i = 1; i < 3; ++i) {
-    if (std::abs(group.group_from_frame.col(i).dot(mean_up)) >
-        std::abs(group.group_from_frame.col(up_axis).dot(mean_up))) {
-      up_axis = i;
+  // Coordinates whose y axis is the images' mean down, where the upright prior applies as for one camera.
+  const Eigen::Matrix3d pooled_from_group = BasisWithYAxis(-mean_up).transpose();
+  std::vector<LineSegmentPlane> pooled;
+  std::vector<size_t> first_of_image;
+  for (const GroupImageSegments& image : images) {
+    first_of_image.push_back(pooled.size());
+    const Eigen::Matrix3d pooled_from_cam = pooled_from_group * image.cam_from_group.transpose();
+    for (const LineSegmentPlane& segment : *image.segments) {
+      pooled.push_back({pooled_from_cam * segment.normal, segment.length_px});
     }
   }
-  const Eigen::Vector3d axis = group.group_from_frame.col(up_axis);
-  const Eigen::Vector3d up = axis.dot(mean_up) >= 0 ? axis : Eigen::Vector3d(-axis);
-  if (std::acos(std::clamp(up.dot(mean_up), -1.0, 1.0)) <= DegToRad(options.max_up_angle_deg)) {
-    group.has_up = true;
-    group.up = up;
+  first_of_image.push_back(pooled.size());
+  const ManhattanFrameEstimate estimate = EstimateManhattanFrame(pooled, frame_options);
+  if (!estimate.found) {
+    group.failure = "pooled segments of " + std::to_string(images.size()) + " images: " + estimate.failure;
+    return group;
   }
+  group.group_from_frame = pooled_from_group.transpose() * estimate.cam_from_frame;
+
+  // The jackknife: each image left out in turn.
+  double squared_sum = 0.0;
+  std::vector<double> deviations;
+  for (size_t k = 0; k < images.size(); ++k) {
+    std::vector<LineSegmentPlane> others(pooled.begin(), pooled.begin() + first_of_image[k]);
+    others.insert(others.end(), pooled.begin() + first_of_image[k + 1], pooled.end());
+    const double deviation = GeodesicErrorDeg(
+        RefineManhattanFrame(others, frame_options, estimate.cam_from_frame), estimate.cam_from_frame);
+    squared_sum += deviation * deviation;
+    if (!images[k].has_frame) continue;
+    const Eigen::Matrix3d own = images[k].cam_from_group.transpose() * images[k].cam_from_frame;
+    const double own_deviation = ManhattanFrameDistanceDeg(group.group_from_frame, own);
+    if (own_deviation <= options.agreement_deg) {
+      group.agreeing_images.push_back(images[k].image_id);
+      deviations.push_back(own_deviation);
+    }
+  }
+  const double n = static_cast<double>(images.size());
+  group.sigma_deg = std::max(options.min_sigma_deg, std::sqrt((n - 1.0) / n * squared_sum / 3.0));
+  group.num_agreeing = static_cast<int>(group.agreeing_images.size());
+  group.median_deviation_deg = deviations.empty() ? 0.0 : Median(deviations);
+  group.found = true;
+  SetUp(mean_up, options, &group);
   return group;
+}
+
+GroupManhattanFrame EstimateGroupManhattanFrame(const std::vector<GroupImageSegments>& images,
+                                                const ManhattanFrameOptions& frame_options,
+                                                const GroupManhattanFrameOptions& options) {
+  std::vector<GroupImageFrame> framed;
+  for (const GroupImageSegments& image : images) {
+    if (image.has_frame) framed.push_back({image.image_id, image.cam_from_group, image.cam_from_frame});
+  }
+  const GroupManhattanFrame consensus = CombineGroupManhattanFrames(framed, options);
+  if (consensus.found) return consensus;
+  GroupManhattanFrame pooled = EstimatePooledGroupManhattanFrame(images, frame_options, options);
+  if (!pooled.found) pooled.failure = consensus.failure + "; " + pooled.failure;
+  return pooled;
 }
 
 std::vector<Eigen::Matrix3d> ManhattanBridgeCandidates(const GroupManhattanFrame& frame_a,

@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 
 #include "priors/bridge_rotation_consensus.h"
+#include "priors/manhattan_frame.h"
 #include "priors/relative_rotation_edge.h"
 
 namespace colmapx {
@@ -48,9 +49,34 @@ struct GroupManhattanFrame {
   double sigma_deg = 0.0;             // per axis, of the group frame
   bool has_up = false;
   Eigen::Vector3d up = Eigen::Vector3d::Zero();  // the frame direction that is up, group coordinates
+  bool from_pooled_segments = false;  // EstimatePooledGroupManhattanFrame, not the images' own frames
 };
 
 GroupManhattanFrame CombineGroupManhattanFrames(const std::vector<GroupImageFrame>& images,
+                                                const GroupManhattanFrameOptions& options);
+
+struct GroupImageSegments {
+  ImageId image_id = 0;
+  Eigen::Matrix3d cam_from_group = Eigen::Matrix3d::Identity();
+  const std::vector<LineSegmentPlane>* segments = nullptr;  // camera coordinates
+  bool has_frame = false;                                     // a frame of its own ...
+  Eigen::Matrix3d cam_from_frame = Eigen::Matrix3d::Identity();  // ... and which
+};
+
+// One frame from the segments of all the group's images at once, for a group whose images do not agree
+// on one (each sees too little structure: a frontal wall, strong texture). A segment's direction depends
+// only on its plane's normal, not on where the camera is, so the images' normals carried into group
+// coordinates are one set of segments; the upright prior is about the images' mean up. Sigma per axis is
+// the jackknife's over the images (each left out in turn, the frame refined without its segments);
+// `num_agreeing` counts the images whose own frame lies within `agreement_deg` of the pooled one.
+GroupManhattanFrame EstimatePooledGroupManhattanFrame(const std::vector<GroupImageSegments>& images,
+                                                      const ManhattanFrameOptions& frame_options,
+                                                      const GroupManhattanFrameOptions& options);
+
+// The group's frame: the consensus of its images' own frames, or, where they do not agree, the frame of
+// their pooled segments (the failure names both reasons when neither is found).
+GroupManhattanFrame EstimateGroupManhattanFrame(const std::vector<GroupImageSegments>& images,
+                                                const ManhattanFrameOptions& frame_options,
                                                 const GroupManhattanFrameOptions& options);
 
 // The rotations b_from_a that map frame A onto frame B: 24, or the 4 that also map up onto up.

@@ -66,6 +66,13 @@ bool IsUpright(const Eigen::Matrix3d& frame, double min_vertical_cos) {
   return frame.row(1).cwiseAbs().maxCoeff() >= min_vertical_cos;
 }
 
+std::vector<double> Tolerances(const std::vector<LineSegmentPlane>& segments, const ManhattanFrameOptions& options) {
+  std::vector<double> tolerances;
+  tolerances.reserve(segments.size());
+  for (const LineSegmentPlane& segment : segments) tolerances.push_back(Tolerance(segment, options));
+  return tolerances;
+}
+
 // Gauss-Newton on the inliers' squared distances n . d, with the frame perturbed as Exp(delta) * frame.
 Eigen::Matrix3d Refine(const std::vector<LineSegmentPlane>& segments, const std::vector<double>& tolerances,
                        Eigen::Matrix3d frame) {
@@ -109,17 +116,18 @@ ManhattanFrameEstimate EstimateManhattanFrame(const std::vector<LineSegmentPlane
                                               const ManhattanFrameOptions& options) {
   ManhattanFrameEstimate estimate;
   estimate.num_input_segments = static_cast<int>(segments.size());
+  estimate.segments = segments;
   if (segments.size() < 3) {
     estimate.failure = "only " + std::to_string(segments.size()) + " line segments";
     return estimate;
   }
   double total_length = 0.0;
-  std::vector<double> lengths, tolerances;
+  std::vector<double> lengths;
   for (const LineSegmentPlane& segment : segments) {
     lengths.push_back(segment.length_px);
-    tolerances.push_back(Tolerance(segment, options));
     total_length += segment.length_px;
   }
+  const std::vector<double> tolerances = Tolerances(segments, options);
   const double min_vertical_cos = std::cos(DegToRad(options.max_vertical_tilt_deg));
   std::mt19937 random(options.seed);
   std::discrete_distribution<size_t> pick(lengths.begin(), lengths.end());
@@ -170,6 +178,11 @@ ManhattanFrameEstimate EstimateManhattanFrame(const std::vector<LineSegmentPlane
     estimate.found = true;
   }
   return estimate;
+}
+
+Eigen::Matrix3d RefineManhattanFrame(const std::vector<LineSegmentPlane>& segments,
+                                     const ManhattanFrameOptions& options, const Eigen::Matrix3d& frame) {
+  return Refine(segments, Tolerances(segments, options), frame);
 }
 
 const std::array<Eigen::Matrix3d, 24>& CubeRotations() {

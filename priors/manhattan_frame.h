@@ -49,10 +49,18 @@ struct ManhattanFrameEstimate {
   std::array<int, 3> num_segments{{0, 0, 0}};  // inlier segments per direction
   double inlier_length_fraction = 0.0;         // of all segments' length
   int num_input_segments = 0;
+  // The segments it was estimated from, kept so that a group of images can pool them
+  // (priors/manhattan_bridge_candidates.h).
+  std::vector<LineSegmentPlane> segments;
 };
 
 ManhattanFrameEstimate EstimateManhattanFrame(const std::vector<LineSegmentPlane>& segments,
                                               const ManhattanFrameOptions& options);
+
+// Gauss-Newton from `frame` on the squared distances n . d of the segments within tolerance of one of its
+// directions, each weighted by its length over its squared tolerance.
+Eigen::Matrix3d RefineManhattanFrame(const std::vector<LineSegmentPlane>& segments,
+                                     const ManhattanFrameOptions& options, const Eigen::Matrix3d& frame);
 
 // The 24 proper rotations that map the coordinate axes onto themselves (signed permutation matrices with
 // determinant +1); [0] is the identity.

@@ -107,20 +107,21 @@ bool Acceptable(const BridgeRotationConsensus& consensus, double sigma_deg, cons
          consensus.inlier_fraction() >= options.min_inlier_fraction;
 }
 
-// The Manhattan frame of the images of a part (cam_from_part) that have one of their own.
+// The Manhattan frame of a part (cam_from_part) from its analyzed images: their own frames' consensus, or
+// their pooled segments.
 GroupManhattanFrame PartFrame(const std::unordered_map<ImageId, Eigen::Matrix3d>& cam_from_part,
                               const std::unordered_map<ImageId, ManhattanFrameEstimate>& image_frames,
-                              const GroupManhattanFrameOptions& options) {
-  std::vector<GroupImageFrame> images;
+                              const BridgeDecisionOptions& options) {
+  std::vector<GroupImageSegments> images;
   for (const auto& [id, cam_from] : cam_from_part) {
     const auto frame = image_frames.find(id);
-    if (frame != image_frames.end() && frame->second.found) {
-      images.push_back({id, cam_from, frame->second.cam_from_frame});
-    }
+    if (frame == image_frames.end()) continue;
+    const ManhattanFrameEstimate& estimate = frame->second;
+    images.push_back({id, cam_from, &estimate.segments, estimate.found, estimate.cam_from_frame});
   }
   std::sort(images.begin(), images.end(),
-            [](const GroupImageFrame& a, const GroupImageFrame& b) { return a.image_id < b.image_id; });
-  return CombineGroupManhattanFrames(images, options);
+            [](const GroupImageSegments& a, const GroupImageSegments& b) { return a.image_id < b.image_id; });
+  return EstimateGroupManhattanFrame(images, options.pooled_frame, options.group_frame);
 }
 
 std::string NoFrameStatus(const ManhattanBridge& manhattan) {
@@ -149,8 +150,8 @@ bool EvaluateBridge(const std::vector<CrossPairRotation>& pairs,
 
   decision->has_manhattan = true;
   ManhattanBridge& manhattan = decision->manhattan;
-  manhattan.bridged_frame = PartFrame(cam_from_bridged, image_frames, options.group_frame);
-  manhattan.group_frame = PartFrame(group.cam_from_group, image_frames, options.group_frame);
+  manhattan.bridged_frame = PartFrame(cam_from_bridged, image_frames, options);
+  manhattan.group_frame = PartFrame(group.cam_from_group, image_frames, options);
   if (!manhattan.bridged_frame.found || !manhattan.group_frame.found) {
     manhattan.status = NoFrameStatus(manhattan);
     return consensus_acceptable;
@@ -212,6 +213,7 @@ void BridgeDecisionOptions::Check() const {
   CheckOptionInRange("Bridging.min_inlier_fraction", min_inlier_fraction, 0.0, 1.0);
   consensus.Check();
   group_frame.Check();
+  pooled_frame.Check();
   candidate_vote.Check();
 }
 
@@ -328,7 +330,8 @@ namespace {
 
 nlohmann::json GroupFrameToJson(const GroupManhattanFrame& frame) {
   nlohmann::json entry = {
-      {"found", frame.found}, {"images_with_frame", frame.num_images}, {"agreeing_images", frame.num_agreeing}};
+      {"found", frame.found}, {"images_with_frame", frame.num_images}, {"agreeing_images", frame.num_agreeing},
+      {"from_pooled_segments", frame.from_pooled_segments}};
   if (!frame.found) {
     entry["failure"] = frame.failure;
     return entry;

@@ -37,6 +37,9 @@ struct BridgeDecisionOptions {
   BridgeRotationConsensusOptions consensus;
   // Manhattan-frame candidates, when the images' frames are given.
   GroupManhattanFrameOptions group_frame;
+  // For a part whose images' frames do not agree: the frame of their pooled segments (ModelBridging sets
+  // the options the images' own frames were estimated with).
+  ManhattanFrameOptions pooled_frame;
   CandidateVoteOptions candidate_vote;
 
   // Throws std::invalid_argument naming the first bad value.

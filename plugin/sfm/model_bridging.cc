@@ -220,7 +220,9 @@ BridgingResult BridgeModels(const std::string& database_path, const std::string&
     result.image_frames =
         EstimateFramesOfImages(database_path, image_path, models, result, options.manhattan);
   }
-  BridgePlacementState state(std::move(models), options.decision, &result);
+  BridgeDecisionOptions decision_options = options.decision;
+  decision_options.pooled_frame = options.manhattan.frame;
+  BridgePlacementState state(std::move(models), decision_options, &result);
   if (state.models().empty()) {
     PlaceRotationOnly(&state);
   } else {

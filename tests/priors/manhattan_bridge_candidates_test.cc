@@ -11,6 +11,7 @@
 #include "common/rotation_conventions.h"
 #include "common/units.h"
 #include "priors/manhattan_frame.h"
+#include "tests/support/synthetic_line_segments.h"
 #include "tests/support/synthetic_view_graph.h"
 
 namespace colmapx {
@@ -57,6 +58,65 @@ TEST(GroupManhattanFrame, ImagesThatDisagreeGiveNoFrame) {
   EXPECT_FALSE(frame.found);
   EXPECT_EQ(frame.failure, "1 of the 4 images with a Manhattan frame agree on one");
   EXPECT_EQ(CombineGroupManhattanFrames({}, GroupManhattanFrameOptions()).failure, "no image with a Manhattan frame");
+}
+
+// Upright cameras turning in a room whose walls are the world axes, each seeing `per_direction` segments
+// along each wall direction among `clutter` random ones; the group's coordinates are world coordinates
+// rotated by group_from_world. Each image's own frame is estimated from its segments.
+struct SegmentGroup {
+  std::vector<std::vector<LineSegmentPlane>> segments;
+  std::vector<ManhattanFrameEstimate> own;
+  std::vector<GroupImageSegments> images;
+};
+
+SegmentGroup MakeSegmentGroup(const Eigen::Matrix3d& group_from_world, int num_images, int per_direction,
+                              int clutter) {
+  SegmentGroup group;
+  for (int k = 0; k < num_images; ++k) {
+    const Eigen::Matrix3d cam_from_world = RelativeRotationFromYawPitchRoll(25.0 * k, 3.0, 0.0);
+    group.segments.push_back(testing::SyntheticSegments(cam_from_world, per_direction, 0.3, clutter, 10 + k));
+    group.own.push_back(EstimateManhattanFrame(group.segments.back(), ManhattanFrameOptions()));
+  }
+  for (int k = 0; k < num_images; ++k) {
+    const Eigen::Matrix3d cam_from_world = RelativeRotationFromYawPitchRoll(25.0 * k, 3.0, 0.0);
+    group.images.push_back({static_cast<ImageId>(k + 1), cam_from_world * group_from_world.transpose(),
+                            &group.segments[k], group.own[k].found, group.own[k].cam_from_frame});
+  }
+  return group;
+}
+
+TEST(GroupManhattanFrame, PooledSegmentsGiveAFrameWhereNoImageHasOne) {
+  const Eigen::Matrix3d group_from_world = RelativeRotationFromYawPitchRoll(-35.0, 10.0, 4.0);
+  // 3 structural segments a direction: below the 6 an image needs, so no image has a frame of its own.
+  const SegmentGroup group = MakeSegmentGroup(group_from_world, 8, 3, 15);
+  for (const ManhattanFrameEstimate& own : group.own) ASSERT_FALSE(own.found);
+  const GroupManhattanFrame frame =
+      EstimateGroupManhattanFrame(group.images, ManhattanFrameOptions(), GroupManhattanFrameOptions());
+  ASSERT_TRUE(frame.found) << frame.failure;
+  EXPECT_TRUE(frame.from_pooled_segments);
+  EXPECT_EQ(frame.num_images, 0);
+  EXPECT_LT(ManhattanFrameDistanceDeg(group_from_world, frame.group_from_frame), 0.5);
+  ASSERT_TRUE(frame.has_up);
+  EXPECT_LT((frame.up - group_from_world * Eigen::Vector3d(0, -1, 0)).norm(), 0.02);
+  EXPECT_GE(frame.sigma_deg, GroupManhattanFrameOptions().min_sigma_deg);
+}
+
+TEST(GroupManhattanFrame, TheImagesOwnFramesFirstAndBothReasonsWhenNeitherFindsOne) {
+  const Eigen::Matrix3d group_from_world = RelativeRotationFromYawPitchRoll(50.0, -5.0, 0.0);
+  const SegmentGroup structured = MakeSegmentGroup(group_from_world, 4, 20, 30);
+  for (const ManhattanFrameEstimate& own : structured.own) ASSERT_TRUE(own.found);
+  const GroupManhattanFrame frame =
+      EstimateGroupManhattanFrame(structured.images, ManhattanFrameOptions(), GroupManhattanFrameOptions());
+  ASSERT_TRUE(frame.found) << frame.failure;
+  EXPECT_FALSE(frame.from_pooled_segments);
+  EXPECT_EQ(frame.num_agreeing, 4);
+  EXPECT_LT(ManhattanFrameDistanceDeg(group_from_world, frame.group_from_frame), 0.5);
+
+  const SegmentGroup clutter = MakeSegmentGroup(group_from_world, 2, 0, 40);
+  const GroupManhattanFrame none =
+      EstimateGroupManhattanFrame(clutter.images, ManhattanFrameOptions(), GroupManhattanFrameOptions());
+  EXPECT_FALSE(none.found);
+  EXPECT_EQ(none.failure.find("no image with a Manhattan frame; pooled segments of 2 images: "), 0u) << none.failure;
 }
 
 struct TwoGroups {

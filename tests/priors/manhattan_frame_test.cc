@@ -2,7 +2,6 @@
 // seen by a camera, with angular noise and clutter, as interpretation planes.
 #include "priors/manhattan_frame.h"
 
-#include <random>
 #include <set>
 
 #include <Eigen/Geometry>
@@ -12,37 +11,13 @@
 
 #include "common/rotation_conventions.h"
 #include "common/units.h"
+#include "tests/support/synthetic_line_segments.h"
 
 namespace colmapx {
 namespace {
 
-// The plane through the camera centre and a segment along `direction` through `point`.
-LineSegmentPlane SegmentPlane(const Eigen::Vector3d& point, const Eigen::Vector3d& direction, double length_px) {
-  return {point.cross(point + direction).normalized(), length_px};
-}
-
-// `per_direction` segments along each column of cam_from_frame at random points in front of the camera,
-// rotated by `noise_deg`, plus `clutter` random segments.
-std::vector<LineSegmentPlane> SyntheticSegments(const Eigen::Matrix3d& cam_from_frame, int per_direction,
-                                                double noise_deg, int clutter, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
-  std::normal_distribution<double> noise(0.0, DegToRad(noise_deg));
-  std::vector<LineSegmentPlane> segments;
-  for (int axis = 0; axis < 3; ++axis) {
-    for (int k = 0; k < per_direction; ++k) {
-      const Eigen::Vector3d point(uniform(rng), uniform(rng), 3.0 + uniform(rng));
-      const Eigen::Vector3d perturbed =
-          RotationMatrixFromAngleAxis(Eigen::Vector3d(noise(rng), noise(rng), noise(rng))) * cam_from_frame.col(axis);
-      segments.push_back(SegmentPlane(point, perturbed, 100.0));
-    }
-  }
-  for (int k = 0; k < clutter; ++k) {
-    const Eigen::Vector3d point(uniform(rng), uniform(rng), 3.0 + uniform(rng));
-    segments.push_back(SegmentPlane(point, Eigen::Vector3d(uniform(rng), uniform(rng), uniform(rng)), 30.0));
-  }
-  return segments;
-}
+using testing::SegmentPlane;
+using testing::SyntheticSegments;
 
 // An upright camera: pitch and heading about the room's axes (frame x east, y down, z north).
 Eigen::Matrix3d UprightCamera(double heading_deg, double pitch_deg) {

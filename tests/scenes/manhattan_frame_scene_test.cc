@@ -5,7 +5,8 @@
 // (do the 4 or 24 candidates hold the true rotation between them, which here is the identity?). Prints one
 // table row per scene, the rows of plugin/README.md: images, images without a frame, per-image error median /
 // 90th percentile / max, groups with a frame, the worst group frame error, candidates per bridge, the worst
-// distance from the truth to the nearest candidate, and the groups without a frame.
+// distance from the truth to the nearest candidate, and the groups whose frame comes from their pooled
+// segments (their images' own frames do not agree on one).
 #include <iomanip>
 #include <iostream>
 #include <map>
@@ -25,13 +26,6 @@ namespace {
 // The group letter of a scene's image name ("013_B.png" -> 'B').
 char GroupOf(const std::string& name) { return name.at(name.find('_') + 1); }
 
-// What is measured today, so that a change either way shows: uturn's group B faces the south wall head-on
-// (few lines along the depth, rock texture), and the two frames inside room_turn_with_frames's turn do
-// not agree (one sees a corner at a grazing angle).
-bool GroupWithoutFrame(const std::string& scene, char group) {
-  return (scene == "room_uturn" && group == 'B') || (scene == "room_turn_with_frames" && group == 'T');
-}
-
 class ManhattanFramesOnScene : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(ManhattanFramesOnScene, ImageAndGroupFramesAndBridgeCandidatesMatchTheGroundTruth) {
@@ -47,16 +41,21 @@ TEST_P(ManhattanFramesOnScene, ImageAndGroupFramesAndBridgeCandidatesMatchTheGro
   const auto estimates = EstimateImageManhattanFrames(images, ImageManhattanFrameOptions());
 
   std::vector<double> image_errors;
-  std::map<char, std::vector<GroupImageFrame>> groups;
+  std::map<char, std::vector<GroupImageSegments>> groups;
   int num_failed = 0;
   for (const auto& [id, estimate] : estimates) {
+    const colmap::Image& image = truth.Image(id);
+    groups[GroupOf(image.Name())].push_back(
+        {id, image.RotationMatrix(), &estimate.segments, estimate.found, estimate.cam_from_frame});
     if (!estimate.found) {
       ++num_failed;
       continue;
     }
-    const colmap::Image& image = truth.Image(id);
     image_errors.push_back(ManhattanFrameDistanceDeg(image.RotationMatrix(), estimate.cam_from_frame));
-    groups[GroupOf(image.Name())].push_back({id, image.RotationMatrix(), estimate.cam_from_frame});
+  }
+  for (auto& [letter, members] : groups) {
+    std::sort(members.begin(), members.end(),
+              [](const GroupImageSegments& a, const GroupImageSegments& b) { return a.image_id < b.image_id; });
   }
   ASSERT_FALSE(image_errors.empty());
   std::sort(image_errors.begin(), image_errors.end());
@@ -65,15 +64,15 @@ TEST_P(ManhattanFramesOnScene, ImageAndGroupFramesAndBridgeCandidatesMatchTheGro
 
   std::map<char, GroupManhattanFrame> group_frames;
   double worst_group_error = 0.0;
-  std::string groups_without_frame;
+  std::string groups_from_pooled_segments;
   for (const auto& [letter, members] : groups) {
-    const GroupManhattanFrame frame = CombineGroupManhattanFrames(members, GroupManhattanFrameOptions());
-    const bool expected = !GroupWithoutFrame(GetParam(), letter);
-    EXPECT_EQ(frame.found, expected) << GetParam() << " group " << letter << ": " << frame.failure;
-    if (!frame.found) {
-      groups_without_frame +=
-          std::string(groups_without_frame.empty() ? "" : ", ") + letter + " (" + frame.failure + ")";
-      continue;
+    const GroupManhattanFrame frame =
+        EstimateGroupManhattanFrame(members, ManhattanFrameOptions(), GroupManhattanFrameOptions());
+    ASSERT_TRUE(frame.found) << GetParam() << " group " << letter << ": " << frame.failure;
+    if (frame.from_pooled_segments) {
+      groups_from_pooled_segments += std::string(groups_from_pooled_segments.empty() ? "" : ", ") + letter + " (" +
+                                     std::to_string(frame.num_agreeing) + " of " + std::to_string(members.size()) +
+                                     " images' own frames agree)";
     }
     EXPECT_TRUE(frame.has_up) << GetParam() << " group " << letter;
     const double error = ManhattanFrameDistanceDeg(Eigen::Matrix3d::Identity(), frame.group_from_frame);
@@ -101,7 +100,7 @@ TEST_P(ManhattanFramesOnScene, ImageAndGroupFramesAndBridgeCandidatesMatchTheGro
   std::cout << std::fixed << std::setprecision(2) << "| " << GetParam() << " | " << estimates.size() << " | "
             << num_failed << " | " << median << " | " << p90 << " | " << image_errors.back() << " | "
             << group_frames.size() << " | " << worst_group_error << " | " << num_candidates << " | "
-            << worst_containment << " | " << (groups_without_frame.empty() ? "-" : groups_without_frame) << " |"
+            << worst_containment << " | " << (groups_from_pooled_segments.empty() ? "-" : groups_from_pooled_segments) << " |"
             << std::endl;
 }
 
