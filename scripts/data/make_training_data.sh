@@ -22,7 +22,16 @@ log() { echo "[make_training_data $((SECONDS - start)) s] $*"; }
 
 # Debian's python3 (python3-pil downscales the textures), whatever python3 comes first on PATH.
 log "rendering $scenes scenes"
-/usr/bin/python3 scripts/data/render_panoramas.py "$R" --scenes "$scenes" --views 2 | grep -v "^\[render_panoramas\] [0-9]*/"
+# POV-Ray sometimes fails to start its worker threads on a loaded machine ("Timed out waiting for worker
+# thread startup"); finished panoramas are kept, so a second and third pass only redo what failed.
+for attempt in 1 2 3; do
+  if /usr/bin/python3 scripts/data/render_panoramas.py "$R" --scenes "$scenes" --views 2 |
+    { grep -v "^\[render_panoramas\] [0-9]*/" || true; }; then
+    break
+  fi
+  [[ $attempt == 3 ]] && { echo "rendering failed three times; see the errors above" >&2; exit 1; }
+  log "rendering failed (pass $attempt); rendering what is missing again"
+done
 cp "$R/panoramas.csv" "$R/panoramas_$scenes.csv"
 log "real panoramas"
 [[ -f $D/real/panoramas.csv ]] || bash scripts/data/prepare_real_panoramas.sh "$D/real"
