@@ -72,17 +72,19 @@ struct SegmentGroup {
 SegmentGroup MakeSegmentGroup(const Eigen::Matrix3d& group_from_world, int num_images, int per_direction,
                               int clutter) {
   SegmentGroup group;
+  group.segments.reserve(num_images);  // the images point into it
   for (int k = 0; k < num_images; ++k) {
     const Eigen::Matrix3d cam_from_world = RelativeRotationFromYawPitchRoll(25.0 * k, 3.0, 0.0);
     group.segments.push_back(testing::SyntheticSegments(cam_from_world, per_direction, 0.3, clutter, 10 + k));
     group.own.push_back(EstimateManhattanFrame(group.segments.back(), ManhattanFrameOptions()));
-  }
-  for (int k = 0; k < num_images; ++k) {
-    const Eigen::Matrix3d cam_from_world = RelativeRotationFromYawPitchRoll(25.0 * k, 3.0, 0.0);
     group.images.push_back({static_cast<ImageId>(k + 1), cam_from_world * group_from_world.transpose(),
-                            &group.segments[k], group.own[k].found, group.own[k].cam_from_frame});
+                            &group.segments.back(), group.own.back().found, group.own.back().cam_from_frame});
   }
   return group;
+}
+
+GroupManhattanFrame FrameOf(const SegmentGroup& group) {
+  return EstimateGroupManhattanFrame(group.images, ManhattanFrameOptions(), GroupManhattanFrameOptions());
 }
 
 TEST(GroupManhattanFrame, PooledSegmentsGiveAFrameWhereNoImageHasOne) {
@@ -90,8 +92,7 @@ TEST(GroupManhattanFrame, PooledSegmentsGiveAFrameWhereNoImageHasOne) {
   // 3 structural segments a direction: below the 6 an image needs, so no image has a frame of its own.
   const SegmentGroup group = MakeSegmentGroup(group_from_world, 8, 3, 15);
   for (const ManhattanFrameEstimate& own : group.own) ASSERT_FALSE(own.found);
-  const GroupManhattanFrame frame =
-      EstimateGroupManhattanFrame(group.images, ManhattanFrameOptions(), GroupManhattanFrameOptions());
+  const GroupManhattanFrame frame = FrameOf(group);
   ASSERT_TRUE(frame.found) << frame.failure;
   EXPECT_TRUE(frame.from_pooled_segments);
   EXPECT_EQ(frame.num_images, 0);
@@ -105,16 +106,14 @@ TEST(GroupManhattanFrame, TheImagesOwnFramesFirstAndBothReasonsWhenNeitherFindsO
   const Eigen::Matrix3d group_from_world = RelativeRotationFromYawPitchRoll(50.0, -5.0, 0.0);
   const SegmentGroup structured = MakeSegmentGroup(group_from_world, 4, 20, 30);
   for (const ManhattanFrameEstimate& own : structured.own) ASSERT_TRUE(own.found);
-  const GroupManhattanFrame frame =
-      EstimateGroupManhattanFrame(structured.images, ManhattanFrameOptions(), GroupManhattanFrameOptions());
+  const GroupManhattanFrame frame = FrameOf(structured);
   ASSERT_TRUE(frame.found) << frame.failure;
   EXPECT_FALSE(frame.from_pooled_segments);
   EXPECT_EQ(frame.num_agreeing, 4);
   EXPECT_LT(ManhattanFrameDistanceDeg(group_from_world, frame.group_from_frame), 0.5);
 
   const SegmentGroup clutter = MakeSegmentGroup(group_from_world, 2, 0, 40);
-  const GroupManhattanFrame none =
-      EstimateGroupManhattanFrame(clutter.images, ManhattanFrameOptions(), GroupManhattanFrameOptions());
+  const GroupManhattanFrame none = FrameOf(clutter);
   EXPECT_FALSE(none.found);
   EXPECT_EQ(none.failure.find("no image with a Manhattan frame; pooled segments of 2 images: "), 0u) << none.failure;
 }
