@@ -16,6 +16,10 @@
 # (overlap first, as Cai et al.); later stages on all classes. Learning rate 5e-4, 200 warm-up steps,
 # flat for half the stage, then a linear decay to 5 %; appearance and swap augmentation; bf16 autocast
 # with channels-last tensors.
+# Environment: CAMPAIGN_SCENES (default 1000: the data set), CAMPAIGN_CLASSES (the stage's overlap classes,
+# e.g. Large,Small or all), CAMPAIGN_LR (default 5e-4), CAMPAIGN_VARIANT (a name: the stage runs in its own
+# folder and is not published when it ends, so that variants of one stage can run side by side and the
+# better one on validation be published with `CAMPAIGN_VARIANT=NAME train_campaign.sh NETWORK publish`).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 usage() { echo "usage: $0 cascade_bins|cascade_quaternion|cascade_match|densecorrvol STEPS|publish [THREADS]" >&2; exit 2; }
@@ -47,7 +51,9 @@ stage=1
 if [[ -f $weights.json ]]; then
   stage=$(( $(/usr/bin/python3 -c 'import json,sys; print(len(json.load(open(sys.argv[1]))["training_stages"]))' "$weights.json") + 1 ))
 fi
-T=$C/training/campaign/$network/stage$stage
+variant=${CAMPAIGN_VARIANT:-}
+[[ $variant =~ ^[A-Za-z0-9_.-]*$ ]] || { echo "CAMPAIGN_VARIANT '$variant': letters, digits, _ . - only" >&2; exit 2; }
+T=$C/training/campaign/$network/stage$stage${variant:+-$variant}
 mkdir -p "$T"
 
 publish() {  # weights file of the stage's end -> the committed weights and curve
@@ -66,6 +72,10 @@ publish() {  # weights file of the stage's end -> the committed weights and curv
 }
 
 if [[ $steps == publish ]]; then
+  if [[ -f $T/out.pt && -f $T/out.pt.json ]]; then  # a variant that ran to its end
+    publish "$T/out.pt"
+    exit 0
+  fi
   [[ -f $T/out.pt.checkpoints/last.pt ]] || { echo "$T: no checkpoint of stage $stage to publish" >&2; exit 1; }
   # The checkpoint's sidecar records this stage as planned; the steps it ran are its "step".
   /usr/bin/python3 - "$T/out.pt.checkpoints/last.pt.json" <<'PY'
@@ -83,12 +93,18 @@ init=()
 [[ -f $weights ]] && init=(--init_weights "$weights")
 classes=all
 [[ $stage == 1 ]] && classes=Large,Small
-echo "[train_campaign] $network stage $stage: $steps steps on $classes pairs (log: $T/train.log)"
+classes=${CAMPAIGN_CLASSES:-$classes}
+lr=${CAMPAIGN_LR:-5e-4}
+echo "[train_campaign] $network stage $stage${variant:+ ($variant)}: $steps steps on $classes pairs, lr $lr (log: $T/train.log)"
 OMP_NUM_THREADS=$threads OMP_WAIT_POLICY=passive nice -n 5 "$X" rotation_model_trainer "${model[@]}" "${init[@]}" \
   --train_manifest "$P/r${scenes}_train/pairs.csv,$P/real_train/pairs.csv" \
   --val_manifest "$P/r${scenes}_val/pairs.csv" --max_val_pairs 600 \
-  --overlap_classes "$classes" --steps "$steps" --learning_rate 5e-4 --warmup_steps 200 \
+  --overlap_classes "$classes" --steps "$steps" --learning_rate "$lr" --warmup_steps 200 \
   --decay_start_fraction 0.5 --final_lr_fraction 0.05 --appearance_augmentation 1 --precision bf16 \
   --channels_last 1 --checkpoint_every 250 --validate_every 500 --log_every 50 --seed "$stage" \
   --num_threads "$threads" --output_path "$T/out.pt" >>"$T/train.log" 2>&1
+if [[ -n $variant ]]; then
+  echo "[train_campaign] $network stage $stage ($variant) ended: $T/out.pt; publish it with CAMPAIGN_VARIANT=$variant $0 $network publish"
+  exit 0
+fi
 publish "$T/out.pt"
