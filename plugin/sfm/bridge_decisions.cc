@@ -4,6 +4,7 @@
 #include <cmath>
 #include <iomanip>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 #include "common/number_format.h"
@@ -134,24 +135,50 @@ std::string NoFrameStatus(const ManhattanBridge& manhattan) {
   return status;
 }
 
+// The Manhattan frames of the bridged part and of each group, each estimated once: the bridged part's again
+// only after it has grown (a part's frame may come from a RANSAC over all its images' pooled segments).
+class PartFrames {
+ public:
+  PartFrames(const std::unordered_map<ImageId, ManhattanFrameEstimate>& image_frames, size_t num_groups,
+             const BridgeDecisionOptions& options)
+      : image_frames_(image_frames), options_(options), group_frames_(num_groups) {}
+
+  bool Available() const { return !image_frames_.empty(); }
+  const GroupManhattanFrame& Bridged(const std::unordered_map<ImageId, Eigen::Matrix3d>& cam_from_bridged) {
+    if (!bridged_frame_) bridged_frame_ = PartFrame(cam_from_bridged, image_frames_, options_);
+    return *bridged_frame_;
+  }
+  void BridgedPartGrew() { bridged_frame_.reset(); }
+  const GroupManhattanFrame& Group(size_t g, const CameraGroup& group) {
+    if (!group_frames_[g]) group_frames_[g] = PartFrame(group.cam_from_group, image_frames_, options_);
+    return *group_frames_[g];
+  }
+
+ private:
+  const std::unordered_map<ImageId, ManhattanFrameEstimate>& image_frames_;
+  const BridgeDecisionOptions& options_;
+  std::optional<GroupManhattanFrame> bridged_frame_;
+  std::vector<std::optional<GroupManhattanFrame>> group_frames_;
+};
+
 // The consensus of the pairs across, then, with both sides' Manhattan frames, the candidates and their vote.
 // Returns whether the bridge is acceptable; sets the decision's rotation, sigma and reason.
 bool EvaluateBridge(const std::vector<CrossPairRotation>& pairs,
-                    const std::unordered_map<ImageId, Eigen::Matrix3d>& cam_from_bridged, const CameraGroup& group,
-                    const std::unordered_map<ImageId, ManhattanFrameEstimate>& image_frames,
-                    const BridgeDecisionOptions& options, BridgeDecision* decision) {
+                    const std::unordered_map<ImageId, Eigen::Matrix3d>& cam_from_bridged, size_t g,
+                    const CameraGroup& group, PartFrames* frames, const BridgeDecisionOptions& options,
+                    BridgeDecision* decision) {
   BridgeRotationConsensus& consensus = decision->consensus;
   consensus = CombineCrossPairRotations(pairs, options.consensus);
   decision->sigma_deg = consensus.sigma_deg;
   decision->bridged_from_group = consensus.b_from_a.transpose();
   const bool consensus_acceptable = Acceptable(consensus, consensus.sigma_deg, options);
   decision->reason = RefusalReason(consensus, consensus.sigma_deg, options);
-  if (image_frames.empty()) return consensus_acceptable;
+  if (!frames->Available()) return consensus_acceptable;
 
   decision->has_manhattan = true;
   ManhattanBridge& manhattan = decision->manhattan;
-  manhattan.bridged_frame = PartFrame(cam_from_bridged, image_frames, options);
-  manhattan.group_frame = PartFrame(group.cam_from_group, image_frames, options);
+  manhattan.bridged_frame = frames->Bridged(cam_from_bridged);
+  manhattan.group_frame = frames->Group(g, group);
   if (!manhattan.bridged_frame.found || !manhattan.group_frame.found) {
     manhattan.status = NoFrameStatus(manhattan);
     return consensus_acceptable;
@@ -284,6 +311,7 @@ BridgeDecisions DecideBridges(const std::vector<SparseModel>& models, const View
   bridges.decisions.front().verdict = BridgeVerdict::kReference;
   bridges.decisions.front().order = 0;
   std::vector<bool> acceptable(bridges.groups.size(), false);
+  PartFrames frames(image_frames, bridges.groups.size(), options);
   for (int order = 1;; ++order) {
     int chosen = -1;
     for (size_t g = 0; g < bridges.groups.size(); ++g) {
@@ -296,7 +324,7 @@ BridgeDecisions DecideBridges(const std::vector<SparseModel>& models, const View
         decision.reason = NoLinkReason(graph, cam_from_bridged, bridges.groups[g]);
         continue;
       }
-      acceptable[g] = EvaluateBridge(pairs, cam_from_bridged, bridges.groups[g], image_frames, options, &decision);
+      acceptable[g] = EvaluateBridge(pairs, cam_from_bridged, g, bridges.groups[g], &frames, options, &decision);
       decision.pairs = std::move(pairs);
       decision.verdict = BridgeVerdict::kRefused;
       if (!acceptable[g] && !options.force) continue;
@@ -322,6 +350,7 @@ BridgeDecisions DecideBridges(const std::vector<SparseModel>& models, const View
     for (const auto& [id, cam_from_group] : bridges.groups[chosen].cam_from_group) {
       cam_from_bridged[id] = cam_from_group * group_from_bridged;
     }
+    frames.BridgedPartGrew();
   }
   return bridges;
 }
