@@ -33,6 +33,7 @@ add_library(colmapx_model
   shipped_weights.cc
   sift_rotation_baseline.cc
   training_run.cc
+  transformer_layers.cc
   yaw_pitch_bins.cc)
 target_include_directories(colmapx_model PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(colmapx_model PRIVATE COLMAPX_WEIGHTS_FOLDER="${PROJECT_SOURCE_DIR}/model/weights")

@@ -3,9 +3,9 @@
 #include <cmath>
 
 #include "common/rotation_conventions.h"
-#include "model/decoder_layer_attention.h"
 #include "model/network_input.h"
 #include "model/panorama_crops.h"
+#include "model/transformer_layers.h"
 
 namespace colmapx {
 namespace {

@@ -2,6 +2,8 @@
 
 #include <limits>
 
+#include "model/transformer_layers.h"
+
 namespace colmapx {
 
 CrossImageEncoderLayerImpl::CrossImageEncoderLayerImpl(int model_dim, int num_heads, int ffn_dim, double dropout) {
@@ -18,8 +20,8 @@ CrossImageEncoderLayerImpl::CrossImageEncoderLayerImpl(int model_dim, int num_he
 }
 
 torch::Tensor CrossImageEncoderLayerImpl::AfterAttention(const torch::Tensor& tokens, const torch::Tensor& attended) {
-  const torch::Tensor x = norm1(tokens + dropout_attention(attended));
-  return norm2(x + dropout_out(linear2(dropout_ffn(torch::relu(linear1(x))))));
+  const torch::Tensor x = LayerNormInFloat(*norm1, tokens + dropout_attention(attended));
+  return LayerNormInFloat(*norm2, x + dropout_out(linear2(dropout_ffn(torch::relu(linear1(x))))));
 }
 
 std::pair<torch::Tensor, torch::Tensor> CrossImageEncoderLayerImpl::forward(const torch::Tensor& tokens1,

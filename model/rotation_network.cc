@@ -1,7 +1,7 @@
 #include "model/rotation_network.h"
 
-#include "model/decoder_layer_attention.h"
 #include "model/mixed_precision.h"
+#include "model/transformer_layers.h"
 #include "model/yaw_pitch_bins.h"
 
 namespace colmapx {
@@ -25,16 +25,6 @@ void InitializeQueryAndKeyAsIdentity(torch::nn::MultiheadAttentionImpl& attentio
 }
 
 }  // namespace
-
-std::pair<torch::Tensor, torch::Tensor> DecoderLayerWithCrossAttention(torch::nn::TransformerDecoderLayerImpl& layer,
-                                                                       torch::Tensor x, const torch::Tensor& memory) {
-  x = layer.norm1(x + layer.dropout1(std::get<0>(layer.self_attn(x, x, x))));
-  auto [attended, weights] = layer.multihead_attn(x, memory, memory, torch::Tensor(), /*need_weights=*/true,
-                                                  torch::Tensor(), /*average_attn_weights=*/false);
-  x = layer.norm2(x + layer.dropout2(attended));
-  x = layer.norm3(x + layer.dropout3(layer.linear2(layer.dropout(torch::relu(layer.linear1(x))))));
-  return {x, weights};
-}
 
 torch::Tensor TokenCentres(int side, const torch::TensorOptions& options) {
   const torch::Tensor centres = (torch::arange(side, options) + 0.5) / side * 2.0 - 1.0;
@@ -99,7 +89,7 @@ std::pair<torch::Tensor, torch::Tensor> RotationNetworkImpl::DecodeAgainstEachOt
 }
 
 torch::Tensor RotationNetworkImpl::Decode0(const torch::Tensor& tokens, const torch::Tensor& memory) {
-  if (!config.match_displacement) return decoder0(tokens, memory);
+  if (!config.match_displacement) return DecoderForward(*decoder0, tokens, memory);
   torch::Tensor x = tokens, weights;
   for (const auto& layer : *decoder0->layers) {
     std::tie(x, weights) =
@@ -132,8 +122,8 @@ torch::Tensor RotationNetworkImpl::PairOutput(const torch::Tensor& input_tokens1
   }
   const int64_t batch = tokens1.size(1);
   const torch::Tensor query = query_embedding(quaternion_query).expand({1, batch, config.model_dim});
-  const torch::Tensor refined_tokens = decoder1(encoded, query);
-  const torch::Tensor refined_query = decoder2(query, refined_tokens).squeeze(0);
+  const torch::Tensor refined_tokens = DecoderForward(*decoder1, encoded, query);
+  const torch::Tensor refined_query = DecoderForward(*decoder2, query, refined_tokens).squeeze(0);
   const torch::Tensor raw = head2(torch::relu(head1(refined_query))).to(torch::kFloat32);
   if (config.UsesYawPitchBins()) return raw.view({batch, 3, config.angle_bins});
   return raw / raw.norm(2, 1, true).clamp_min(1e-12);
@@ -149,12 +139,15 @@ torch::Tensor RotationNetworkImpl::forward(const torch::Tensor& images1, const t
 
 void RotationNetworkImpl::CastPairStagesTo(torch::ScalarType dtype) {
   torch::NoGradGuard no_grad;
-  for (torch::nn::Module* stage :
-       std::initializer_list<torch::nn::Module*>{decoder0.get(), encoder.get(), query_embedding.get(), decoder1.get(),
-                                                 decoder2.get(), head1.get(), head2.get()}) {
-    stage->to(dtype);
+  std::vector<torch::nn::Module*> stages = {decoder0.get(), encoder.get(),  query_embedding.get(), decoder1.get(),
+                                            decoder2.get(), head1.get(),    head2.get()};
+  if (match_embedding) stages.push_back(match_embedding.get());
+  for (torch::nn::Module* stage : stages) {
+    for (const auto& module : stage->modules()) {
+      if (module->as<torch::nn::LayerNormImpl>()) continue;  // LayerNormInFloat runs them in fp32
+      for (auto& parameter : module->parameters(/*recurse=*/false)) parameter.set_data(parameter.to(dtype));
+    }
   }
-  if (match_embedding) match_embedding->to(dtype);
   image_identity.set_data(image_identity.to(dtype));
   quaternion_query.set_data(quaternion_query.to(dtype));
 }

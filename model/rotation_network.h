@@ -49,9 +49,10 @@ struct RotationNetworkImpl : torch::nn::Module {
   std::vector<std::pair<torch::Tensor, torch::Tensor>> EncoderAttention(const torch::Tensor& images1,
                                                                         const torch::Tensor& images2);
   // For bf16 inference: every stage after the embedding (decoders, encoder, query, head) cast to `dtype`
-  // and run in it without autocast — under autocast they run in fp32, as LibTorch 1.13's CPU LayerNorm
-  // takes no bf16 input with fp32 weights, and at 32 x 32 tokens their attention is most of the time.
-  // The pair head's output stays fp32. Inference only: the cast weights are not trainable masters.
+  // and run in it without autocast (under autocast they run in fp32; at 32 x 32 tokens their attention is
+  // most of the time), except the LayerNorms, which keep fp32 parameters and run in fp32
+  // (transformer_layers.h). The pair head's output stays fp32. Inference only: the cast weights are not
+  // trainable masters.
   void CastPairStagesTo(torch::ScalarType dtype);
 
   RotationNetworkConfig config;

@@ -1,10 +1,13 @@
 // The same network in LibTorch C++ (ours) and in PyTorch-Python eager mode (scripts/rotation_network_eager.py,
 // Debian python3-torch), with the same weights on the same inputs, in one run: time per pair of our fp32
 // forward, of our bf16 forward (the backbone under autocast with channels-last tensors, the pair stages cast
-// to bf16: RotationEstimator's bf16 inference) and of Python's fp32 forward, the speed-up
-// of each over Python, the largest output difference of Python's (must be <= 1e-4) and the rotation
-// difference of bf16 from fp32 in degrees, FLOPs per pair (PyTorch's profiler), GFLOP/s, and the rate of a
-// 2048^3 bf16 matrix product on this CPU in the same run as the reference of what bf16 can reach.
+// to bf16 with fp32 LayerNorms: RotationEstimator's bf16 inference) and of Python's fp32 forward, each with
+// glibc's allocator as it comes and with freed memory kept for reuse (model/memory_reuse.h: what our
+// LibTorch commands do; Python gets the same through GLIBC_TUNABLES), the speed-up of each over Python as
+// it comes and over Python with the same allocator, the largest output difference of Python's (must be
+// <= 1e-4) and the rotation difference of bf16 from fp32 in degrees, FLOPs per pair (PyTorch's profiler),
+// GFLOP/s, and the rate of a 2048^3 bf16 matrix product on this CPU in the same run as the reference of
+// what bf16 can reach.
 //   bench_python_comparison SCRIPT [THREADS [SPEC [BATCH]]]    (default: 2 paper 2)
 #include <algorithm>
 #include <chrono>
@@ -19,6 +22,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/rotation_conventions.h"
+#include "model/memory_reuse.h"
 #include "model/mixed_precision.h"
 #include "model/rotation_network.h"
 #include "model/rotation_weights.h"
@@ -78,8 +82,14 @@ int main(int argc, char** argv) {
   const int s = network->config.image_size;
   const torch::Tensor images1 = torch::randn({batch, 3, s, s}), images2 = torch::randn({batch, 3, s, s});
   torch::NoGradGuard no_grad;
+  // First with glibc's mmap and trimming (its values set explicitly), then with freed memory kept.
+  double cpp_ms[2], bf16_ms[2];
+  colmapx::KeepFreedMemoryForReuse(false);
   const torch::Tensor output = network(images1, images2);
-  const double cpp_ms = MeanMs(repeats, [&] { network(images1, images2); }) / batch;
+  const auto fp32_forward = [&] { network(images1, images2); };
+  cpp_ms[0] = MeanMs(repeats, fp32_forward) / batch;
+  colmapx::KeepFreedMemoryForReuse(true);
+  cpp_ms[1] = MeanMs(repeats, fp32_forward) / batch;
 
   colmapx::ToChannelsLast(*network);
   network->CastPairStagesTo(torch::kBFloat16);
@@ -90,7 +100,10 @@ int main(int argc, char** argv) {
     return network(images1_cl, images2_cl).to(torch::kFloat32);
   };
   const torch::Tensor bf16_output = bf16_forward();
-  const double bf16_ms = MeanMs(repeats, [&] { bf16_forward(); }) / batch;
+  bf16_ms[1] = MeanMs(repeats, [&] { bf16_forward(); }) / batch;
+  colmapx::KeepFreedMemoryForReuse(false);
+  bf16_ms[0] = MeanMs(repeats, [&] { bf16_forward(); }) / batch;
+  colmapx::KeepFreedMemoryForReuse(true);
   std::vector<double> bf16_angles = RowAnglesDeg(output, bf16_output);
   std::sort(bf16_angles.begin(), bf16_angles.end());
 
@@ -102,37 +115,47 @@ int main(int argc, char** argv) {
   WriteFloats(folder / "images2.f32", images2);
   WriteFloats(folder / "cpp_output.f32", output);
   std::ofstream(folder / "cpp.json") << nlohmann::json{{"batch", batch}, {"repeats", repeats}}.dump();
-  const std::string command = "/usr/bin/python3 " + script + " " + folder.string() + " " + std::to_string(threads);
-  if (std::system(command.c_str()) != 0) {
-    std::fprintf(stderr, "%s failed (is python3-torch installed? scripts/install_deps.sh)\n", command.c_str());
-    return 1;
+  // glibc's tunables for what KeepFreedMemoryForReuse sets with mallopt.
+  const std::string kept_memory = "GLIBC_TUNABLES=glibc.malloc.mmap_max=0:glibc.malloc.trim_threshold=1073741824 ";
+  nlohmann::json python[2];
+  for (int kept = 0; kept < 2; ++kept) {
+    const std::string command = (kept ? kept_memory : std::string()) + "/usr/bin/python3 " + script + " " +
+                                folder.string() + " " + std::to_string(threads);
+    if (std::system(command.c_str()) != 0) {
+      std::fprintf(stderr, "%s failed (is python3-torch installed? scripts/install_deps.sh)\n", command.c_str());
+      return 1;
+    }
+    python[kept] = nlohmann::json::parse(std::ifstream(folder / "python.json"));
   }
-  std::ifstream stream(folder / "python.json");
-  const nlohmann::json python = nlohmann::json::parse(stream);
-  const double python_ms = python["ms_per_pair"], flops = python["flops_per_pair"],
-               difference = python["max_abs_difference"];
+  const double python_ms[2] = {python[0]["ms_per_pair"], python[1]["ms_per_pair"]};
+  const double flops = python[0]["flops_per_pair"];
+  const double difference =
+      std::max(python[0]["max_abs_difference"].get<double>(), python[1]["max_abs_difference"].get<double>());
   std::printf("\n%s network, batch %d, %d threads, same weights and inputs (PyTorch %s):\n\n", spec.c_str(), batch,
-              threads, python["torch_version"].get<std::string>().c_str());
+              threads, python[0]["torch_version"].get<std::string>().c_str());
   std::printf(
-      "| implementation | forward ms/pair | GFLOP/pair | GFLOP/s | speed-up over Python eager fp32 | output "
-      "difference |\n");
-  std::printf("|---|---:|---:|---:|---:|---|\n");
-  const auto row = [&](const char* name, double ms, const std::string& note) {
-    std::printf("| %s | %.1f | %.2f | %.1f | %.2f | %s |\n", name, ms, flops / 1e9, flops / 1e6 / ms, python_ms / ms,
-                note.c_str());
+      "| implementation | freed memory | forward ms/pair | GFLOP/pair | GFLOP/s | speed-up over Python as it comes | "
+      "over Python, same allocator | output difference |\n");
+  std::printf("|---|---|---:|---:|---:|---:|---:|---|\n");
+  const auto row = [&](const char* name, int kept, double ms, const std::string& note) {
+    std::printf("| %s | %s | %.1f | %.2f | %.1f | %.2f | %.2f | %s |\n", name,
+                kept ? "kept for reuse" : "glibc default", ms, flops / 1e9, flops / 1e6 / ms, python_ms[0] / ms,
+                python_ms[kept] / ms, note.c_str());
   };
   char note[160];
   std::snprintf(note, sizeof(note), "max %.1e from ours %s", difference,
                 difference <= 1e-4 ? "(<= 1e-4)" : "(EXCEEDS 1e-4)");
-  row("PyTorch-Python eager, fp32 NCHW", python_ms, note);
-  row("LibTorch C++ (ours), fp32 NCHW", cpp_ms, "");
+  for (int kept = 0; kept < 2; ++kept) row("PyTorch-Python eager, fp32 NCHW", kept, python_ms[kept], note);
+  for (int kept = 0; kept < 2; ++kept) row("LibTorch C++ (ours), fp32 NCHW", kept, cpp_ms[kept], "");
   std::snprintf(note, sizeof(note), "rotation vs ours fp32: median %.3f deg, max %.3f deg",
                 bf16_angles[bf16_angles.size() / 2], bf16_angles.back());
-  row("LibTorch C++ (ours), bf16: backbone autocast + channels-last, pair stages bf16", bf16_ms, note);
+  for (int kept = 0; kept < 2; ++kept) {
+    row("LibTorch C++ (ours), bf16: backbone autocast + channels-last, pair stages bf16", kept, bf16_ms[kept], note);
+  }
   std::printf(
-      "\nbf16 2048^3 matrix product on this CPU, same run: %.0f GFLOP/s; the bf16 network reaches %.0f%% of it "
-      "(%.2fx from it).\n",
-      gemm_gflops, 100.0 * flops / 1e6 / bf16_ms / gemm_gflops, gemm_gflops / (flops / 1e6 / bf16_ms));
+      "\nbf16 2048^3 matrix product on this CPU, same run: %.0f GFLOP/s; the bf16 network as our commands run it "
+      "reaches %.0f%% of it (%.2fx from it).\n",
+      gemm_gflops, 100.0 * flops / 1e6 / bf16_ms[1] / gemm_gflops, gemm_gflops / (flops / 1e6 / bf16_ms[1]));
   fs::remove_all(folder);
   return difference <= 1e-4 ? 0 : 1;
 }

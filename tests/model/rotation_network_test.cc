@@ -7,7 +7,9 @@
 
 #include <gtest/gtest.h>
 
+#include "common/rotation_conventions.h"
 #include "model/quaternion_loss.h"
+#include "model/transformer_layers.h"
 #include "tests/support/synthetic_crops.h"
 
 namespace colmapx {
@@ -139,6 +141,53 @@ TEST(RotationNetwork, MatchDisplacementLeavesDecoderZeroAsLibTorchComputesIt) {
   network->match_embedding->bias.fill_(1.0);
   EXPECT_GT((network->Decode0(tokens1, tokens2) - network->decoder0(tokens1, tokens2)).abs().max().item<double>(), 0.5);
   EXPECT_EQ(network(torch::randn({2, 3, 64, 64}), torch::randn({2, 3, 64, 64})).sizes(), torch::IntArrayRef({2, 4}));
+}
+
+TEST(RotationNetwork, DecoderForwardIsLibTorchsDecoder) {
+  torch::manual_seed(3);
+  RotationNetwork network(testing::SmallCompactConfig());
+  network->eval();
+  torch::NoGradGuard no_grad;
+  const int64_t d = network->config.model_dim;
+  const torch::Tensor tokens = torch::randn({16, 3, d}), memory = torch::randn({9, 3, d});
+  EXPECT_LT((DecoderForward(*network->decoder1, tokens, memory) - network->decoder1(tokens, memory))
+                .abs().max().item<double>(),
+            1e-6);
+  auto* layer = network->decoder0->layers[0]->as<torch::nn::TransformerDecoderLayerImpl>();
+  const auto [decoded, weights] = DecoderLayerWithCrossAttention(*layer, tokens, memory);
+  EXPECT_LT((decoded - layer->forward(tokens, memory)).abs().max().item<double>(), 1e-6);
+  EXPECT_EQ(weights.sizes(), torch::IntArrayRef({3, network->config.num_heads, 16, 9}));
+}
+
+// bf16 inference keeps the LayerNorms in fp32 (transformer_layers.h) and the rest of the pair stages in bf16.
+TEST(RotationNetwork, Bf16PairStagesRunTheirLayerNormsInFp32) {
+  torch::manual_seed(4);
+  RotationNetwork network(testing::SmallCompactConfig());
+  network->eval();
+  torch::NoGradGuard no_grad;
+  const torch::Tensor images1 = torch::randn({3, 3, 64, 64}), images2 = torch::randn({3, 3, 64, 64});
+  const torch::Tensor tokens1 = network->Embed(images1), tokens2 = network->Embed(images2);
+  const torch::Tensor fp32 = network->PairHead(tokens1, tokens2);
+  network->CastPairStagesTo(torch::kBFloat16);
+  int layer_norms = 0;
+  for (const auto& module : network->modules()) {
+    if (auto* norm = module->as<torch::nn::LayerNormImpl>()) {
+      ++layer_norms;
+      EXPECT_EQ(norm->weight.scalar_type(), torch::kFloat32);
+    }
+  }
+  EXPECT_GT(layer_norms, 0);
+  EXPECT_EQ(network->decoder1->layers[0]->as<torch::nn::TransformerDecoderLayerImpl>()->linear1->weight.scalar_type(),
+            torch::kBFloat16);
+  const torch::Tensor bf16 = network->PairHead(tokens1, tokens2);
+  EXPECT_EQ(bf16.scalar_type(), torch::kFloat32);
+  for (int64_t k = 0; k < 3; ++k) {
+    const auto quaternion = [&](const torch::Tensor& q) {
+      return QuaternionWxyz(q[k][0].item<double>(), q[k][1].item<double>(), q[k][2].item<double>(),
+                            q[k][3].item<double>()).normalized();
+    };
+    EXPECT_LT(GeodesicErrorDeg(quaternion(fp32), quaternion(bf16)), 3.0) << "pair " << k;
+  }
 }
 
 TEST(RotationNetwork, CrossAttentionEncoderEqualsTheMaskedForm) {
