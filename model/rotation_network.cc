@@ -139,8 +139,8 @@ torch::Tensor RotationNetworkImpl::forward(const torch::Tensor& images1, const t
 
 void RotationNetworkImpl::CastPairStagesTo(torch::ScalarType dtype) {
   torch::NoGradGuard no_grad;
-  std::vector<torch::nn::Module*> stages = {decoder0.get(), encoder.get(),  query_embedding.get(), decoder1.get(),
-                                            decoder2.get(), head1.get(),    head2.get()};
+  std::vector<torch::nn::Module*> stages = {decoder0.get(), encoder.get(), query_embedding.get(), decoder1.get(),
+                                            decoder2.get(), head1.get(),   head2.get()};
   if (match_embedding) stages.push_back(match_embedding.get());
   for (torch::nn::Module* stage : stages) {
     for (const auto& module : stage->modules()) {

@@ -6,8 +6,7 @@ namespace {
 std::pair<torch::Tensor, torch::Tensor> DecoderLayerForward(torch::nn::TransformerDecoderLayerImpl& layer,
                                                             torch::Tensor x, const torch::Tensor& memory,
                                                             bool cross_attention_weights) {
-  const torch::Tensor self_attended =
-      std::get<0>(layer.self_attn(x, x, x, torch::Tensor(), /*need_weights=*/false));
+  const torch::Tensor self_attended = std::get<0>(layer.self_attn(x, x, x, torch::Tensor(), /*need_weights=*/false));
   x = LayerNormInFloat(*layer.norm1, x + layer.dropout1(self_attended));
   auto [attended, weights] = layer.multihead_attn(x, memory, memory, torch::Tensor(), cross_attention_weights,
                                                   torch::Tensor(), /*average_attn_weights=*/false);

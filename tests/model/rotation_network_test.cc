@@ -150,9 +150,8 @@ TEST(RotationNetwork, DecoderForwardIsLibTorchsDecoder) {
   torch::NoGradGuard no_grad;
   const int64_t d = network->config.model_dim;
   const torch::Tensor tokens = torch::randn({16, 3, d}), memory = torch::randn({9, 3, d});
-  EXPECT_LT((DecoderForward(*network->decoder1, tokens, memory) - network->decoder1(tokens, memory))
-                .abs().max().item<double>(),
-            1e-6);
+  const torch::Tensor ours = DecoderForward(*network->decoder1, tokens, memory);
+  EXPECT_LT((ours - network->decoder1(tokens, memory)).abs().max().item<double>(), 1e-6);
   auto* layer = network->decoder0->layers[0]->as<torch::nn::TransformerDecoderLayerImpl>();
   const auto [decoded, weights] = DecoderLayerWithCrossAttention(*layer, tokens, memory);
   EXPECT_LT((decoded - layer->forward(tokens, memory)).abs().max().item<double>(), 1e-6);
@@ -183,8 +182,8 @@ TEST(RotationNetwork, Bf16PairStagesRunTheirLayerNormsInFp32) {
   EXPECT_EQ(bf16.scalar_type(), torch::kFloat32);
   for (int64_t k = 0; k < 3; ++k) {
     const auto quaternion = [&](const torch::Tensor& q) {
-      return QuaternionWxyz(q[k][0].item<double>(), q[k][1].item<double>(), q[k][2].item<double>(),
-                            q[k][3].item<double>()).normalized();
+      const torch::Tensor row = q[k].to(torch::kDouble).contiguous();
+      return QuaternionWxyz(Eigen::Map<const Eigen::Vector4d>(row.data_ptr<double>())).normalized();
     };
     EXPECT_LT(GeodesicErrorDeg(quaternion(fp32), quaternion(bf16)), 3.0) << "pair " << k;
   }
