@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Reproduces the shipped DenseCorrVol baseline (model/weights/densecorrvol_compact.pt) with the data and
-# budget of the shipped cascaded-attention weights (model/weights/compact.pt; their sidecar holds
-# both stages' commands): the pairs of the first 240 rendered scenes (scripts/data/README.md, "first
+# Reproduces the first DenseCorrVol baseline (docs/experiments.md; the shipped weights are now the
+# training campaign's, scripts/train_campaign.sh) with the data and budget of the first shipped
+# cascaded-attention weights: the pairs of the first 240 rendered scenes (scripts/data/README.md, "first
 # training set"), Large + Small pairs only, 1000 steps at lr 5e-4, then 1000 steps from 1e-4 decaying
 # linearly to half — 40k pair-steps each. Every stage checkpoints and resumes: re-run the same command
 # after an interruption. Runs in the foreground; start it with nohup ... & for a background job (progress
@@ -28,5 +28,4 @@ stage() {  # name, then trainer options; skipped when its weights exist
 
 stage stage1 --steps 1000
 stage stage2 --init_weights "$T/stage1.pt" --steps 1000 --learning_rate 1e-4 --final_lr_fraction 0.5 --seed 2
-echo "[train_weights] stages done in $T; ship with:"
-echo "  cp $T/stage2.pt model/weights/densecorrvol_compact.pt; cp $T/stage2.pt.json model/weights/densecorrvol_compact.pt.json"
+echo "[train_weights] stages done: $T/stage2.pt (+ .json)"
