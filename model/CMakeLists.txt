@@ -4,6 +4,7 @@ add_library(colmapx_model
   attention_map_rendering.cc
   attention_maps.cc
   cross_image_encoder.cc
+  cpu_kernels.cc
   cube_map.cc
   dense_correlation_config.cc
   dense_correlation_network.cc

@@ -24,6 +24,7 @@ add_executable(fast_tests
   common/rotation_conventions_test.cc
   model/attention_correspondence_test.cc
   model/attention_map_test.cc
+  model/cpu_kernels_test.cc
   model/cube_map_test.cc
   model/dense_correlation_network_test.cc
   model/image_io_test.cc

@@ -1,15 +1,18 @@
 #include "plugin/commands/command_registry.h"
 
 #include "exe/colmap.h"
+#include "model/cpu_kernels.h"
 #include "model/memory_reuse.h"
 
 namespace colmapx {
 namespace {
 
-// The commands that run LibTorch networks keep freed memory for reuse (model/memory_reuse.h).
+// The commands that run LibTorch networks keep freed memory for reuse (model/memory_reuse.h) and run
+// LibTorch's AVX512 kernels where the CPU has them (model/cpu_kernels.h).
 template <int (*Command)(int, char**)>
-int WithFreedMemoryReuse(int argc, char** argv) {
+int WithLibTorchSettings(int argc, char** argv) {
   KeepFreedMemoryForReuse();
+  PreferAvx512Kernels();
   return Command(argc, argv);
 }
 
@@ -22,11 +25,11 @@ void RegisterPluginCommands() {
   colmap::RegisterCommand("panorama_pair_generator", &RunPanoramaPairGenerator);
   colmap::RegisterCommand("prior_pair_selector", &RunPriorPairSelector);
   colmap::RegisterCommand("rotation_averager", &RunRotationAverager);
-  colmap::RegisterCommand("rotation_estimator", &WithFreedMemoryReuse<RunRotationEstimator>);
-  colmap::RegisterCommand("attention_map_renderer", &WithFreedMemoryReuse<RunAttentionMapRenderer>);
-  colmap::RegisterCommand("rotation_model_evaluator", &WithFreedMemoryReuse<RunRotationModelEvaluator>);
-  colmap::RegisterCommand("rotation_model_trainer", &WithFreedMemoryReuse<RunRotationModelTrainer>);
-  colmap::RegisterCommand("rotation_prior_estimator", &WithFreedMemoryReuse<RunRotationPriorEstimator>);
+  colmap::RegisterCommand("rotation_estimator", &WithLibTorchSettings<RunRotationEstimator>);
+  colmap::RegisterCommand("attention_map_renderer", &WithLibTorchSettings<RunAttentionMapRenderer>);
+  colmap::RegisterCommand("rotation_model_evaluator", &WithLibTorchSettings<RunRotationModelEvaluator>);
+  colmap::RegisterCommand("rotation_model_trainer", &WithLibTorchSettings<RunRotationModelTrainer>);
+  colmap::RegisterCommand("rotation_prior_estimator", &WithLibTorchSettings<RunRotationPriorEstimator>);
   colmap::RegisterCommand("rotation_prior_exporter", &RunRotationPriorExporter);
   colmap::RegisterCommand("rotation_prior_importer", &RunRotationPriorImporter);
   colmap::RegisterCommand("view_graph_analyzer", &RunViewGraphAnalyzer);

@@ -2,12 +2,13 @@
 // Debian python3-torch), with the same weights on the same inputs, in one run: time per pair of our fp32
 // forward, of our bf16 forward (the backbone under autocast with channels-last tensors, the pair stages cast
 // to bf16 with fp32 LayerNorms: RotationEstimator's bf16 inference) and of Python's fp32 forward, each with
-// glibc's allocator as it comes and with freed memory kept for reuse (model/memory_reuse.h: what our
-// LibTorch commands do; Python gets the same through GLIBC_TUNABLES), the speed-up of each over Python as
-// it comes and over Python with the same allocator, the largest output difference of Python's (must be
-// <= 1e-4) and the rotation difference of bf16 from fp32 in degrees, FLOPs per pair (PyTorch's profiler),
-// GFLOP/s, and the rate of a 2048^3 bf16 matrix product on this CPU in the same run as the reference of
-// what bf16 can reach.
+// glibc's allocator as it comes and with freed memory kept for reuse (model/memory_reuse.h, as our LibTorch
+// commands run; Python through GLIBC_TUNABLES). Ours runs LibTorch's AVX512 kernels where the CPU has them
+// (model/cpu_kernels.h, as the commands do); Python's second run gets them too. Printed: the speed-up of
+// each over Python as it comes and over Python with the same settings, the largest output difference of
+// Python's (must be <= 1e-4) and the rotation difference of bf16 from fp32 in degrees, FLOPs per pair
+// (PyTorch's profiler), GFLOP/s, and the rate of a 2048^3 bf16 matrix product on this CPU in the same run
+// as the reference of what bf16 can reach.
 //   bench_python_comparison SCRIPT [THREADS [SPEC [BATCH]]]    (default: 2 paper 2)
 #include <algorithm>
 #include <chrono>
@@ -22,6 +23,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/rotation_conventions.h"
+#include "model/cpu_kernels.h"
 #include "model/memory_reuse.h"
 #include "model/mixed_precision.h"
 #include "model/rotation_network.h"
@@ -71,6 +73,7 @@ int main(int argc, char** argv) {
   const std::string spec = argc > 3 ? argv[3] : "paper";
   const int batch = argc > 4 ? std::stoi(argv[4]) : 2;
   const int repeats = 3;
+  const std::string kernels = colmapx::PreferAvx512Kernels();  // before the first LibTorch operation
   torch::set_num_threads(threads);
   torch::manual_seed(0);
   const fs::path folder = fs::temp_directory_path() / "colmapx_bench_python_comparison";
@@ -115,12 +118,15 @@ int main(int argc, char** argv) {
   WriteFloats(folder / "images2.f32", images2);
   WriteFloats(folder / "cpp_output.f32", output);
   std::ofstream(folder / "cpp.json") << nlohmann::json{{"batch", batch}, {"repeats", repeats}}.dump();
-  // glibc's tunables for what KeepFreedMemoryForReuse sets with mallopt.
-  const std::string kept_memory = "GLIBC_TUNABLES=glibc.malloc.mmap_max=0:glibc.malloc.trim_threshold=1073741824 ";
+  // Python as it comes, then with glibc's tunables for what KeepFreedMemoryForReuse sets with mallopt and
+  // our kernel choice.
+  const std::string same_settings =
+      "env GLIBC_TUNABLES=glibc.malloc.mmap_max=0:glibc.malloc.trim_threshold=1073741824" +
+      (kernels.empty() ? std::string() : " ATEN_CPU_CAPABILITY=" + kernels) + " ";
   nlohmann::json python[2];
   for (int kept = 0; kept < 2; ++kept) {
-    const std::string command = (kept ? kept_memory : std::string()) + "/usr/bin/python3 " + script + " " +
-                                folder.string() + " " + std::to_string(threads);
+    const std::string command = (kept ? same_settings : std::string("env -u ATEN_CPU_CAPABILITY ")) +
+                                "/usr/bin/python3 " + script + " " + folder.string() + " " + std::to_string(threads);
     if (std::system(command.c_str()) != 0) {
       std::fprintf(stderr, "%s failed (is python3-torch installed? scripts/install_deps.sh)\n", command.c_str());
       return 1;
@@ -131,11 +137,12 @@ int main(int argc, char** argv) {
   const double flops = python[0]["flops_per_pair"];
   const double difference =
       std::max(python[0]["max_abs_difference"].get<double>(), python[1]["max_abs_difference"].get<double>());
-  std::printf("\n%s network, batch %d, %d threads, same weights and inputs (PyTorch %s):\n\n", spec.c_str(), batch,
-              threads, python[0]["torch_version"].get<std::string>().c_str());
+  std::printf("\n%s network, batch %d, %d threads, same weights and inputs (PyTorch %s; our kernels: %s):\n\n",
+              spec.c_str(), batch, threads, python[0]["torch_version"].get<std::string>().c_str(),
+              kernels.empty() ? "LibTorch's default" : kernels.c_str());
   std::printf(
       "| implementation | freed memory | forward ms/pair | GFLOP/pair | GFLOP/s | speed-up over Python as it comes | "
-      "over Python, same allocator | output difference |\n");
+      "over Python, same settings | output difference |\n");
   std::printf("|---|---|---:|---:|---:|---:|---:|---|\n");
   const auto row = [&](const char* name, int kept, double ms, const std::string& note) {
     std::printf("| %s | %s | %.1f | %.2f | %.1f | %.2f | %.2f | %s |\n", name,
