@@ -6,11 +6,16 @@
 // turn it on; other C libraries are not affected.
 #pragma once
 
+#include <string>
+
 namespace colmapx {
 
 // `keep` = true: no mmap for large blocks, no heap trimming. false: glibc's default values again (set
 // explicitly, so its dynamic mmap threshold stays off; for tests and benchmarks that compare).
 void KeepFreedMemoryForReuse(bool keep = true);
+
+// The same setting for another process, as the value of its GLIBC_TUNABLES environment variable.
+std::string FreedMemoryReuseGlibcTunables();
 
 // Minor page faults of this process so far (getrusage).
 long MinorPageFaults();

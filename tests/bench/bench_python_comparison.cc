@@ -118,11 +118,9 @@ int main(int argc, char** argv) {
   WriteFloats(folder / "images2.f32", images2);
   WriteFloats(folder / "cpp_output.f32", output);
   std::ofstream(folder / "cpp.json") << nlohmann::json{{"batch", batch}, {"repeats", repeats}}.dump();
-  // Python as it comes, then with glibc's tunables for what KeepFreedMemoryForReuse sets with mallopt and
-  // our kernel choice.
-  const std::string same_settings =
-      "env GLIBC_TUNABLES=glibc.malloc.mmap_max=0:glibc.malloc.trim_threshold=1073741824" +
-      (kernels.empty() ? std::string() : " ATEN_CPU_CAPABILITY=" + kernels) + " ";
+  // Python as it comes, then with what KeepFreedMemoryForReuse sets with mallopt and our kernel choice.
+  const std::string same_settings = "env GLIBC_TUNABLES=" + colmapx::FreedMemoryReuseGlibcTunables() +
+                                    (kernels.empty() ? std::string() : " ATEN_CPU_CAPABILITY=" + kernels) + " ";
   nlohmann::json python[2];
   for (int kept = 0; kept < 2; ++kept) {
     const std::string command = (kept ? same_settings : std::string("env -u ATEN_CPU_CAPABILITY ")) +
