@@ -8,7 +8,7 @@ set(COLMAPX_SCENES ${CMAKE_BINARY_DIR}/scenes)
 add_library(colmapx_test_support STATIC support/ground_truth_priors.cc support/synthetic_crops.cc
             support/synthetic_line_segments.cc support/synthetic_view_graph.cc support/synthetic_workspace.cc
             support/test_support.cc)
-target_link_libraries(colmapx_test_support PUBLIC colmapx_plugin GTest::gtest)
+target_link_libraries(colmapx_test_support PUBLIC colmapx_plugin_networks GTest::gtest)
 target_compile_definitions(colmapx_test_support PUBLIC
   COLMAPX_BINARY="$<TARGET_FILE:colmap-extended>"
   COLMAPX_DEBIAN_COLMAP="${DEBIAN_COLMAP}"

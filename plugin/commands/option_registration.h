@@ -4,20 +4,11 @@
 
 #include <string>
 
-// COLMAP's std::vector specializations for fixed-size Eigen types must come before any header that uses
-// such a vector (model/method_comparison.h does).
 #include "util/option_manager.h"
 #include "util/types.h"
 
-#include "model/attention_map_rendering.h"
-#include "model/image_pair_rotation.h"
-#include "model/method_comparison.h"
-#include "model/panorama_pair_generation.h"
-#include "model/training_run.h"
-#include "plugin/pipeline/bridged_reconstruction.h"
 #include "plugin/sfm/model_bridging.h"
 #include "plugin/sfm/prior_pair_selection.h"
-#include "plugin/sfm/rotation_prior_estimation.h"
 #include "plugin/sfm/rotation_prior_io.h"
 #include "plugin/sfm/view_graph.h"
 #include "plugin/sfm/view_graph_analysis.h"
@@ -31,10 +22,6 @@ void AddPriorPairSelectionOptions(colmap::OptionManager& options, PriorPairSelec
 // Bridging.*, with the ViewGraph.* and RotationAveraging.* options of the averaging it runs.
 void AddModelBridgingOptions(colmap::OptionManager& options, ModelBridgingOptions* bridging);
 void AddViewGraphAnalysisOptions(colmap::OptionManager& options, ViewGraphAnalysisOptions* analysis);
-// --weights, --PriorEstimation.batch_size, num_threads and overwrite.
-void AddRotationPriorEstimationOptions(colmap::OptionManager& options, RotationPriorEstimationOptions* estimation);
-// --PriorEstimation.num_shards, shard_index and output_path: rotation_prior_estimator only.
-void AddPriorShardingOptions(colmap::OptionManager& options, RotationPriorEstimationOptions* estimation);
 void AddRotationPriorExportOptions(colmap::OptionManager& options, RotationPriorExportOptions* exporting);
 void AddRotationPriorImportOptions(colmap::OptionManager& options, RotationPriorImportOptions* importing);
 // COLMAP's BundleAdjustment.* options, for the adjustment of a bridged model: its parts arrive already
@@ -42,14 +29,5 @@ void AddRotationPriorImportOptions(colmap::OptionManager& options, RotationPrior
 // default; COLMAP's 0 runs until the parameters stop moving, 30 iterations on a 1,000-image model for a
 // 5e-5 gain). --BundleAdjustment.function_tolerance overrides it.
 void AddBridgedModelAdjustmentOptions(colmap::OptionManager& options);
-// Every section of bridged_reconstructor: COLMAP's stages' (ImageReader, SiftExtraction, SiftMatching,
-// ExhaustiveMatching, Mapper, BundleAdjustment; GPU SIFT off and one camera by default) and ours.
-void AddBridgedReconstructionOptions(colmap::OptionManager& options, BridgedReconstructionOptions* reconstruction);
-
-void AddImagePairRotationOptions(colmap::OptionManager& options, ImagePairRotationOptions* estimation);
-void AddAttentionMapOptions(colmap::OptionManager& options, AttentionMapOptions* attention);
-void AddMethodComparisonOptions(colmap::OptionManager& options, MethodComparisonOptions* comparison);
-void AddPanoramaPairOptions(colmap::OptionManager& options, PanoramaPairOptions* generation);
-void AddTrainingRunOptions(colmap::OptionManager& options, TrainingRunOptions* training);
 
 }  // namespace colmapx

@@ -1,6 +1,6 @@
-#include "plugin/commands/command_registry.h"
+#include "plugin/commands/network_command_registry.h"
 #include "plugin/commands/command_support.h"
-#include "plugin/commands/option_registration.h"
+#include "plugin/commands/network_option_registration.h"
 
 namespace colmapx {
 
