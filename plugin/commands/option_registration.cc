@@ -19,7 +19,7 @@ void AddViewGraphOptions(colmap::OptionManager& options, ViewGraphOptions* view_
   options.AddDefaultOption("ViewGraph.use_models", &view_graph->use_models);
   options.AddDefaultOption("ViewGraph.use_rotation_priors", &view_graph->use_rotation_priors);
   options.AddDefaultOption("ViewGraph.drop_contradicted_priors", &view_graph->drop_contradicted_priors,
-                           "leave out network priors claiming an overlap that failed matching contradicts");
+                           "leave out network priors claiming an overlap that matching contradicts or never checked");
   options.AddDefaultOption("ViewGraph.num_threads", &view_graph->num_threads,
                            "threads decomposing the two-view geometries; -1: all");
 }

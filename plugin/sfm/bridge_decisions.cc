@@ -277,21 +277,30 @@ std::unordered_map<ImageId, int> BridgeDecisions::GroupOfImage() const {
 namespace {
 
 // Why a group has no pair to the bridged part: none at all, or only network priors that were left out
-// because failed matching contradicts them (ViewGraph::contradicted_priors).
+// because matching contradicts the overlap they claim or never checked it (ViewGraph::contradicted_priors).
 std::string NoLinkReason(const ViewGraph& graph, const std::unordered_map<ImageId, Eigen::Matrix3d>& cam_from_bridged,
                          const CameraGroup& group) {
   const auto in_group = [&](ImageId id) {
     return std::binary_search(group.image_ids.begin(), group.image_ids.end(), id);
   };
-  int contradicted = 0;
+  int contradicted = 0, unchecked = 0;
   for (const ContradictedPrior& prior : graph.contradicted_priors) {
-    contradicted += (in_group(prior.image_id1) && cam_from_bridged.count(prior.image_id2)) ||
-                    (in_group(prior.image_id2) && cam_from_bridged.count(prior.image_id1));
+    if ((in_group(prior.image_id1) && cam_from_bridged.count(prior.image_id2)) ||
+        (in_group(prior.image_id2) && cam_from_bridged.count(prior.image_id1))) {
+      ++(prior.matching_tried ? contradicted : unchecked);
+    }
   }
-  if (contradicted == 0) return "no image pair links it to the bridged part";
-  return "its only links to the bridged part were " + std::to_string(contradicted) +
-         " network priors that claim overlap where matching found none (left out; "
-         "--ViewGraph.drop_contradicted_priors 0 keeps them)";
+  if (contradicted + unchecked == 0) return "no image pair links it to the bridged part";
+  std::string reason = "its only links to the bridged part were network priors that claim overlap: ";
+  if (contradicted > 0) reason += std::to_string(contradicted) + " where matching found none";
+  if (contradicted > 0 && unchecked > 0) reason += ", ";
+  if (unchecked > 0) reason += std::to_string(unchecked) + " for pairs never matched";
+  reason += " (left out; ";
+  if (unchecked > 0) {
+    reason += "matching the pairs of bridges.json's contradicted_network_priors, e.g. with matches_importer, "
+              "checks them; ";
+  }
+  return reason + "--ViewGraph.drop_contradicted_priors 0 keeps them)";
 }
 
 }  // namespace

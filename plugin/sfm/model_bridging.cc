@@ -287,6 +287,7 @@ nlohmann::json BridgesToJson(const BridgingResult& result) {
                             {"image2", result.graph.image_names.at(prior.image_id2)},
                             {"axis_angle_deg", prior.axis_angle_deg},
                             {"half_fov_deg", prior.half_fov_deg},
+                            {"matched", prior.matching_tried},
                             {"verified_inliers", prior.num_inliers}});
   }
   nlohmann::json image_frames = nlohmann::json::array();

@@ -124,21 +124,21 @@ double HorizontalFovDeg(const colmap::Camera& camera) {
   return RadToDeg(2.0 * std::atan(camera.Width() / (2.0 * camera.FocalLengthX())));
 }
 
-// The network priors that matching contradicts (ViewGraphOptions::drop_contradicted_priors), by pair.
+// The network priors whose claimed overlap matching contradicts or never checked
+// (ViewGraphOptions::drop_contradicted_priors), by pair.
 std::map<std::pair<ImageId, ImageId>, ContradictedPrior> ContradictedNetworkPriors(
     const colmap::Database& database, const std::string& database_path, const std::map<ImageId, colmap::Image>& images,
     const std::vector<StoredRotationPrior>& priors, const ViewGraphOptions& options) {
-  std::map<std::pair<ImageId, ImageId>, int> failed_matches;  // pairs matching tried and did not verify
+  std::map<std::pair<ImageId, ImageId>, TwoViewPair> matched;  // every pair matching tried
   for (const TwoViewPair& pair : ReadTwoViewPairs(database_path)) {
-    if (!IsVerifiedPair(pair, options.min_num_inliers)) {
-      failed_matches[std::minmax(pair.image_id1, pair.image_id2)] = pair.num_inliers;
-    }
+    matched[std::minmax(pair.image_id1, pair.image_id2)] = pair;
   }
   std::map<std::pair<ImageId, ImageId>, ContradictedPrior> contradicted;
   for (const StoredRotationPrior& prior : priors) {
     if (prior.source.rfind(kNetworkPriorSourcePrefix, 0) != 0) continue;
-    const auto failed = failed_matches.find(std::minmax(prior.image_id1, prior.image_id2));
-    if (failed == failed_matches.end()) continue;
+    const auto match = matched.find(std::minmax(prior.image_id1, prior.image_id2));
+    const bool matching_tried = match != matched.end();
+    if (matching_tried && IsVerifiedPair(match->second, options.min_num_inliers)) continue;
     // Camera 2's optical axis in camera 1's frame is R^T e_z: its angle to e_z is acos(R(2, 2)).
     const double axis_angle_deg =
         RadToDeg(std::acos(std::clamp(RotationMatrixFromQuaternion(prior.cam2_from_cam1)(2, 2), -1.0, 1.0)));
@@ -146,8 +146,9 @@ std::map<std::pair<ImageId, ImageId>, ContradictedPrior> ContradictedNetworkPrio
         0.5 * std::min(HorizontalFovDeg(database.ReadCamera(images.at(prior.image_id1).CameraId())),
                        HorizontalFovDeg(database.ReadCamera(images.at(prior.image_id2).CameraId())));
     if (axis_angle_deg < half_fov_deg) {
-      contradicted[std::minmax(prior.image_id1, prior.image_id2)] = {prior.image_id1, prior.image_id2, axis_angle_deg,
-                                                                     half_fov_deg, failed->second};
+      contradicted[std::minmax(prior.image_id1, prior.image_id2)] = {
+          prior.image_id1, prior.image_id2, axis_angle_deg, half_fov_deg, matching_tried,
+          matching_tried ? match->second.num_inliers : 0};
     }
   }
   return contradicted;

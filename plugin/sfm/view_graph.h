@@ -30,8 +30,11 @@ struct ViewGraphOptions {
   bool use_models = true;
   bool use_rotation_priors = true;
   // A network prior whose cameras' optical axes are less than half a field of view apart claims that the
-  // images overlap by at least half; when exhaustive matching tried the pair and could not verify it, the
-  // images contradict the claim and the prior is left out (ViewGraph::contradicted_priors).
+  // images overlap by at least half, which matching can check. When matching tried the pair and could not
+  // verify it, the images contradict the claim; when matching never tried it (sequential or vocabulary-tree
+  // matching), nothing has checked it. Either way the prior is left out (ViewGraph::contradicted_priors): a
+  // network that sees one repetitive texture as another is confidently wrong exactly there. Matching the
+  // pair (matches_importer) lets a verified claim in as two-view geometry.
   bool drop_contradicted_priors = true;
   // Threads decomposing the two-view geometries (-1: all).
   int num_threads = -1;
@@ -40,12 +43,13 @@ struct ViewGraphOptions {
   void Check() const;
 };
 
-// A network prior left out because matching contradicts the overlap it claims.
+// A network prior left out because matching contradicts the overlap it claims, or never checked it.
 struct ContradictedPrior {
   ImageId image_id1 = 0;
   ImageId image_id2 = 0;
   double axis_angle_deg = 0.0;  // between the optical axes the prior implies
   double half_fov_deg = 0.0;    // half the narrower camera's horizontal field of view
+  bool matching_tried = true;   // false: the database has no two-view geometry of the pair
   int num_inliers = 0;          // what matching verified (below ViewGraphOptions::min_num_inliers)
 };
 

@@ -90,9 +90,11 @@ void PrintRotationAveragingSummary(const WorkspaceRotations& rotations, std::ost
   for (const auto& members : result.components.components) out << " " << members.size();
   out << ")\n";
   if (!graph.contradicted_priors.empty()) {
-    out << "Network priors left out, contradicted by failed matching (they claim the images overlap by half or "
-           "more): "
-        << graph.contradicted_priors.size() << "\n";
+    const size_t unchecked = std::count_if(graph.contradicted_priors.begin(), graph.contradicted_priors.end(),
+                                           [](const ContradictedPrior& prior) { return !prior.matching_tried; });
+    out << "Network priors left out (they claim the images overlap by half or more): "
+        << graph.contradicted_priors.size() - unchecked << " contradicted by failed matching, " << unchecked
+        << " for pairs never matched\n";
   }
   const size_t without_edges = graph.image_names.size() - result.cam_from_world.size();
   if (without_edges > 0) out << "Images without any edge (no rotation): " << without_edges << "\n";

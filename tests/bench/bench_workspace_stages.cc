@@ -1,9 +1,11 @@
 // Benchmark: the plugin's stages on a synthetic workspace (tests/support/synthetic_workspace.h) against the
 // stock mapper on the same database, in one run. Each stage is the colmap-extended command a user runs, in
 // its own process: wall time and the process's peak resident memory. Prints a Markdown table. The network's
-// priors across the walls of dots rarely convince the bridger, so model_bridger runs a second time on a copy
-// of the database whose priors on the same pairs are the ground truth (sigma 2 deg): every bridge is made and
-// the whole model triangulated and adjusted, the bridger's most expensive case.
+// priors across the walls of dots must not convince the bridger (no pair across two walks was matched, so
+// nothing checks the overlap they claim), so model_bridger runs a second time on a copy of the database
+// whose priors on the same pairs are the ground truth (sigma 2 deg): every bridge is made and the whole model
+// triangulated and adjusted, the bridger's most expensive case. Each bridged model is checked against the
+// truth (images, worst rotation error).
 //   bench_workspace_stages [NUM_IMAGES [NUM_WALKS]]     (default: 1000 5)
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -20,6 +22,7 @@
 #include <vector>
 
 #include "base/database.h"
+#include "base/reconstruction.h"
 #include "common/rotation_conventions.h"
 #include "common/units.h"
 #include "tests/support/synthetic_workspace.h"
@@ -57,6 +60,25 @@ StageRun Run(const std::string& name, const std::vector<std::string>& arguments,
     throw std::runtime_error(name + " failed; see " + log.string());
   }
   return {name, seconds, usage.ru_maxrss / 1024.0};
+}
+
+// The bridged model's images and its worst rotation error against the truth, relative to its first image.
+std::string BridgedModelAgainstTruth(const fs::path& model, const colmapx::testing::SyntheticWorkspace& workspace) {
+  colmap::Reconstruction reconstruction;
+  reconstruction.Read(model.string());
+  const std::vector<colmap::image_t>& ids = reconstruction.RegImageIds();
+  const colmap::image_t first = ids.front();
+  double worst_deg = 0.0;
+  for (const colmap::image_t id : ids) {
+    const Eigen::Matrix3d estimated = colmapx::RelativeRotation(reconstruction.Image(first).RotationMatrix(),
+                                                                reconstruction.Image(id).RotationMatrix());
+    const Eigen::Matrix3d truth =
+        colmapx::RelativeRotation(workspace.cam_from_world.at(first), workspace.cam_from_world.at(id));
+    worst_deg = std::max(worst_deg, colmapx::GeodesicErrorDeg(estimated, truth));
+  }
+  std::ostringstream out;
+  out << ids.size() << " images, worst rotation error " << worst_deg << " deg";
+  return out.str();
 }
 
 int CountModels(const fs::path& sparse) {
@@ -159,5 +181,8 @@ int main(int argc, char** argv) {
               100.0 * bridged.seconds / mapper.seconds);
   std::printf("| **our stages, total, with it** | **%.2f** | %.0f (largest) | **%.1f %%** |\n", total_bridged,
               std::max(peak, bridged.peak_mb), 100.0 * total_bridged / mapper.seconds);
+  std::printf("\nBridged model, network priors: %s. With the true priors: %s.\n",
+              BridgedModelAgainstTruth(root / "bridged", workspace).c_str(),
+              BridgedModelAgainstTruth(root / "bridged_true_priors", workspace).c_str());
   return 0;
 }

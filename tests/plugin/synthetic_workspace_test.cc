@@ -1,7 +1,12 @@
 // The synthetic workspace of the stage benchmark is what it claims: the stock mapper (the COLMAP this
-// project builds) reconstructs each walk as one model, with the cameras' true relative rotations.
-#include <gtest/gtest.h>
+// project builds) reconstructs each walk as one model, with the cameras' true relative rotations. And the
+// plugin's stages on it bridge the walks correctly or not at all.
+#include <fstream>
 
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "base/reconstruction.h"
 #include "common/rotation_conventions.h"
 #include "plugin/sfm/sparse_models.h"
 #include "tests/support/synthetic_workspace.h"
@@ -38,6 +43,55 @@ TEST(SyntheticWorkspace, TheStockMapperLeavesOneModelPerWalkWithTheTrueRotations
     }
     EXPECT_LT(worst_deg, 0.2) << model.path;
   }
+}
+
+// The walls of dots are unlike anything the network was trained on, and no pair across two walks was matched
+// (each image is matched with the next ones of its walk): the shipped network's priors across the walks
+// claim the images overlap (optical axes a few degrees apart; the truth is about 70 deg), and nothing has
+// checked that claim. The bridger must not merge on them: it refuses and says which pairs to match, or
+// (should a network one day be right here) bridges within 5 deg of the truth.
+TEST(SyntheticWorkspace, NetworkPriorsAcrossUnmatchedWallsBridgeCorrectlyOrNotAtAll) {
+  const std::filesystem::path folder = testing::ScratchFolder("synthetic_workspace_bridging");
+  testing::SyntheticWorkspaceOptions options;
+  options.num_images = 60;
+  options.num_walks = 2;
+  const testing::SyntheticWorkspace workspace = MakeSyntheticWorkspace(folder / "workspace", options);
+  const std::string x = testing::ColmapExtended(), database = workspace.database.string(),
+                    images = workspace.images.string(), sparse = (folder / "sparse").string(),
+                    bridged = (folder / "bridged").string();
+  std::filesystem::create_directories(sparse);
+  for (const std::string& command :
+       {x + " mapper --database_path " + database + " --image_path " + images + " --output_path " + sparse,
+        x + " rotation_prior_estimator --PriorEstimation.num_threads 1 --database_path " + database +
+            " --image_path " + images + " --input_path " + sparse,
+        x + " model_bridger --database_path " + database + " --image_path " + images + " --input_path " + sparse +
+            " --output_path " + bridged}) {
+    const testing::CommandResult run = testing::RunCommand(command);
+    ASSERT_EQ(run.exit_code, 0) << command << "\n" << run.output;
+  }
+  const nlohmann::json bridges = nlohmann::json::parse(std::ifstream(folder / "bridged" / "bridges.json"));
+  ASSERT_EQ(bridges["decisions"].size(), 2u) << bridges.dump(2);
+  const nlohmann::json& second = bridges["decisions"][1];
+  if (second["decision"] != "bridged") {
+    EXPECT_TRUE(second["decision"] == "refused" || second["decision"] == "no_evidence") << second.dump(2);
+    EXPECT_NE(second["reason"].get<std::string>().find("for pairs never matched"), std::string::npos)
+        << second.dump(2);
+    EXPECT_FALSE(bridges["contradicted_network_priors"].empty());
+    for (const auto& prior : bridges["contradicted_network_priors"]) EXPECT_FALSE(prior["matched"].get<bool>());
+    return;
+  }
+  colmap::Reconstruction reconstruction;
+  reconstruction.Read(bridged);
+  const std::vector<colmap::image_t>& ids = reconstruction.RegImageIds();
+  ASSERT_EQ(ids.size(), 60u);
+  double worst_deg = 0.0;
+  for (const colmap::image_t id : ids) {
+    worst_deg = std::max(worst_deg, GeodesicErrorDeg(RelativeRotation(reconstruction.Image(ids[0]).RotationMatrix(),
+                                                                      reconstruction.Image(id).RotationMatrix()),
+                                                     RelativeRotation(workspace.cam_from_world.at(ids[0]),
+                                                                      workspace.cam_from_world.at(id))));
+  }
+  EXPECT_LT(worst_deg, 5.0);
 }
 
 }  // namespace

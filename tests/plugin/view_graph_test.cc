@@ -82,9 +82,10 @@ TEST(ViewGraph, EdgesFromVerifiedPairsModelsAndPriors) {
 }
 
 // A network prior that claims half or more overlap (optical axes less than half the field of view apart) for
-// a pair exhaustive matching tried and could not verify is contradicted by the images and left out; a prior
-// claiming no overlap, one from another source, or one for a pair never matched is kept.
-TEST(ViewGraph, NetworkPriorsThatFailedMatchingContradictsAreLeftOut) {
+// a pair matching tried and could not verify is contradicted by the images and left out, and so is one for a
+// pair matching never tried (nothing checked the claim); a prior claiming no overlap, one from another
+// source, or one for a verified pair is kept.
+TEST(ViewGraph, NetworkPriorsClaimingAnOverlapMatchingDidNotVerifyAreLeftOut) {
   const std::filesystem::path folder = testing::ScratchFolder("view_graph_contradicted");
   const std::string database_path = (folder / "database.db").string();
   testing::MakeDatabaseWithImages(database_path, {"a.png", "b.png", "c.png", "d.png"});  // 65 deg wide
@@ -101,22 +102,31 @@ TEST(ViewGraph, NetworkPriorsThatFailedMatchingContradictsAreLeftOut) {
     write_prior(1, 2, 10.0, "rotation_network:compact:x");   // claims overlap, matching failed: contradicted
     write_prior(1, 3, 120.0, "rotation_network:compact:x");  // claims none
     write_prior(1, 4, 10.0, "surveyed");                     // not the network's
-    write_prior(2, 3, 10.0, "rotation_network:compact:x");   // never matched
+    write_prior(2, 3, 10.0, "rotation_network:compact:x");   // never matched: unchecked
+    write_prior(3, 4, 120.0, "rotation_network:compact:x");  // never matched, claims none
   }
   ViewGraphOptions options;
   options.use_models = false;
   const ViewGraph graph = BuildViewGraph(database_path, {}, options);
-  ASSERT_EQ(graph.contradicted_priors.size(), 1u);
+  ASSERT_EQ(graph.contradicted_priors.size(), 2u);
   EXPECT_EQ(graph.contradicted_priors[0].image_id1, 1u);
   EXPECT_EQ(graph.contradicted_priors[0].image_id2, 2u);
+  EXPECT_TRUE(graph.contradicted_priors[0].matching_tried);
   EXPECT_NEAR(graph.contradicted_priors[0].axis_angle_deg, 10.0, 1e-6);
   EXPECT_NEAR(graph.contradicted_priors[0].half_fov_deg, RadToDeg(std::atan(320.0 / 500.0)), 1e-6);
-  EXPECT_EQ(FindEdge(graph, 1, 2, EdgeSource::kRotationPrior), nullptr);
-  for (const auto& [a, b] : std::vector<std::pair<ImageId, ImageId>>{{1, 3}, {1, 4}, {2, 3}}) {
+  EXPECT_EQ(graph.contradicted_priors[1].image_id1, 2u);
+  EXPECT_EQ(graph.contradicted_priors[1].image_id2, 3u);
+  EXPECT_FALSE(graph.contradicted_priors[1].matching_tried);
+  for (const auto& [a, b] : std::vector<std::pair<ImageId, ImageId>>{{1, 2}, {2, 3}}) {
+    EXPECT_EQ(FindEdge(graph, a, b, EdgeSource::kRotationPrior), nullptr) << a << "-" << b;
+  }
+  for (const auto& [a, b] : std::vector<std::pair<ImageId, ImageId>>{{1, 3}, {1, 4}, {3, 4}}) {
     EXPECT_NE(FindEdge(graph, a, b, EdgeSource::kRotationPrior), nullptr) << a << "-" << b;
   }
   options.drop_contradicted_priors = false;
-  EXPECT_NE(FindEdge(BuildViewGraph(database_path, {}, options), 1, 2, EdgeSource::kRotationPrior), nullptr);
+  const ViewGraph kept = BuildViewGraph(database_path, {}, options);
+  EXPECT_NE(FindEdge(kept, 1, 2, EdgeSource::kRotationPrior), nullptr);
+  EXPECT_NE(FindEdge(kept, 2, 3, EdgeSource::kRotationPrior), nullptr);
 }
 
 // Pairs stored as COLMAP 3.8's matchers leave them (E and F, no pose): the graph decomposes E from a sample

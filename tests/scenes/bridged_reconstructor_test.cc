@@ -106,7 +106,7 @@ TEST(BridgedReconstructor, RoomTurnIsBridgedWithinFiveDegreesOrRefusedWithTheRea
   // The network estimated priors across the turn: used, or left out where matching contradicts them.
   EXPECT_GT(run.summary["num_rotation_priors"].get<int>() + run.summary["contradicted_network_priors"].size(), 0u);
   if (run.summary["num_rotation_priors"].get<int>() == 0) {  // then the refusal says why
-    EXPECT_NE(run.summary["verdict"].get<std::string>().find("network priors that claim overlap where matching found"),
+    EXPECT_NE(run.summary["verdict"].get<std::string>().find("network priors that claim overlap: "),
               std::string::npos)
         << run.summary["verdict"];
   }
