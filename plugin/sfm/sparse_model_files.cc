@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -17,29 +18,34 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Little-endian reads that never pass the end of the file (COLMAP's layout, base/reconstruction.cc).
+// Little-endian reads that never pass the end of the file (COLMAP's layout, base/reconstruction.cc). The
+// file is read whole first: a model of 1,000 images names some 700,000 keypoints, and a seek per keypoint on
+// the stream took a system call each.
 class CheckedBinaryFile {
  public:
-  explicit CheckedBinaryFile(const fs::path& path) : path_(path), file_(path, std::ios::binary) {
-    if (!file_) Fail("cannot read");
-    remaining_ = fs::file_size(path);
+  explicit CheckedBinaryFile(const fs::path& path) : path_(path) {
+    std::ifstream file(path, std::ios::binary);
+    if (!file) Fail("cannot read");
+    bytes_.resize(fs::file_size(path));
+    if (!file.read(bytes_.data(), static_cast<std::streamsize>(bytes_.size()))) Fail("cannot read");
   }
 
   template <typename T>
   T Read() {
     Need(sizeof(T));
     T value;
-    file_.read(reinterpret_cast<char*>(&value), sizeof(T));
+    std::memcpy(&value, bytes_.data() + position_, sizeof(T));
+    position_ += sizeof(T);
     return value;
   }
   void Skip(uint64_t bytes) {
     Need(bytes);
-    file_.seekg(static_cast<std::streamoff>(bytes), std::ios::cur);
+    position_ += bytes;
   }
   // A count of records of at least `record_bytes` each, checked against what is left of the file.
   uint64_t ReadCount(uint64_t record_bytes, const char* what) {
     const uint64_t count = Read<uint64_t>();
-    if (count > remaining_ / record_bytes) Fail(std::to_string(count) + " " + what + " do not fit in the file");
+    if (count > Remaining() / record_bytes) Fail(std::to_string(count) + " " + what + " do not fit in the file");
     return count;
   }
   void ReadName() {
@@ -47,21 +53,21 @@ class CheckedBinaryFile {
     while (c != '\0') c = Read<char>();
   }
   void RequireEnd() {
-    if (remaining_ != 0) Fail(std::to_string(remaining_) + " bytes after the last record");
+    if (Remaining() != 0) Fail(std::to_string(Remaining()) + " bytes after the last record");
   }
   [[noreturn]] void Fail(const std::string& problem) const {
     throw std::runtime_error(path_.string() + ": " + problem + "; not a COLMAP model file");
   }
 
  private:
+  uint64_t Remaining() const { return bytes_.size() - position_; }
   void Need(uint64_t bytes) {
-    if (bytes > remaining_) Fail("ends inside a record");
-    remaining_ -= bytes;
+    if (bytes > Remaining()) Fail("ends inside a record");
   }
 
   fs::path path_;
-  std::ifstream file_;
-  uint64_t remaining_ = 0;
+  std::vector<char> bytes_;
+  uint64_t position_ = 0;
 };
 
 std::unordered_set<colmap::camera_t> CheckCameras(const fs::path& path) {
