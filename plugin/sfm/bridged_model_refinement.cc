@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <iostream>
 #include <stdexcept>
+#include <unordered_map>
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -35,35 +36,62 @@ std::vector<std::vector<ImageId>> ImagesLinkedByPoints(const colmap::Reconstruct
   return linked.components;
 }
 
-// COLMAP's gauge (the first image's pose, one coordinate of the second's position) fixes the part that
-// shares points with the first image. A part bridged by rotation alone shares none: its position and scale
-// would be free, and the solver would wander along them for dozens of iterations. Each such part gets its
-// own position and scale fixed the same way, its rotation left to the priors.
-void FixGauge(const colmap::Reconstruction& reconstruction, colmap::BundleAdjustmentConfig* config) {
-  const std::vector<std::vector<ImageId>> parts = ImagesLinkedByPoints(reconstruction);
-  for (size_t p = 0; p < parts.size(); ++p) {
-    const std::vector<ImageId>& part = parts[p];
-    if (p == 0) {
-      config->SetConstantPose(part[0]);
-    } else {
-      config->SetConstantTvec(part[0], {0, 1, 2});
-    }
-    if (part.size() > 1) config->SetConstantTvec(part[1], {0});
+// The index of the placement of every image placed as part of a sparse model.
+std::unordered_map<ImageId, size_t> ModelPlacementOfImage(const BridgingResult& result) {
+  std::unordered_map<ImageId, size_t> placement_of;
+  for (size_t p = 0; p < result.placements.size(); ++p) {
+    const BridgePlacement& placement = result.placements[p];
+    const auto& models = result.graph.model_paths;
+    if (std::find(models.begin(), models.end(), placement.subject) == models.end()) continue;
+    for (const ImageId id : placement.image_ids) placement_of.emplace(id, p);
   }
+  return placement_of;
 }
 
-void BundleAdjustWithPriors(const BridgingResult& result, const colmap::BundleAdjustmentOptions& options,
+// A group of images linked by points that is one placed model and nothing else is that model as the mapper
+// adjusted it, moved rigidly (the triangulator has already adjusted any point it added): adjusting it again
+// moves its cost by millionths of a pixel (1,000 images in 5 such groups: 0.342849 -> 0.342831 px, 6 s), and
+// its rotation against the other groups, which share no point with it, only as the rotation averaging already
+// set it from the same priors. The groups bridging made are adjusted: images of two or more placements that
+// now share points, and images placed on their own.
+bool BridgingJoined(const std::vector<ImageId>& group, const std::unordered_map<ImageId, size_t>& model_placement_of) {
+  const auto first = model_placement_of.find(group.front());
+  if (first == model_placement_of.end()) return true;
+  return std::any_of(group.begin(), group.end(), [&](ImageId id) {
+    const auto placement = model_placement_of.find(id);
+    return placement == model_placement_of.end() || placement->second != first->second;
+  });
+}
+
+// False when no group needed it (the reconstruction is then unchanged).
+bool BundleAdjustWithPriors(const BridgingResult& result, const colmap::BundleAdjustmentOptions& options,
                             colmap::Reconstruction* reconstruction) {
-  const std::vector<colmap::image_t>& ids = reconstruction->RegImageIds();
+  const std::unordered_map<ImageId, size_t> model_placement_of = ModelPlacementOfImage(result);
+  std::vector<std::vector<ImageId>> adjusted;
+  size_t num_kept = 0;
+  for (std::vector<ImageId>& group : ImagesLinkedByPoints(*reconstruction)) {
+    if (BridgingJoined(group, model_placement_of)) {
+      adjusted.push_back(std::move(group));
+    } else {
+      ++num_kept;
+    }
+  }
+  std::cout << "Bundle adjustment: " << adjusted.size() << " groups of images that bridging joined by points; "
+            << num_kept << " placed models kept as the mapper adjusted them (they share no point with the rest)"
+            << std::endl;
+  if (adjusted.empty()) return false;
+  std::unordered_map<ImageId, size_t> group_of;
+  for (size_t g = 0; g < adjusted.size(); ++g) {
+    for (const ImageId id : adjusted[g]) group_of.emplace(id, g);
+  }
   colmap::BundleAdjustmentConfig config;
-  for (const colmap::image_t id : ids) config.AddImage(id);
-  FixGauge(*reconstruction, &config);
+  for (const auto& [id, group] : group_of) config.AddImage(id);
+  std::vector<bool> rotated_by_priors(adjusted.size(), false);
   int num_priors = 0;
   for (size_t e = 0; e < result.graph.edges.size(); ++e) {
     const RelativeRotationEdge& edge = result.graph.edges[e];
     if (edge.source != EdgeSource::kRotationPrior || !result.rotations.edge_is_inlier[e] ||
-        result.bridges.edge_rejected[e] || !reconstruction->ExistsImage(edge.image_id1) ||
-        !reconstruction->ExistsImage(edge.image_id2)) {
+        result.bridges.edge_rejected[e] || !group_of.count(edge.image_id1) || !group_of.count(edge.image_id2)) {
       continue;
     }
     colmap::RelativeRotationPrior prior;
@@ -73,11 +101,26 @@ void BundleAdjustWithPriors(const BridgingResult& result, const colmap::BundleAd
     prior.sigma = edge.sigma_rad;
     config.AddRotationPrior(prior);
     ++num_priors;
+    const size_t group1 = group_of.at(edge.image_id1), group2 = group_of.at(edge.image_id2);
+    if (group1 != group2) rotated_by_priors[std::max(group1, group2)] = true;
+  }
+  // COLMAP's gauge (the first image's pose, one coordinate of the second's position) for the first group;
+  // the others share no point with it: each has its own position and scale fixed the same way, and its
+  // rotation left to the priors that reach another group (fixed too where none does).
+  for (size_t g = 0; g < adjusted.size(); ++g) {
+    const std::vector<ImageId>& group = adjusted[g];
+    if (g == 0 || !rotated_by_priors[g]) {
+      config.SetConstantPose(group[0]);
+    } else {
+      config.SetConstantTvec(group[0], {0, 1, 2});
+    }
+    if (group.size() > 1) config.SetConstantTvec(group[1], {0});
   }
   std::cout << "Bundle adjustment with " << num_priors << " rotation priors" << std::endl;
   reconstruction->FilterObservationsWithNegativeDepth();
   colmap::BundleAdjuster adjuster(options, config);
   if (!adjuster.Solve(reconstruction)) throw std::runtime_error("bundle adjustment of the bridged model failed");
+  return true;
 }
 
 // Triangulation and bundle adjustment of the bridged cameras, written into `folder`.
@@ -93,8 +136,8 @@ void TriangulateAndAdjust(const std::string& database_path, const std::string& i
                                        /*clear_points=*/false) != EXIT_SUCCESS) {
     throw std::runtime_error("triangulation of the bridged model failed");
   }
-  if (options.bundle_adjust && result->reconstruction.NumPoints3D() > 0) {
-    BundleAdjustWithPriors(*result, bundle_adjustment_options, &result->reconstruction);
+  if (options.bundle_adjust && result->reconstruction.NumPoints3D() > 0 &&
+      BundleAdjustWithPriors(*result, bundle_adjustment_options, &result->reconstruction)) {
     result->reconstruction.Write(folder);
   }
 }

@@ -1,6 +1,8 @@
 // Model bridging as a whole (the model_bridger command's job): the bridged cameras (model_bridging.h),
-// COLMAP's triangulator over them, and a bundle adjustment with the rotation priors that survived
-// averaging — across a bridge the models share no points, and the priors are what holds its rotation.
+// COLMAP's triangulator over them, and a bundle adjustment, with the rotation priors that survived
+// averaging, of the images that bridging joined by points. A placed model that shares no point with the
+// rest keeps the mapper's adjustment: across its bridge the priors are what holds its rotation, and the
+// rotation averaging has already placed it by them.
 #pragma once
 
 #include <string>
