@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # bf16 inference against fp32 on the validation split, for the shipped weights of both networks: each
-# class's median error and % <= 10 deg with each precision, and how far each pair's bf16 rotation is from
+# class's (and the whole split's) median error and % <= 10 deg with each precision, and how far each pair's bf16 rotation is from
 # its fp32 rotation (median, 90 %, max). The evaluator runs the network as the SfM side does (both orders
 # averaged), with the settings of every network command (AVX512 kernels where the CPU has them).
 #   scripts/precision_check.sh [NUM_THREADS]   (default 1; prints a Markdown table)
@@ -48,7 +48,7 @@ for folder in sorted(out.iterdir()):
     spread = "%.3f / %.3f / %.2f deg" % (statistics.median(differences),
                                           differences[int(0.9 * (len(differences) - 1))], differences[-1])
     seconds = " -> ".join("%.1f" % (int((folder / p / "milliseconds").read_text()) / 1000) for p in ("fp32", "bf16"))
-    for i, overlap in enumerate(("Large", "Small", "None")):
+    for i, overlap in enumerate(("Large", "Small", "None", "all")):
         a, b = tables["fp32"][overlap], tables["bf16"][overlap]
         ma, mb = float(a["median_deg"]), float(b["median_deg"])
         print("| %s | %s | %.3f -> %.3f | %+.3f | %s -> %s | %s | %s |" % (
