@@ -22,7 +22,6 @@
 #include <vector>
 
 #include "base/database.h"
-#include "base/reconstruction.h"
 #include "common/rotation_conventions.h"
 #include "common/units.h"
 #include "tests/support/synthetic_workspace.h"
@@ -62,22 +61,13 @@ StageRun Run(const std::string& name, const std::vector<std::string>& arguments,
   return {name, seconds, usage.ru_maxrss / 1024.0};
 }
 
-// The bridged model's images and its worst rotation error against the truth, relative to its first image.
+// The bridged model's images and its worst rotation error against the truth.
 std::string BridgedModelAgainstTruth(const fs::path& model, const colmapx::testing::SyntheticWorkspace& workspace) {
   colmap::Reconstruction reconstruction;
   reconstruction.Read(model.string());
-  const std::vector<colmap::image_t>& ids = reconstruction.RegImageIds();
-  const colmap::image_t first = ids.front();
-  double worst_deg = 0.0;
-  for (const colmap::image_t id : ids) {
-    const Eigen::Matrix3d estimated = colmapx::RelativeRotation(reconstruction.Image(first).RotationMatrix(),
-                                                                reconstruction.Image(id).RotationMatrix());
-    const Eigen::Matrix3d truth =
-        colmapx::RelativeRotation(workspace.cam_from_world.at(first), workspace.cam_from_world.at(id));
-    worst_deg = std::max(worst_deg, colmapx::GeodesicErrorDeg(estimated, truth));
-  }
   std::ostringstream out;
-  out << ids.size() << " images, worst rotation error " << worst_deg << " deg";
+  out << reconstruction.NumRegImages() << " images, worst rotation error "
+      << colmapx::testing::WorstRotationErrorDeg(reconstruction, workspace) << " deg";
   return out.str();
 }
 

@@ -6,8 +6,6 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "base/reconstruction.h"
-#include "common/rotation_conventions.h"
 #include "plugin/sfm/sparse_models.h"
 #include "tests/support/synthetic_workspace.h"
 #include "tests/support/test_support.h"
@@ -15,12 +13,17 @@
 namespace colmapx {
 namespace {
 
-TEST(SyntheticWorkspace, TheStockMapperLeavesOneModelPerWalkWithTheTrueRotations) {
-  const std::filesystem::path folder = testing::ScratchFolder("synthetic_workspace");
+// 60 images in two walks of 30.
+testing::SyntheticWorkspaceOptions TwoShortWalks() {
   testing::SyntheticWorkspaceOptions options;
   options.num_images = 60;
   options.num_walks = 2;
-  const testing::SyntheticWorkspace workspace = MakeSyntheticWorkspace(folder / "workspace", options);
+  return options;
+}
+
+TEST(SyntheticWorkspace, TheStockMapperLeavesOneModelPerWalkWithTheTrueRotations) {
+  const std::filesystem::path folder = testing::ScratchFolder("synthetic_workspace");
+  const testing::SyntheticWorkspace workspace = MakeSyntheticWorkspace(folder / "workspace", TwoShortWalks());
   std::filesystem::create_directories(folder / "sparse");
   const testing::CommandResult mapping =
       testing::RunCommand(testing::ColmapExtended() + " mapper --database_path " + workspace.database.string() +
@@ -32,16 +35,7 @@ TEST(SyntheticWorkspace, TheStockMapperLeavesOneModelPerWalkWithTheTrueRotations
   ASSERT_EQ(models.size(), 2u);
   for (const SparseModel& model : models) {
     EXPECT_EQ(model.registered_image_ids.size(), 30u) << model.path;
-    const ImageId first = model.registered_image_ids.front();
-    double worst_deg = 0.0;
-    for (const ImageId id : model.registered_image_ids) {
-      const Eigen::Matrix3d estimated = RelativeRotation(model.reconstruction.Image(first).RotationMatrix(),
-                                                         model.reconstruction.Image(id).RotationMatrix());
-      const Eigen::Matrix3d truth =
-          RelativeRotation(workspace.cam_from_world.at(first), workspace.cam_from_world.at(id));
-      worst_deg = std::max(worst_deg, GeodesicErrorDeg(estimated, truth));
-    }
-    EXPECT_LT(worst_deg, 0.2) << model.path;
+    EXPECT_LT(testing::WorstRotationErrorDeg(model.reconstruction, workspace), 0.2) << model.path;
   }
 }
 
@@ -52,10 +46,7 @@ TEST(SyntheticWorkspace, TheStockMapperLeavesOneModelPerWalkWithTheTrueRotations
 // (should a network one day be right here) bridges within 5 deg of the truth.
 TEST(SyntheticWorkspace, NetworkPriorsAcrossUnmatchedWallsBridgeCorrectlyOrNotAtAll) {
   const std::filesystem::path folder = testing::ScratchFolder("synthetic_workspace_bridging");
-  testing::SyntheticWorkspaceOptions options;
-  options.num_images = 60;
-  options.num_walks = 2;
-  const testing::SyntheticWorkspace workspace = MakeSyntheticWorkspace(folder / "workspace", options);
+  const testing::SyntheticWorkspace workspace = MakeSyntheticWorkspace(folder / "workspace", TwoShortWalks());
   const std::string x = testing::ColmapExtended(), database = workspace.database.string(),
                     images = workspace.images.string(), sparse = (folder / "sparse").string(),
                     bridged = (folder / "bridged").string();
@@ -82,16 +73,8 @@ TEST(SyntheticWorkspace, NetworkPriorsAcrossUnmatchedWallsBridgeCorrectlyOrNotAt
   }
   colmap::Reconstruction reconstruction;
   reconstruction.Read(bridged);
-  const std::vector<colmap::image_t>& ids = reconstruction.RegImageIds();
-  ASSERT_EQ(ids.size(), 60u);
-  double worst_deg = 0.0;
-  for (const colmap::image_t id : ids) {
-    worst_deg = std::max(worst_deg, GeodesicErrorDeg(RelativeRotation(reconstruction.Image(ids[0]).RotationMatrix(),
-                                                                      reconstruction.Image(id).RotationMatrix()),
-                                                     RelativeRotation(workspace.cam_from_world.at(ids[0]),
-                                                                      workspace.cam_from_world.at(id))));
-  }
-  EXPECT_LT(worst_deg, 5.0);
+  EXPECT_EQ(reconstruction.NumRegImages(), 60u);
+  EXPECT_LT(testing::WorstRotationErrorDeg(reconstruction, workspace), 5.0);
 }
 
 }  // namespace

@@ -195,4 +195,16 @@ SyntheticWorkspace MakeSyntheticWorkspace(const fs::path& folder, const Syntheti
   return workspace;
 }
 
+double WorstRotationErrorDeg(const colmap::Reconstruction& reconstruction, const SyntheticWorkspace& workspace) {
+  const std::vector<colmap::image_t>& ids = reconstruction.RegImageIds();
+  double worst_deg = 0.0;
+  for (const colmap::image_t id : ids) {
+    const Eigen::Matrix3d estimated = RelativeRotation(reconstruction.Image(ids.front()).RotationMatrix(),
+                                                       reconstruction.Image(id).RotationMatrix());
+    const Eigen::Matrix3d truth = RelativeRotation(workspace.cam_from_world.at(ids.front()), workspace.cam_from_world.at(id));
+    worst_deg = std::max(worst_deg, GeodesicErrorDeg(estimated, truth));
+  }
+  return worst_deg;
+}
+
 }  // namespace colmapx::testing

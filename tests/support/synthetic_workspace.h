@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 
+#include "base/reconstruction.h"
 #include "priors/relative_rotation_edge.h"
 
 namespace colmapx::testing {
@@ -35,5 +36,9 @@ struct SyntheticWorkspace {
 
 // Writes `folder`/database.db and `folder`/images/*.jpg (replacing what is there).
 SyntheticWorkspace MakeSyntheticWorkspace(const std::filesystem::path& folder, const SyntheticWorkspaceOptions& options);
+
+// The largest rotation error of a model's registered images against the truth, each image's rotation taken
+// relative to the model's first registered image, degrees.
+double WorstRotationErrorDeg(const colmap::Reconstruction& reconstruction, const SyntheticWorkspace& workspace);
 
 }  // namespace colmapx::testing
