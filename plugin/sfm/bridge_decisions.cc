@@ -297,8 +297,7 @@ std::string NoLinkReason(const ViewGraph& graph, const std::unordered_map<ImageI
   if (unchecked > 0) reason += std::to_string(unchecked) + " for pairs never matched";
   reason += " (left out; ";
   if (unchecked > 0) {
-    reason += "matching the pairs of bridges.json's contradicted_network_priors, e.g. with matches_importer, "
-              "checks them; ";
+    reason += "matching them checks them: model_bridger lists them in pairs_to_match.txt for matches_importer; ";
   }
   return reason + "--ViewGraph.drop_contradicted_priors 0 keeps them)";
 }

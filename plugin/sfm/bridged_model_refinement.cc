@@ -36,6 +36,17 @@ std::vector<std::vector<ImageId>> ImagesLinkedByPoints(const colmap::Reconstruct
   return linked.components;
 }
 
+// The pairs of the network priors left out because no matching has checked the overlap they claim, one
+// "name1 name2" line each: a match list for COLMAP's matches_importer (--match_type pairs).
+std::string UncheckedPriorPairs(const ViewGraph& graph) {
+  std::string pairs;
+  for (const ContradictedPrior& prior : graph.contradicted_priors) {
+    if (prior.matching_tried) continue;
+    pairs += graph.image_names.at(prior.image_id1) + " " + graph.image_names.at(prior.image_id2) + "\n";
+  }
+  return pairs;
+}
+
 // The index of the placement of every image placed as part of a sparse model.
 std::unordered_map<ImageId, size_t> ModelPlacementOfImage(const BridgingResult& result) {
   std::unordered_map<ImageId, size_t> placement_of;
@@ -153,7 +164,8 @@ BridgingResult BridgeModelsIntoFolder(const std::string& database_path, const st
   RequireOutputApartFromInputs(output_path, {database_path, image_path, models_path});
   RequireOutputOutside(output_path, models_path);
   RequireReplaceableOutputFolder(output_path, {"cameras.bin", "images.bin", "points3D.bin", "cameras.txt", "images.txt",
-                                               "points3D.txt", "bridges.json", "bridge_candidates.png"});
+                                               "points3D.txt", "bridges.json", "bridge_candidates.png",
+                                               kPairsToMatchFile});
   BridgingResult result = BridgeModels(database_path, models_path, image_path, options);
   if (result.reconstruction.NumRegImages() == 0) throw std::runtime_error(models_path + ": nothing to bridge");
   PrintPlacements(result, std::cout);
@@ -165,6 +177,8 @@ BridgingResult BridgeModelsIntoFolder(const std::string& database_path, const st
     TriangulateAndAdjust(database_path, image_path, staging, options, mapper_options, bundle_adjustment_options,
                          &result);
     WriteFileAtomically((fs::path(staging) / "bridges.json").string(), BridgesToJson(result).dump(2) + "\n");
+    const std::string pairs_to_match = UncheckedPriorPairs(result.graph);
+    if (!pairs_to_match.empty()) WriteFileAtomically((fs::path(staging) / kPairsToMatchFile).string(), pairs_to_match);
     if (HasBridgeCandidates(result.bridges)) {
       cv::imwrite((fs::path(staging) / "bridge_candidates.png").string(), DrawBridgeCandidates(result.bridges));
     }

@@ -13,6 +13,10 @@
 
 namespace colmapx {
 
+// Written beside bridges.json when network priors were left out because no matching has checked the
+// overlap they claim: their image pairs, a match list for `matches_importer --match_type pairs`.
+inline constexpr char kPairsToMatchFile[] = "pairs_to_match.txt";
+
 // Writes the bridged model and bridges.json into `output_path` (staged beside it, then renamed over it).
 // Refuses an output that is or holds an input, and an existing folder holding anything but an earlier
 // bridged model. Throws naming the problem; the output is then untouched.

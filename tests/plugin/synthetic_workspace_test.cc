@@ -2,6 +2,8 @@
 // project builds) reconstructs each walk as one model, with the cameras' true relative rotations. And the
 // plugin's stages on it bridge the walks correctly or not at all.
 #include <fstream>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -68,7 +70,13 @@ TEST(SyntheticWorkspace, NetworkPriorsAcrossUnmatchedWallsBridgeCorrectlyOrNotAt
     EXPECT_NE(second["reason"].get<std::string>().find("for pairs never matched"), std::string::npos)
         << second.dump(2);
     EXPECT_FALSE(bridges["contradicted_network_priors"].empty());
-    for (const auto& prior : bridges["contradicted_network_priors"]) EXPECT_FALSE(prior["matched"].get<bool>());
+    std::vector<std::string> unchecked;
+    for (const auto& prior : bridges["contradicted_network_priors"]) {
+      EXPECT_FALSE(prior["matched"].get<bool>());
+      unchecked.push_back(prior["image1"].get<std::string>() + " " + prior["image2"].get<std::string>());
+    }
+    // The match list for matches_importer names the same pairs.
+    EXPECT_EQ(testing::ReadDataLines(folder / "bridged" / "pairs_to_match.txt"), unchecked);
     return;
   }
   colmap::Reconstruction reconstruction;
