@@ -96,7 +96,9 @@ bool BundleAdjustWithPriors(const BridgingResult& result, const colmap::BundleAd
     for (const ImageId id : adjusted[g]) group_of.emplace(id, g);
   }
   colmap::BundleAdjustmentConfig config;
-  for (const auto& [id, group] : group_of) config.AddImage(id);
+  for (const std::vector<ImageId>& group : adjusted) {
+    for (const ImageId id : group) config.AddImage(id);
+  }
   std::vector<bool> rotated_by_priors(adjusted.size(), false);
   int num_priors = 0;
   for (size_t e = 0; e < result.graph.edges.size(); ++e) {
