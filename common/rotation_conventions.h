@@ -56,6 +56,15 @@ double GeodesicErrorDeg(const QuaternionWxyz& q_pred, const QuaternionWxyz& q_gt
 // min(|a - b|, |a + b|) of the normalized quaternions: 0 for q and -q.
 double SignInvariantQuaternionDistance(const QuaternionWxyz& a, const QuaternionWxyz& b);
 bool IsSameRotation(const QuaternionWxyz& a, const QuaternionWxyz& b, double tolerance_deg);
+// The error of a predicted cam2_from_cam1 split into its turn about camera 2's world-up direction (a unit
+// vector in camera 2's frame: the relative-yaw error) and the turn left after it (tilt: pitch and roll),
+// by the twist-swing decomposition of R_pred * R_gt^T; both in [0, 180] degrees, the same for q and -q.
+struct YawTiltErrorDeg {
+  double yaw_deg = 0.0;
+  double tilt_deg = 0.0;
+};
+YawTiltErrorDeg SplitErrorAboutUp(const QuaternionWxyz& q_pred, const QuaternionWxyz& q_gt,
+                                  const Eigen::Vector3d& up_in_cam2);
 
 enum class OverlapClass { kLarge, kSmall, kNone };
 OverlapClass OverlapClassFromAngleDeg(double relative_rotation_angle_deg);

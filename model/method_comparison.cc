@@ -35,20 +35,26 @@ void AddPrediction(const PairRecord& pair, bool has_estimate, const QuaternionWx
   method->predictions.push_back(prediction);
   method->sigma_deg.push_back(sigma_deg);
   method->disagreement_deg.push_back(disagreement_deg);
-  method->evaluated.push_back(
-      {pair.overlap, has_estimate, has_estimate ? GeodesicErrorDeg(prediction, pair.cam2_from_cam1) : std::nan("")});
+  EvaluatedPair evaluated{pair.overlap, has_estimate, std::nan(""), {std::nan(""), std::nan("")}};
+  if (has_estimate) {
+    evaluated.error_deg = GeodesicErrorDeg(prediction, pair.cam2_from_cam1);
+    evaluated.yaw_tilt = SplitErrorAboutUp(prediction, pair.cam2_from_cam1, CropUpInCamera(pair.view2));
+  }
+  method->evaluated.push_back(evaluated);
 }
 
 std::string PredictionsCsv(const std::vector<PairRecord>& pairs, const std::vector<MethodPredictions>& methods) {
   std::ostringstream out;
-  out << "method,pair_id,overlap,has_estimate,qw,qx,qy,qz,error_deg,sigma_deg,swap_disagreement_deg\n"
+  out << "method,pair_id,overlap,has_estimate,qw,qx,qy,qz,error_deg,sigma_deg,swap_disagreement_deg,yaw_error_deg,"
+         "tilt_error_deg\n"
       << std::setprecision(8);
   for (const MethodPredictions& m : methods) {
     for (size_t k = 0; k < pairs.size(); ++k) {
       const QuaternionWxyz& q = m.predictions[k];
       out << m.name << "," << pairs[k].pair_id << "," << OverlapClassName(pairs[k].overlap) << ","
           << m.evaluated[k].has_estimate << "," << q(0) << "," << q(1) << "," << q(2) << "," << q(3) << ","
-          << m.evaluated[k].error_deg << "," << m.sigma_deg[k] << "," << m.disagreement_deg[k] << "\n";
+          << m.evaluated[k].error_deg << "," << m.sigma_deg[k] << "," << m.disagreement_deg[k] << ","
+          << m.evaluated[k].yaw_tilt.yaw_deg << "," << m.evaluated[k].yaw_tilt.tilt_deg << "\n";
     }
   }
   return out.str();
@@ -255,7 +261,9 @@ std::string CompareRotationMethods(const std::string& manifest_path, const std::
     rows.insert(rows.end(), method_rows.begin(), method_rows.end());
   }
   std::string markdown =
-      "Pairs: " + manifest_path + " (" + std::to_string(pairs.size()) + ")\n\n" + ErrorTableMarkdown(rows);
+      "Pairs: " + manifest_path + " (" + std::to_string(pairs.size()) + ")\n\n" + ErrorTableMarkdown(rows) +
+      "\nThe median error split into relative yaw (the turn about camera 2's up) and tilt (what is left: pitch "
+      "and roll):\n\n" + YawTiltTableMarkdown(rows);
   if (options.network) markdown += SigmaCalibrationMarkdown(methods[0], network_weights, manifest_path, options);
   fs::create_directories(output_path);
   WriteFileAtomically((fs::path(output_path) / "table.md").string(), markdown);

@@ -17,6 +17,10 @@ QuaternionWxyz CropPairRotation(const CropView& view1, const CropView& view2) {
                        PanoramaCropCamFromWorld(DegToRad(view2.yaw_deg), DegToRad(view2.pitch_deg))));
 }
 
+Eigen::Vector3d CropUpInCamera(const CropView& view) {
+  return PanoramaCropCamFromWorld(DegToRad(view.yaw_deg), DegToRad(view.pitch_deg)) * Eigen::Vector3d(0.0, -1.0, 0.0);
+}
+
 std::pair<CropView, CropView> SampleViewPair(OverlapClass overlap, double max_pitch_deg, std::mt19937_64& rng) {
   std::uniform_real_distribution<double> yaw(-180.0, 180.0), pitch(-max_pitch_deg, max_pitch_deg);
   const CropView view1{yaw(rng), pitch(rng)};

@@ -16,6 +16,8 @@ std::pair<CropView, CropView> SampleViewPair(OverlapClass overlap, double max_pi
 
 // cam2_from_cam1 of two crops of one panorama (or of two panoramas with the same orientation).
 QuaternionWxyz CropPairRotation(const CropView& view1, const CropView& view2);
+// The panorama's up direction in the crop camera's frame (COLMAP axes: y points down).
+Eigen::Vector3d CropUpInCamera(const CropView& view);
 
 // "train", "val" or "test", from a stable hash of the group (a scene for rendered panoramas, else the
 // panorama): 10% test, 10% validation. Every crop of a group lands in the same split.

@@ -15,14 +15,19 @@ ErrorTableRow Summarize(const std::string& method, const std::string& overlap,
   row.method = method;
   row.overlap = overlap;
   row.num_pairs = static_cast<int>(pairs.size());
-  std::vector<double> errors;
+  std::vector<double> errors, yaw_errors, tilt_errors;
   for (const EvaluatedPair& p : pairs) {
-    if (p.has_estimate) errors.push_back(p.error_deg);
+    if (!p.has_estimate) continue;
+    errors.push_back(p.error_deg);
+    yaw_errors.push_back(p.yaw_tilt.yaw_deg);
+    tilt_errors.push_back(p.yaw_tilt.tilt_deg);
   }
   row.num_estimated = static_cast<int>(errors.size());
   if (errors.empty()) return row;
   const size_t n = errors.size();
   row.median_deg = Median(errors);
+  row.median_yaw_error_deg = Median(yaw_errors);
+  row.median_tilt_error_deg = Median(tilt_errors);
   double sum = 0.0;
   int within10 = 0, within30 = 0;
   for (const double e : errors) {
@@ -64,13 +69,28 @@ std::string ErrorTableMarkdown(const std::vector<ErrorTableRow>& rows) {
   return out.str();
 }
 
+std::string YawTiltTableMarkdown(const std::vector<ErrorTableRow>& rows) {
+  std::ostringstream out;
+  out << "| method | overlap | Med° | Med yaw° (about camera 2's up) | Med tilt° (pitch and roll) |\n"
+      << "|---|---|---:|---:|---:|\n"
+      << std::fixed << std::setprecision(2);
+  for (const ErrorTableRow& r : rows) {
+    if (r.num_estimated == 0) continue;
+    out << "| " << r.method << " | " << r.overlap << " | " << r.median_deg << " | " << r.median_yaw_error_deg << " | "
+        << r.median_tilt_error_deg << " |\n";
+  }
+  return out.str();
+}
+
 std::string ErrorTableCsv(const std::vector<ErrorTableRow>& rows) {
   std::ostringstream out;
-  out << "method,overlap,pairs,estimated,mean_deg,median_deg,percent_within_10_deg,percent_within_30_deg\n"
+  out << "method,overlap,pairs,estimated,mean_deg,median_deg,percent_within_10_deg,percent_within_30_deg,"
+         "median_yaw_error_deg,median_tilt_error_deg\n"
       << std::setprecision(8);
   for (const ErrorTableRow& r : rows) {
     out << r.method << "," << r.overlap << "," << r.num_pairs << "," << r.num_estimated << "," << r.mean_deg << ","
-        << r.median_deg << "," << r.percent_within_10_deg << "," << r.percent_within_30_deg << "\n";
+        << r.median_deg << "," << r.percent_within_10_deg << "," << r.percent_within_30_deg << ","
+        << r.median_yaw_error_deg << "," << r.median_tilt_error_deg << "\n";
   }
   return out.str();
 }

@@ -74,7 +74,7 @@ mkdir -p docs
 } >docs/accuracy.md.partial
 mv docs/accuracy.md.partial docs/accuracy.md
 {
-  echo "split,method,overlap,pairs,estimated,mean_deg,median_deg,percent_within_10_deg,percent_within_30_deg"
+  echo "split,method,overlap,pairs,estimated,mean_deg,median_deg,percent_within_10_deg,percent_within_30_deg,median_yaw_error_deg,median_tilt_error_deg"
   for split in "${splits[@]}"; do
     [ -f "$out/$split/table.csv" ] && tail -n +2 "$out/$split/table.csv" | sed "s/^/$split,/"
     [ -f "$out/$split/estimator/table.csv" ] && tail -n +2 "$out/$split/estimator/table.csv" | sed "s/^/$split,/"

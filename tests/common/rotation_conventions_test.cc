@@ -85,6 +85,41 @@ TEST(RotationConventions, GeodesicErrorIsSignInvariantAndClamped) {
   EXPECT_EQ(GeodesicErrorDeg(scaled, Eigen::Matrix3d::Identity()), 0.0);
 }
 
+TEST(RotationConventions, ErrorSplitsIntoYawAboutUpAndTilt) {
+  std::mt19937 rng(5);
+  const Eigen::Vector3d up = Eigen::Vector3d(0.1, -0.9, 0.35).normalized();  // a pitched, slightly rolled camera
+  const Eigen::Vector3d across = up.cross(Eigen::Vector3d::UnitZ()).normalized();
+  const auto turn = [](const Eigen::Vector3d& axis, double deg) {
+    return RotationMatrixFromAngleAxis(axis.normalized() * deg * kDeg);
+  };
+  for (int trial = 0; trial < 20; ++trial) {
+    const Eigen::Matrix3d truth = RandomRotation(&rng);
+    const QuaternionWxyz q_gt = QuaternionFromRotationMatrix(truth);
+    const auto split = [&](const Eigen::Matrix3d& error) {
+      return SplitErrorAboutUp(QuaternionFromRotationMatrix(error * truth), q_gt, up);
+    };
+    const YawTiltErrorDeg yaw_only = split(turn(up, 37.0));
+    EXPECT_NEAR(yaw_only.yaw_deg, 37.0, 1e-6);
+    EXPECT_NEAR(yaw_only.tilt_deg, 0.0, 1e-5);
+    const YawTiltErrorDeg tilt_only = split(turn(across, 8.0));
+    EXPECT_NEAR(tilt_only.yaw_deg, 0.0, 1e-6);
+    EXPECT_NEAR(tilt_only.tilt_deg, 8.0, 1e-6);
+    // A tilt after a yaw error: each part found, whatever the sign of either quaternion.
+    const Eigen::Matrix3d both = turn(across.cross(up) + 0.5 * across, 6.0) * turn(up, -150.0);
+    const YawTiltErrorDeg both_split = split(both);
+    EXPECT_NEAR(both_split.yaw_deg, 150.0, 1e-6);
+    EXPECT_NEAR(both_split.tilt_deg, 6.0, 1e-6);
+    const YawTiltErrorDeg flipped = SplitErrorAboutUp(-QuaternionFromRotationMatrix(both * truth), -q_gt, up);
+    EXPECT_NEAR(flipped.yaw_deg, 150.0, 1e-6);
+    EXPECT_NEAR(flipped.tilt_deg, 6.0, 1e-6);
+  }
+  // A half turn about an axis across the up: all tilt.
+  const YawTiltErrorDeg half_turn = SplitErrorAboutUp(
+      QuaternionFromRotationMatrix(turn(across, 180.0)), QuaternionWxyz(1, 0, 0, 0), up);
+  EXPECT_NEAR(half_turn.yaw_deg, 0.0, 1e-6);
+  EXPECT_NEAR(half_turn.tilt_deg, 180.0, 1e-6);
+}
+
 TEST(RotationConventions, OverlapClassBoundaries) {
   EXPECT_EQ(OverlapClassFromAngleDeg(0.0), OverlapClass::kLarge);
   EXPECT_EQ(OverlapClassFromAngleDeg(44.999), OverlapClass::kLarge);

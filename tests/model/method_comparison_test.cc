@@ -50,6 +50,16 @@ TEST(MethodComparison, ReferenceRowsUseTheCropsTruePitches) {
   EXPECT_LT(median_error("true_pitch_yaw_180"), 90.0);
   EXPECT_NEAR(median_error("true_pitch_random_yaw"), 90.0, 15.0);
   EXPECT_THROW(PredictReference("true_pitch_yaw_90", pairs), std::invalid_argument);
+  // With the true pitches, the whole error is relative yaw; "no rotation" also gets the pitches wrong.
+  for (const std::string name : {"true_pitch_zero_yaw", "true_pitch_random_yaw", "true_pitch_yaw_180"}) {
+    for (const EvaluatedPair& pair : PredictReference(name, pairs).evaluated) {
+      EXPECT_NEAR(pair.yaw_tilt.tilt_deg, 0.0, 1e-5) << name;
+      EXPECT_NEAR(pair.yaw_tilt.yaw_deg, pair.error_deg, 1e-5) << name;
+    }
+  }
+  const ErrorTableRow identity = SummarizeErrors("identity", PredictIdentity(pairs).evaluated)[0];
+  EXPECT_GT(identity.median_tilt_error_deg, 5.0);
+  EXPECT_GT(identity.median_yaw_error_deg, 90.0);
 }
 
 TEST(MethodComparison, OptionsCheck) {
