@@ -105,15 +105,13 @@ bool IsSameRotation(const QuaternionWxyz& a, const QuaternionWxyz& b, double tol
 YawTiltErrorDeg SplitErrorAboutUp(const QuaternionWxyz& q_pred, const QuaternionWxyz& q_gt,
                                   const Eigen::Vector3d& up_in_cam2) {
   const Eigen::Matrix3d error = RotationMatrixFromQuaternion(q_pred) * RotationMatrixFromQuaternion(q_gt).transpose();
-  QuaternionWxyz q = QuaternionFromRotationMatrix(error);
-  if (q(0) < 0.0) q = -q;
+  const QuaternionWxyz q = QuaternionFromRotationMatrix(error);  // w >= 0
   const Eigen::Vector3d up = up_in_cam2.normalized();
   const double along_up = q.tail<3>().dot(up);
   QuaternionWxyz twist(q(0), along_up * up(0), along_up * up(1), along_up * up(2));
   // Within 1e-4 deg of a half turn about an axis across the up, the twist is undetermined: none is taken.
   if (twist.norm() < 1e-6) twist = QuaternionWxyz(1, 0, 0, 0);
   twist.normalize();
-  if (twist(0) < 0.0) twist = -twist;
   YawTiltErrorDeg split;
   split.yaw_deg = RadToDeg(2.0 * std::atan2(twist.tail<3>().norm(), twist(0)));
   split.tilt_deg = RotationAngleDeg(error * RotationMatrixFromQuaternion(twist).transpose());
