@@ -1,7 +1,9 @@
 #include "model/training_run.h"
 
 #include <algorithm>
+#include <cmath>
 #include <iostream>
+#include <random>
 #include <sstream>
 #include <stdexcept>
 
@@ -85,7 +87,8 @@ nlohmann::json TrainingStages(const nlohmann::json& init_sidecar, const std::str
   }
   stages.push_back({{"command", command_line},
                     {"steps_used", options.training.steps},
-                    {"overlap_classes", options.overlap_classes}});
+                    {"overlap_classes", options.overlap_classes},
+                    {"none_share", options.none_share}});
   return stages;
 }
 
@@ -120,6 +123,7 @@ void TrainingRunOptions::Check() const {
   }
   CheckOptionNonNegative("max_val_pairs", max_val_pairs);
   KeepOverlapClasses({}, overlap_classes);  // throws for an unknown class name
+  if (none_share != -1.0) CheckOptionInRange("none_share", none_share, 0.0, 1.0);
   training.Check();
 }
 
@@ -143,6 +147,27 @@ std::vector<PairRecord> KeepOverlapClasses(std::vector<PairRecord> pairs, const 
   return pairs;
 }
 
+std::vector<PairRecord> LimitNoneShare(std::vector<PairRecord> pairs, double share, uint64_t seed) {
+  if (share < 0) return pairs;
+  std::vector<size_t> none;
+  for (size_t i = 0; i < pairs.size(); ++i) {
+    if (pairs[i].overlap == OverlapClass::kNone) none.push_back(i);
+  }
+  const double others = static_cast<double>(pairs.size() - none.size());
+  // The most None pairs n with n / (n + others) <= share.
+  const size_t keep =
+      share >= 1 ? none.size() : std::min(none.size(), static_cast<size_t>(std::floor(share * others / (1 - share))));
+  std::shuffle(none.begin(), none.end(), std::mt19937_64(seed));
+  std::vector<bool> dropped(pairs.size(), false);
+  for (size_t k = keep; k < none.size(); ++k) dropped[none[k]] = true;
+  std::vector<PairRecord> kept;
+  kept.reserve(pairs.size() - (none.size() - keep));
+  for (size_t i = 0; i < pairs.size(); ++i) {
+    if (!dropped[i]) kept.push_back(std::move(pairs[i]));
+  }
+  return kept;
+}
+
 Trainee MakeTrainee(const TrainingRunOptions& options) {
   options.Check();
   return options.architecture == "densecorrvol" ? MakeDenseCorrVolTrainee(options)
@@ -162,12 +187,15 @@ TrainingResult RunTrainingStage(const std::string& train_manifest, const std::st
   training.log = [](const std::string& line) { std::cout << "[rotation_model_trainer] " << line << std::endl; };
   training.sidecar = {{"training_command", command_line},
                       {"train_manifest_digest", ManifestsDigest(train_manifest)},
-                      {"overlap_classes", options.overlap_classes}};
+                      {"overlap_classes", options.overlap_classes},
+                      {"none_share", options.none_share}};
   Trainee trainee = MakeTrainee(options);
   training.sidecar["training_stages"] = TrainingStages(trainee.init_sidecar, command_line, options);
   const int size = trainee.image_size;
-  const PairDataset train =
-      PairDataset::FromPairs(KeepOverlapClasses(ReadPairManifests(train_manifest), options.overlap_classes), size);
+  const PairDataset train = PairDataset::FromPairs(
+      LimitNoneShare(KeepOverlapClasses(ReadPairManifests(train_manifest), options.overlap_classes), options.none_share,
+                     static_cast<uint64_t>(options.seed)),
+      size);
   const PairDataset val =
       options.val_manifest.empty()
           ? PairDataset()

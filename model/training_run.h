@@ -2,6 +2,7 @@
 // DenseCorrVol baseline on pair manifests, with checkpoints; the same call again resumes from the last one.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -21,7 +22,10 @@ struct TrainingRunOptions {
   std::string val_manifest;             // pairs.csv, or several separated by commas; empty: no validation
   std::string checkpoint_path;          // empty: OUTPUT_PATH.checkpoints
   std::string overlap_classes = "all";  // or a comma-separated subset, e.g. "Large,Small"
-  std::string init_weights;             // start from these weights (same architecture)
+  // The share of None pairs among the training pairs: None pairs are left out (a random subset, a function
+  // of the seed) until they are this fraction; -1 keeps the manifests' mix. It cannot add None pairs.
+  double none_share = -1.0;
+  std::string init_weights;  // start from these weights (same architecture)
   // Start the backbone from these weights' (either architecture) where tensor names and shapes match.
   std::string init_backbone_weights;
   int max_val_pairs = 300;
@@ -38,6 +42,10 @@ std::vector<PairRecord> ReadPairManifests(const std::string& comma_separated_pat
 
 // The pairs of the named overlap classes ("all" or empty: every pair).
 std::vector<PairRecord> KeepOverlapClasses(std::vector<PairRecord> pairs, const std::string& comma_separated_names);
+
+// `pairs` with None pairs left out, a random subset chosen by `seed`, until they are at most `share` of
+// them; the other pairs and the order of those kept are unchanged. share < 0: `pairs` as they are.
+std::vector<PairRecord> LimitNoneShare(std::vector<PairRecord> pairs, double share, uint64_t seed);
 
 // A network to train and its starting point.
 struct Trainee {

@@ -17,9 +17,11 @@
 # flat for half the stage, then a linear decay to 5 %; appearance and swap augmentation; bf16 autocast
 # with channels-last tensors.
 # Environment: CAMPAIGN_SCENES (default 1000: the data set), CAMPAIGN_CLASSES (the stage's overlap classes,
-# e.g. Large,Small or all), CAMPAIGN_LR (default 5e-4), CAMPAIGN_VARIANT (a name: the stage runs in its own
-# folder and is not published when it ends, so that variants of one stage can run side by side and the
-# better one on validation be published with `CAMPAIGN_VARIANT=NAME train_campaign.sh NETWORK publish`).
+# e.g. Large,Small or all), CAMPAIGN_NONE_SHARE (None pairs left out until they are this share of the
+# training pairs, e.g. 0.15; default: all, a third), CAMPAIGN_LR (default 5e-4), CAMPAIGN_VARIANT (a name:
+# the stage runs in its own folder and is not published when it ends, so that variants of one stage can
+# run side by side and the better one on validation be published with
+# `CAMPAIGN_VARIANT=NAME train_campaign.sh NETWORK publish`).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 usage() { echo "usage: $0 cascade_bins|cascade_quaternion|cascade_match|densecorrvol STEPS|publish [THREADS]" >&2; exit 2; }
@@ -95,11 +97,12 @@ classes=all
 [[ $stage == 1 ]] && classes=Large,Small
 classes=${CAMPAIGN_CLASSES:-$classes}
 lr=${CAMPAIGN_LR:-5e-4}
-echo "[train_campaign] $network stage $stage${variant:+ ($variant)}: $steps steps on $classes pairs, lr $lr (log: $T/train.log)"
+none_share=${CAMPAIGN_NONE_SHARE:--1}
+echo "[train_campaign] $network stage $stage${variant:+ ($variant)}: $steps steps on $classes pairs (None share $none_share), lr $lr (log: $T/train.log)"
 OMP_NUM_THREADS=$threads OMP_WAIT_POLICY=passive nice -n 5 "$X" rotation_model_trainer "${model[@]}" "${init[@]}" \
   --train_manifest "$P/r${scenes}_train/pairs.csv,$P/real_train/pairs.csv" \
   --val_manifest "$P/r${scenes}_val/pairs.csv" --max_val_pairs 600 \
-  --overlap_classes "$classes" --steps "$steps" --learning_rate "$lr" --warmup_steps 200 \
+  --overlap_classes "$classes" --none_share "$none_share" --steps "$steps" --learning_rate "$lr" --warmup_steps 200 \
   --decay_start_fraction 0.5 --final_lr_fraction 0.05 --appearance_augmentation 1 --precision bf16 \
   --channels_last 1 --checkpoint_every 250 --validate_every 500 --log_every 50 --seed "$stage" \
   --num_threads "$threads" --output_path "$T/out.pt" >>"$T/train.log" 2>&1

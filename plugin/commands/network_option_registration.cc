@@ -101,6 +101,8 @@ void AddTrainingRunOptions(colmap::OptionManager& options, TrainingRunOptions* t
   options.AddDefaultOption("init_backbone_weights", &training->init_backbone_weights,
                            "start the backbone from these weights' (e.g. DenseCorrVol's) where names and shapes match");
   options.AddDefaultOption("overlap_classes", &training->overlap_classes, "all, or e.g. Large,Small");
+  options.AddDefaultOption("none_share", &training->none_share,
+                           "leave None pairs out until they are this share of the training pairs; -1: all");
   options.AddDefaultOption("steps", &training->training.steps);
   options.AddDefaultOption("batch_size", &training->training.batch_size);
   options.AddDefaultOption("learning_rate", &training->training.learning_rate);

@@ -1,5 +1,6 @@
 // The trainer command's pieces: manifests concatenated, overlap classes kept, and the options checked
 // before any file is read.
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -41,6 +42,42 @@ TEST(TrainingRun, ManifestsConcatenateAndClassesFilter) {
   EXPECT_THROW(KeepOverlapClasses(all, "Large,Huge"), std::invalid_argument);
 }
 
+TEST(TrainingRun, NoneShareLeavesOutNonePairsOnly) {
+  std::vector<PairRecord> pairs;
+  for (int i = 0; i < 30; ++i) {
+    const OverlapClass overlap = i % 3 == 0   ? OverlapClass::kLarge
+                                 : i % 3 == 1 ? OverlapClass::kSmall
+                                              : OverlapClass::kNone;
+    pairs.push_back(PairOfClass(overlap,
+                                overlap == OverlapClass::kLarge   ? 20
+                                : overlap == OverlapClass::kSmall ? 60
+                                                                  : 150,
+                                "pair_" + std::to_string(i)));
+  }
+  const auto none_count = [](const std::vector<PairRecord>& kept) {
+    return std::count_if(kept.begin(), kept.end(),
+                         [](const PairRecord& p) { return p.overlap == OverlapClass::kNone; });
+  };
+  EXPECT_EQ(LimitNoneShare(pairs, -1, 1).size(), 30u);
+  EXPECT_EQ(LimitNoneShare(pairs, 0.5, 1).size(), 30u);  // a third already: nothing to leave out
+  EXPECT_EQ(none_count(LimitNoneShare(pairs, 0, 1)), 0);
+  const std::vector<PairRecord> kept = LimitNoneShare(pairs, 0.15, 7);
+  // 20 overlapping pairs: at most floor(0.15 * 20 / 0.85) = 3 None pairs keep the share <= 15 %.
+  ASSERT_EQ(kept.size(), 23u);
+  EXPECT_EQ(none_count(kept), 3);
+  std::vector<std::string> order;
+  for (const PairRecord& p : kept) order.push_back(p.pair_id);
+  EXPECT_TRUE(std::is_sorted(order.begin(), order.end(), [](const std::string& a, const std::string& b) {
+    return std::stoi(a.substr(5)) < std::stoi(b.substr(5));
+  }));
+  std::vector<std::string> other_seed;
+  for (const PairRecord& p : LimitNoneShare(pairs, 0.15, 8)) other_seed.push_back(p.pair_id);
+  EXPECT_NE(order, other_seed);  // the subset is the seed's
+  std::vector<std::string> same_seed;
+  for (const PairRecord& p : LimitNoneShare(pairs, 0.15, 7)) same_seed.push_back(p.pair_id);
+  EXPECT_EQ(order, same_seed);
+}
+
 TEST(TrainingRun, AnOutputThatIsAnInputIsRefusedAndTheInputKept) {
   const std::filesystem::path folder = testing::ScratchFolder("training_run_output_is_input");
   const std::string manifest = (folder / "pairs.csv").string(), weights = (folder / "init.pt").string();
@@ -71,6 +108,9 @@ TEST(TrainingRun, OptionsAreCheckedBeforeAnyFileIsRead) {
   options = TrainingRunOptions();
   options.training.final_lr_fraction = 2.0;
   testing::ExpectErrorMentions([&] { options.Check(); }, {"--final_lr_fraction"});
+  options = TrainingRunOptions();
+  options.none_share = 1.5;
+  testing::ExpectErrorMentions([&] { options.Check(); }, {"--none_share", "1.5"});
 }
 
 }  // namespace
