@@ -46,10 +46,10 @@ RotationNetworkImpl::RotationNetworkImpl(const RotationNetworkConfig& network_co
   backbone = register_module("backbone", ResUNetBackbone(config));
   projection = register_module(
       "projection", torch::nn::Conv2d(torch::nn::Conv2dOptions(config.feature_channels, config.model_dim, 1)));
-  positional_encoding = register_module(
-      "positional_encoding", LearnedPositionalEncoding2d(config.FeatureSize(), config.FeatureSize(), config.model_dim,
-                                                         config.positional_init == "sinusoid",
-                                                         config.positional_init_scale));
+  positional_encoding =
+      register_module("positional_encoding",
+                      LearnedPositionalEncoding2d(config.FeatureSize(), config.FeatureSize(), config.model_dim,
+                                                  config.positional_init == "sinusoid", config.positional_init_scale));
   decoder0 = register_module("decoder0", Decoder(config, config.decoder0_layers));
   if (config.match_displacement) {
     match_embedding = register_module("match_embedding", torch::nn::Linear(3 * config.num_heads, config.model_dim));
@@ -105,14 +105,19 @@ torch::Tensor RotationNetworkImpl::PairHead(const torch::Tensor& tokens1, const 
 }
 
 torch::Tensor RotationNetworkImpl::PairOutput(const torch::Tensor& input_tokens1, const torch::Tensor& input_tokens2,
-                                              bool masked_encoder) {
+                                              bool masked_encoder, const torch::Tensor& stop_matching_gradient) {
   // LibTorch 1.13's CPU LayerNorm has no kernel for bf16 input with fp32 weights, and autocast does not cast
   // for it: under bf16 autocast only the backbone runs in bf16, these stages in their weights' type (fp32,
   // or bf16 after CastPairStagesTo for inference).
   const AutocastGuard fp32(Precision::kFloat32);
   const torch::ScalarType dtype = image_identity.scalar_type();  // kFloat32 unless CastPairStagesTo
   const torch::Tensor tokens1 = input_tokens1.to(dtype), tokens2 = input_tokens2.to(dtype);
-  const auto [decoded1, decoded2] = DecodeAgainstEachOther(tokens1, tokens2);
+  auto [decoded1, decoded2] = DecodeAgainstEachOther(tokens1, tokens2);
+  if (stop_matching_gradient.defined()) {
+    const torch::Tensor stop = stop_matching_gradient.view({1, -1, 1});
+    decoded1 = torch::where(stop, decoded1.detach(), decoded1);
+    decoded2 = torch::where(stop, decoded2.detach(), decoded2);
+  }
   torch::Tensor encoded;
   if (masked_encoder) {
     encoded = encoder->ForwardMasked(torch::cat({decoded1, decoded2}, 0), config.TokensPerImage());
@@ -129,8 +134,9 @@ torch::Tensor RotationNetworkImpl::PairOutput(const torch::Tensor& input_tokens1
   return raw / raw.norm(2, 1, true).clamp_min(1e-12);
 }
 
-torch::Tensor RotationNetworkImpl::ForwardOutput(const torch::Tensor& images1, const torch::Tensor& images2) {
-  return PairOutput(Embed(images1), Embed(images2));
+torch::Tensor RotationNetworkImpl::ForwardOutput(const torch::Tensor& images1, const torch::Tensor& images2,
+                                                 const torch::Tensor& stop_matching_gradient) {
+  return PairOutput(Embed(images1), Embed(images2), /*masked_encoder=*/false, stop_matching_gradient);
 }
 
 torch::Tensor RotationNetworkImpl::forward(const torch::Tensor& images1, const torch::Tensor& images2) {
@@ -139,8 +145,8 @@ torch::Tensor RotationNetworkImpl::forward(const torch::Tensor& images1, const t
 
 void RotationNetworkImpl::CastPairStagesTo(torch::ScalarType dtype) {
   torch::NoGradGuard no_grad;
-  std::vector<torch::nn::Module*> stages = {decoder0.get(), encoder.get(), query_embedding.get(), decoder1.get(),
-                                            decoder2.get(), head1.get(),   head2.get()};
+  std::vector<torch::nn::Module*> stages = {
+      decoder0.get(), encoder.get(), query_embedding.get(), decoder1.get(), decoder2.get(), head1.get(), head2.get()};
   if (match_embedding) stages.push_back(match_embedding.get());
   for (torch::nn::Module* stage : stages) {
     for (const auto& module : stage->modules()) {

@@ -36,8 +36,13 @@ struct RotationNetworkImpl : torch::nn::Module {
   torch::Tensor PairHead(const torch::Tensor& tokens1, const torch::Tensor& tokens2, bool masked_encoder = false);
   // What the head computes before decoding, as the loss takes it: (B, 4) unit quaternions, or (B, 3,
   // angle_bins) logits of (yaw2 - yaw1, pitch1, pitch2).
-  torch::Tensor PairOutput(const torch::Tensor& tokens1, const torch::Tensor& tokens2, bool masked_encoder = false);
-  torch::Tensor ForwardOutput(const torch::Tensor& images1, const torch::Tensor& images2);
+  // `stop_matching_gradient`, for training: (B) bool; the samples it marks pass no gradient back through
+  // Decoder-0's output, so they train the encoder, the cascade and the head but not the matching (backbone,
+  // projection, positions, Decoder-0). The forward values are the same.
+  torch::Tensor PairOutput(const torch::Tensor& tokens1, const torch::Tensor& tokens2, bool masked_encoder = false,
+                           const torch::Tensor& stop_matching_gradient = {});
+  torch::Tensor ForwardOutput(const torch::Tensor& images1, const torch::Tensor& images2,
+                              const torch::Tensor& stop_matching_gradient = {});
   torch::Tensor forward(const torch::Tensor& images1, const torch::Tensor& images2);  // (B, 4) quaternions
   // Decoder-0 in both directions plus the image identities: the tokens the encoder reads, (N, B, D) each.
   std::pair<torch::Tensor, torch::Tensor> DecodeAgainstEachOther(const torch::Tensor& tokens1,
@@ -61,7 +66,7 @@ struct RotationNetworkImpl : torch::nn::Module {
   LearnedPositionalEncoding2d positional_encoding{nullptr};
   torch::nn::TransformerDecoder decoder0{nullptr};
   torch::nn::Linear match_embedding{nullptr};  // with config.match_displacement: (heads x 3) -> D
-  torch::Tensor image_identity;  // learned, (2, 1, 1, D): added to image 1's and image 2's decoded tokens
+  torch::Tensor image_identity;                // learned, (2, 1, 1, D): added to image 1's and image 2's decoded tokens
   CrossImageEncoder encoder{nullptr};
   torch::Tensor quaternion_query;  // learned, (1, 1, 4)
   torch::nn::Linear query_embedding{nullptr};

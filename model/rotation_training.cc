@@ -324,9 +324,22 @@ torch::Tensor PredictPairs(RotationNetwork& network, const PairDataset& data, in
 
 torch::Tensor CascadedAttentionTrainee::Loss(const torch::Tensor& images1, const torch::Tensor& images2,
                                              const torch::Tensor& cam2_from_cam1, const torch::Tensor& views_deg) {
-  const torch::Tensor output = network_->ForwardOutput(images1, images2);
+  const torch::Tensor output = network_->ForwardOutput(
+      images1, images2, none_pairs_train_matching_ ? torch::Tensor() : IsNoneOverlap(cam2_from_cam1));
   if (network_->config.UsesYawPitchBins()) return YawPitchBinsLoss(output, views_deg);
   return SignInvariantQuaternionLoss(output, cam2_from_cam1);
+}
+
+torch::Tensor IsNoneOverlap(const torch::Tensor& cam2_from_cam1) {
+  const torch::Tensor q = cam2_from_cam1.to(torch::kDouble).contiguous();
+  torch::Tensor none = torch::zeros({q.size(0)}, torch::kBool);
+  for (int64_t k = 0; k < q.size(0); ++k) {
+    const QuaternionWxyz rotation(q[k][0].item<double>(), q[k][1].item<double>(), q[k][2].item<double>(),
+                                  q[k][3].item<double>());
+    none[k] = OverlapClassFromAngleDeg(RotationAngleDeg(RotationMatrixFromQuaternion(rotation.normalized()))) ==
+              OverlapClass::kNone;
+  }
+  return none;
 }
 
 torch::Tensor CascadedAttentionTrainee::Predict(const torch::Tensor& images1, const torch::Tensor& images2) {

@@ -99,10 +99,13 @@ class NetworkTrainee : public TrainableNetwork {
   Network network_;
 };
 
-// The cascaded-attention network: the sign-invariant quaternion L2 loss.
+// The cascaded-attention network: the sign-invariant quaternion L2 loss. Without
+// `none_pairs_train_matching`, the None pairs of a batch (by their true angle) train everything after
+// Decoder-0 but not the matching before it (RotationNetworkImpl::PairOutput).
 class CascadedAttentionTrainee : public NetworkTrainee<RotationNetwork> {
  public:
-  using NetworkTrainee::NetworkTrainee;
+  explicit CascadedAttentionTrainee(RotationNetwork network, bool none_pairs_train_matching = true)
+      : NetworkTrainee(std::move(network)), none_pairs_train_matching_(none_pairs_train_matching) {}
   torch::Tensor Loss(const torch::Tensor& images1, const torch::Tensor& images2, const torch::Tensor& cam2_from_cam1,
                      const torch::Tensor& views_deg) override;
   torch::Tensor Predict(const torch::Tensor& images1, const torch::Tensor& images2) override;
@@ -110,7 +113,13 @@ class CascadedAttentionTrainee : public NetworkTrainee<RotationNetwork> {
   // Whether the cross-image attention finds corresponding tokens (model/attention_correspondence.h), on
   // the overlapping validation pairs.
   std::string ValidationDiagnostics(const PairDataset& val) override;
+
+ private:
+  bool none_pairs_train_matching_;
 };
+
+// (B) bool: which of the quaternions (B, 4) turn by more than the None class's least angle.
+torch::Tensor IsNoneOverlap(const torch::Tensor& cam2_from_cam1);
 
 // The DenseCorrVol baseline: three angle cross-entropies on the views, bin decoding.
 class DenseCorrVolTrainee : public NetworkTrainee<DenseCorrVolNetwork> {

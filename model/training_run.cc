@@ -58,7 +58,8 @@ Trainee MakeCascadedAttentionTrainee(const TrainingRunOptions& options) {
     std::cout << "[rotation_model_trainer] backbone from " << options.init_backbone_weights << ": " << count.copied
               << " tensors copied, " << count.skipped << " left as initialized" << std::endl;
   }
-  return {std::make_unique<CascadedAttentionTrainee>(network), network->config.image_size, init_sidecar};
+  return {std::make_unique<CascadedAttentionTrainee>(network, options.none_pairs_train_matching),
+          network->config.image_size, init_sidecar};
 }
 
 Trainee MakeDenseCorrVolTrainee(const TrainingRunOptions& options) {
@@ -88,7 +89,8 @@ nlohmann::json TrainingStages(const nlohmann::json& init_sidecar, const std::str
   stages.push_back({{"command", command_line},
                     {"steps_used", options.training.steps},
                     {"overlap_classes", options.overlap_classes},
-                    {"none_share", options.none_share}});
+                    {"none_share", options.none_share},
+                    {"none_pairs_train_matching", options.none_pairs_train_matching}});
   return stages;
 }
 
@@ -115,6 +117,9 @@ void TrainingRunOptions::Check() const {
   }
   if (architecture == "densecorrvol" && !init_backbone_weights.empty()) {
     throw std::invalid_argument("--init_backbone_weights is for cascaded_attention");
+  }
+  if (architecture == "densecorrvol" && !none_pairs_train_matching) {
+    throw std::invalid_argument("--none_pairs_train_matching 0 is for cascaded_attention");
   }
   if (architecture == "densecorrvol") {
     DenseCorrVolConfig::FromPreset(preset).Check();
@@ -188,7 +193,8 @@ TrainingResult RunTrainingStage(const std::string& train_manifest, const std::st
   training.sidecar = {{"training_command", command_line},
                       {"train_manifest_digest", ManifestsDigest(train_manifest)},
                       {"overlap_classes", options.overlap_classes},
-                      {"none_share", options.none_share}};
+                      {"none_share", options.none_share},
+                      {"none_pairs_train_matching", options.none_pairs_train_matching}};
   Trainee trainee = MakeTrainee(options);
   training.sidecar["training_stages"] = TrainingStages(trainee.init_sidecar, command_line, options);
   const int size = trainee.image_size;

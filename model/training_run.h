@@ -25,6 +25,9 @@ struct TrainingRunOptions {
   // The share of None pairs among the training pairs: None pairs are left out (a random subset, a function
   // of the seed) until they are this fraction; -1 keeps the manifests' mix. It cannot add None pairs.
   double none_share = -1.0;
+  // cascaded_attention: false lets None pairs train everything after Decoder-0 but not the matching before
+  // it (CascadedAttentionTrainee).
+  bool none_pairs_train_matching = true;
   std::string init_weights;  // start from these weights (same architecture)
   // Start the backbone from these weights' (either architecture) where tensor names and shapes match.
   std::string init_backbone_weights;

@@ -103,6 +103,8 @@ void AddTrainingRunOptions(colmap::OptionManager& options, TrainingRunOptions* t
   options.AddDefaultOption("overlap_classes", &training->overlap_classes, "all, or e.g. Large,Small");
   options.AddDefaultOption("none_share", &training->none_share,
                            "leave None pairs out until they are this share of the training pairs; -1: all");
+  options.AddDefaultOption("none_pairs_train_matching", &training->none_pairs_train_matching,
+                           "cascaded_attention, 0: None pairs train only what follows Decoder-0");
   options.AddDefaultOption("steps", &training->training.steps);
   options.AddDefaultOption("batch_size", &training->training.batch_size);
   options.AddDefaultOption("learning_rate", &training->training.learning_rate);

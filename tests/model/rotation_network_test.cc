@@ -3,6 +3,7 @@
 // reaches every parameter (the released code never gave its transformers to the optimizer).
 #include "model/rotation_network.h"
 
+#include <array>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -134,7 +135,8 @@ TEST(RotationNetwork, MatchDisplacementLeavesDecoderZeroAsLibTorchComputesIt) {
   torch::NoGradGuard no_grad;
   network->match_embedding->weight.zero_();
   network->match_embedding->bias.zero_();
-  const torch::Tensor tokens1 = torch::randn({16, 3, config.model_dim}), tokens2 = torch::randn({16, 3, config.model_dim});
+  const torch::Tensor tokens1 = torch::randn({16, 3, config.model_dim}),
+                      tokens2 = torch::randn({16, 3, config.model_dim});
   EXPECT_LT((network->Decode0(tokens1, tokens2) - network->decoder0(tokens1, tokens2)).abs().max().item<double>(),
             1e-5);
   // And the embedded displacement is added: with it, the output changes.
@@ -263,6 +265,38 @@ TEST(RotationNetwork, ImageIdentityEmbeddingMakesTheOrderOfThePairMatter) {
   // Without it the network is exactly symmetric (as the released code is): it could not tell R from R^-1.
   network->image_identity.zero_();
   EXPECT_LT(swap_effect(), 1e-3);
+}
+
+TEST(RotationNetwork, StoppedSamplesTrainTheCascadeButNotTheMatching) {
+  torch::manual_seed(4);
+  RotationNetwork network(RotationNetworkConfig::FromSpec("compact:match_displacement=true"));
+  network->train();
+  torch::manual_seed(5);  // one dropout draw for both forwards
+  const torch::Tensor a = torch::randn({2, 3, 128, 128}), b = torch::randn({2, 3, 128, 128});
+  const torch::Tensor stop = torch::tensor({true, false});
+  torch::manual_seed(6);
+  const torch::Tensor plain = network->ForwardOutput(a, b);
+  torch::manual_seed(6);
+  const torch::Tensor stopped = network->ForwardOutput(a, b, stop);
+  EXPECT_TRUE(torch::equal(plain, stopped));     // the same values; only the gradient differs
+  const auto gradient_norms = [&](int sample) {  // backbone, Decoder-0, head: of sample's output alone
+    network->zero_grad();
+    torch::manual_seed(6);
+    network->ForwardOutput(a, b, stop)[sample].sum().backward();
+    const auto norm = [](const torch::nn::Module& module) {
+      double total = 0;
+      for (const auto& p : module.parameters()) total += p.grad().defined() ? p.grad().norm().item<double>() : 0.0;
+      return total;
+    };
+    return std::array<double, 3>{norm(*network->backbone), norm(*network->decoder0), norm(*network->head2)};
+  };
+  const std::array<double, 3> of_stopped = gradient_norms(0), of_plain = gradient_norms(1);
+  EXPECT_EQ(of_stopped[0], 0.0);
+  EXPECT_EQ(of_stopped[1], 0.0);
+  EXPECT_GT(of_stopped[2], 0.0);
+  EXPECT_GT(of_plain[0], 0.0);
+  EXPECT_GT(of_plain[1], 0.0);
+  EXPECT_GT(of_plain[2], 0.0);
 }
 
 TEST(RotationNetwork, PaperPresetPredictsUnitQuaternions) {

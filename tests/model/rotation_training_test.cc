@@ -1,5 +1,6 @@
 // Training resumes from a checkpoint exactly where it stopped; the learning-rate schedule; bf16 autocast
 // and channels-last against fp32.
+#include <cmath>
 #include <filesystem>
 #include <numeric>
 
@@ -44,6 +45,18 @@ TEST(RotationTraining, ResumingFromACheckpointContinuesExactly) {
     EXPECT_TRUE(torch::allclose(parameter.value(), expected[parameter.key()], 1e-6, 1e-7)) << parameter.key();
   }
   EXPECT_TRUE(fs::exists(folder / "checkpoints/log.csv"));
+}
+
+TEST(RotationTraining, NonePairsAreThoseTurnedByMoreThanNinetyDegrees) {
+  std::vector<float> rows;
+  for (const double angle_deg : {30.0, 89.0, 91.0, 179.0}) {
+    const double half = angle_deg * M_PI / 360.0;
+    rows.insert(rows.end(), {static_cast<float>(std::cos(half)), 0.f, static_cast<float>(std::sin(half)), 0.f});
+  }
+  const torch::Tensor q = torch::tensor(rows).view({4, 4});
+  const torch::Tensor expected = torch::tensor({false, false, true, true});
+  EXPECT_TRUE(torch::equal(IsNoneOverlap(q), expected));
+  EXPECT_TRUE(torch::equal(IsNoneOverlap(-q), expected));  // q and -q are one rotation
 }
 
 TEST(RotationTraining, LearningRateWarmsUpStaysFlatThenDecays) {
