@@ -4,6 +4,8 @@
     training_curve.py append LOG.csv CURVE.csv --stage K --batch B   the stage's validation rows, replacing
                                                                     earlier rows of stage K
     training_curve.py plot CURVE.csv OUT.png                         median, % <= 10 and % <= 30 per class
+    training_curve.py compare OUT.png --batch B LABEL=LOG.csv ...    variants of one stage side by side:
+                                                                    Large and Small medians, None % <= 30
 
 LOG.csv is a trainer checkpoint folder's log.csv; CURVE.csv has one row per validation: the stage, the step
 in it, the pair-steps of the whole campaign (every earlier stage's steps times its batch), and the metrics.
@@ -80,6 +82,37 @@ def plot(curve_path, png_path):
     print(f"[training_curve] {png_path}")
 
 
+def compare(png_path, variants, batch):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    curves = []
+    for variant in variants:
+        label, sep, path = variant.partition("=")
+        rows = [r for r in read_rows(path) if r.get("val_loss")]
+        if not sep or not rows:
+            sys.exit(f"{variant}: expected LABEL=LOG.csv with validation rows")
+        curves.append((label, rows))
+    panels = [("val_median_large_deg", "Large: validation median, deg"),
+              ("val_median_small_deg", "Small: validation median, deg"),
+              ("val_within30_none_percent", "None: % of pairs within 30 deg")]
+    figure, axes = plt.subplots(1, 3, figsize=(13, 3.8))
+    for axis, (field, title) in zip(axes, panels):
+        for label, rows in curves:
+            axis.plot([int(r["step"]) * batch / 1000 for r in rows], [float(r[field]) for r in rows], marker=".",
+                      label=label)
+        axis.set_title(title, fontsize=10)
+        axis.set_xlabel("thousand pair-steps in the stage")
+        axis.grid(alpha=0.3)
+    axes[0].legend(fontsize=8)
+    figure.tight_layout()
+    partial = png_path + ".tmp.png"
+    figure.savefig(partial, dpi=90)
+    os.replace(partial, png_path)
+    print(f"[training_curve] {png_path}: {len(curves)} variants")
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = parser.add_subparsers(dest="command", required=True)
@@ -91,9 +124,15 @@ def main():
     p = sub.add_parser("plot")
     p.add_argument("curve")
     p.add_argument("png")
+    c = sub.add_parser("compare")
+    c.add_argument("png")
+    c.add_argument("variants", nargs="+", metavar="LABEL=LOG.csv")
+    c.add_argument("--batch", type=int, required=True)
     args = parser.parse_args()
     if args.command == "append":
         append(args.log, args.curve, args.stage, args.batch)
+    elif args.command == "compare":
+        compare(args.png, args.variants, args.batch)
     else:
         plot(args.curve, args.png)
     return 0
