@@ -47,11 +47,22 @@ def append(log_path, curve_path, stage, batch):
     print(f"[training_curve] {curve_path}: {len(rows)} rows, {rows[-1]['pair_steps']} pair-steps")
 
 
-def plot(curve_path, png_path):
+def pyplot():
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    return plt
 
+
+def save(figure, png_path):  # through a temporary file, so that a failed write leaves the old picture
+    figure.tight_layout()
+    partial = png_path + ".tmp.png"
+    figure.savefig(partial, dpi=90)
+    os.replace(partial, png_path)
+
+
+def plot(curve_path, png_path):
+    plt = pyplot()
     rows = read_rows(curve_path)
     if not rows:
         sys.exit(f"{curve_path}: no rows")
@@ -75,18 +86,12 @@ def plot(curve_path, png_path):
     name = os.path.splitext(os.path.basename(curve_path))[0]
     stages = int(rows[-1]["stage"])
     figure.suptitle(f"{name}: {x[-1]:.0f}k pair-steps in {stages} stage{'s' if stages > 1 else ''}", fontsize=11)
-    figure.tight_layout()
-    partial = png_path + ".tmp.png"
-    figure.savefig(partial, dpi=90)
-    os.replace(partial, png_path)
+    save(figure, png_path)
     print(f"[training_curve] {png_path}")
 
 
 def compare(png_path, variants, batch):
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+    plt = pyplot()
     curves = []
     for variant in variants:
         label, sep, path = variant.partition("=")
@@ -106,10 +111,7 @@ def compare(png_path, variants, batch):
         axis.set_xlabel("thousand pair-steps in the stage")
         axis.grid(alpha=0.3)
     axes[0].legend(fontsize=8)
-    figure.tight_layout()
-    partial = png_path + ".tmp.png"
-    figure.savefig(partial, dpi=90)
-    os.replace(partial, png_path)
+    save(figure, png_path)
     print(f"[training_curve] {png_path}: {len(curves)} variants")
 
 
