@@ -8,11 +8,13 @@ add_library(colmapx_model
   cube_map.cc
   dense_correlation_config.cc
   dense_correlation_network.cc
+  fast_dropout.cc
   image_io.cc
   image_pair_rotation.cc
   memory_reuse.cc
   method_comparison.cc
   mixed_precision.cc
+  multihead_attention.cc
   network_input.cc
   pair_manifest.cc
   panorama_crops.cc

@@ -2,6 +2,8 @@
 
 #include <limits>
 
+#include "model/fast_dropout.h"
+#include "model/multihead_attention.h"
 #include "model/transformer_layers.h"
 
 namespace colmapx {
@@ -20,30 +22,29 @@ CrossImageEncoderLayerImpl::CrossImageEncoderLayerImpl(int model_dim, int num_he
 }
 
 torch::Tensor CrossImageEncoderLayerImpl::AfterAttention(const torch::Tensor& tokens, const torch::Tensor& attended) {
-  const torch::Tensor x = LayerNormInFloat(*norm1, tokens + dropout_attention(attended));
-  return LayerNormInFloat(*norm2, x + dropout_out(linear2(dropout_ffn(torch::relu(linear1(x))))));
+  const torch::Tensor x = LayerNormInFloat(*norm1, tokens + FastDropout(*dropout_attention, attended));
+  return LayerNormInFloat(*norm2,
+                          x + FastDropout(*dropout_out, linear2(FastDropout(*dropout_ffn, torch::relu(linear1(x))))));
 }
 
 std::pair<torch::Tensor, torch::Tensor> CrossImageEncoderLayerImpl::forward(const torch::Tensor& tokens1,
                                                                             const torch::Tensor& tokens2) {
-  const torch::Tensor attended1 =
-      std::get<0>(attention->forward(tokens1, tokens2, tokens2, torch::Tensor(), /*need_weights=*/false));
-  const torch::Tensor attended2 =
-      std::get<0>(attention->forward(tokens2, tokens1, tokens1, torch::Tensor(), /*need_weights=*/false));
+  const torch::Tensor attended1 = MultiheadAttentionForward(*attention, tokens1, tokens2).first;
+  const torch::Tensor attended2 = MultiheadAttentionForward(*attention, tokens2, tokens1).first;
   return {AfterAttention(tokens1, attended1), AfterAttention(tokens2, attended2)};
 }
 
 torch::Tensor CrossImageEncoderLayerImpl::ForwardMasked(const torch::Tensor& tokens,
                                                         const torch::Tensor& attention_mask) {
   const torch::Tensor attended =
-      std::get<0>(attention->forward(tokens, tokens, tokens, torch::Tensor(), /*need_weights=*/false, attention_mask));
+      MultiheadAttentionForward(*attention, tokens, tokens, AttentionWeights::kNone, attention_mask).first;
   return AfterAttention(tokens, attended);
 }
 
 std::pair<torch::Tensor, torch::Tensor> CrossImageEncoderLayerImpl::AttentionWeights(const torch::Tensor& tokens1,
                                                                                      const torch::Tensor& tokens2) {
-  return {std::get<1>(attention->forward(tokens1, tokens2, tokens2, torch::Tensor(), /*need_weights=*/true)),
-          std::get<1>(attention->forward(tokens2, tokens1, tokens1, torch::Tensor(), /*need_weights=*/true))};
+  return {MultiheadAttentionForward(*attention, tokens1, tokens2, AttentionWeights::kAveragedOverHeads).second,
+          MultiheadAttentionForward(*attention, tokens2, tokens1, AttentionWeights::kAveragedOverHeads).second};
 }
 
 CrossImageEncoderImpl::CrossImageEncoderImpl(int num_layers, int model_dim, int num_heads, int ffn_dim,

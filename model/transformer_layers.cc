@@ -1,17 +1,22 @@
 #include "model/transformer_layers.h"
 
+#include "model/fast_dropout.h"
+#include "model/multihead_attention.h"
+
 namespace colmapx {
 namespace {
 
 std::pair<torch::Tensor, torch::Tensor> DecoderLayerForward(torch::nn::TransformerDecoderLayerImpl& layer,
                                                             torch::Tensor x, const torch::Tensor& memory,
                                                             bool cross_attention_weights) {
-  const torch::Tensor self_attended = std::get<0>(layer.self_attn(x, x, x, torch::Tensor(), /*need_weights=*/false));
-  x = LayerNormInFloat(*layer.norm1, x + layer.dropout1(self_attended));
-  auto [attended, weights] = layer.multihead_attn(x, memory, memory, torch::Tensor(), cross_attention_weights,
-                                                  torch::Tensor(), /*average_attn_weights=*/false);
-  x = LayerNormInFloat(*layer.norm2, x + layer.dropout2(attended));
-  x = LayerNormInFloat(*layer.norm3, x + layer.dropout3(layer.linear2(layer.dropout(torch::relu(layer.linear1(x))))));
+  const torch::Tensor self_attended = MultiheadAttentionForward(*layer.self_attn, x, x).first;
+  x = LayerNormInFloat(*layer.norm1, x + FastDropout(*layer.dropout1, self_attended));
+  auto [attended, weights] = MultiheadAttentionForward(
+      *layer.multihead_attn, x, memory, cross_attention_weights ? AttentionWeights::kPerHead : AttentionWeights::kNone);
+  x = LayerNormInFloat(*layer.norm2, x + FastDropout(*layer.dropout2, attended));
+  x = LayerNormInFloat(
+      *layer.norm3,
+      x + FastDropout(*layer.dropout3, layer.linear2(FastDropout(*layer.dropout, torch::relu(layer.linear1(x))))));
   return {x, weights};
 }
 

@@ -27,9 +27,11 @@ add_executable(fast_tests
   model/cpu_kernels_test.cc
   model/cube_map_test.cc
   model/dense_correlation_network_test.cc
+  model/fast_dropout_test.cc
   model/image_io_test.cc
   model/memory_reuse_test.cc
   model/method_comparison_test.cc
+  model/multihead_attention_test.cc
   model/network_input_test.cc
   model/pair_manifest_test.cc
   model/panorama_crops_test.cc
@@ -148,5 +150,7 @@ add_executable(bench_rotation_network bench/bench_rotation_network.cc)
 target_link_libraries(bench_rotation_network PRIVATE colmapx_model)
 add_executable(bench_training_precision bench/bench_training_precision.cc)
 target_link_libraries(bench_training_precision PRIVATE colmapx_model)
+add_executable(bench_dropout bench/bench_dropout.cc)
+target_link_libraries(bench_dropout PRIVATE colmapx_model)
 add_executable(bench_python_comparison bench/bench_python_comparison.cc)
 target_link_libraries(bench_python_comparison PRIVATE colmapx_model)
