@@ -17,10 +17,20 @@ string(STRIP "${_colmap_output}" _colmap_output)
 string(REGEX REPLACE ".*\n" "" COLMAP_PREFIX "${_colmap_output}")
 message(STATUS "Patched COLMAP: ${COLMAP_PREFIX}")
 
+# One BLAS for the whole process: the generic libblas.so.3, which scripts/install_deps.sh points at
+# OpenBLAS. libceres-dev pulls in ATLAS; then Ceres' FindSuiteSparse finds it first and Debian's Ceres target
+# names it too, and ATLAS's Fortran BLAS (libf77blas), linked into an executable ahead of libblas.so.3,
+# answers every sgemm_, LibTorch's included: single-threaded, and training 1.7x slower (docs/training.md,
+# "Throughput"). Nothing here uses ATLAS's own symbols.
+set(BLA_VENDOR Generic)
+
 # The prefix changes with the patch series: never reuse a COLMAP_DIR cached by an earlier configure.
 unset(COLMAP_DIR CACHE)
 find_package(COLMAP REQUIRED CONFIG PATHS ${COLMAP_PREFIX}/share/colmap NO_DEFAULT_PATH)
 find_package(OpenMP REQUIRED)
+get_target_property(_ceres_link_libraries Ceres::ceres INTERFACE_LINK_LIBRARIES)
+list(FILTER _ceres_link_libraries EXCLUDE REGEX "/lib(f77blas|atlas)\\.so$")
+set_target_properties(Ceres::ceres PROPERTIES INTERFACE_LINK_LIBRARIES "${_ceres_link_libraries}")
 
 # An imported static library, so that CMake knows what libcolmap.a needs and orders the link line by it
 # (Ceres, for one, must come after it even when another target linked Ceres first).

@@ -1,7 +1,12 @@
 // COLMAP, LibTorch, OpenCV and Ceres in one process, as in the colmap-extended binary: one glog/gflags
 // (COLMAP initializes glog, LibTorch logs through the same library), one C++ ABI, and each library's
-// rotation code agreeing with the project's conventions.
+// rotation code agreeing with the project's conventions; and one BLAS, OpenBLAS, for all of them.
+#include <dlfcn.h>
+
+#include <climits>
+#include <cstdlib>
 #include <random>
+#include <string>
 
 #include <ceres/ceres.h>
 #include <ceres/rotation.h>
@@ -84,6 +89,26 @@ TEST(LinkedLibraries, ColmapTorchOpenCvAndCeresShareOneProcess) {
   ceres::Solve(options, &problem, &summary);
   // 1e-4 deg: the acos of the geodesic error cannot resolve less than about 1e-6 deg.
   EXPECT_LT(GeodesicErrorDeg(RotationMatrixFromAngleAxis(Eigen::Vector3d(estimate)), R), 1e-4) << summary.BriefReport();
+}
+
+// The file that the process's sgemm_ (LibTorch's fp32 matrix products) comes from, links resolved.
+std::string LibraryDefining(const char* symbol) {
+  void* address = dlsym(RTLD_DEFAULT, symbol);
+  Dl_info info;
+  if (address == nullptr || dladdr(address, &info) == 0 || info.dli_fname == nullptr) return "";
+  char resolved[PATH_MAX];
+  return realpath(info.dli_fname, resolved) != nullptr ? resolved : info.dli_fname;
+}
+
+TEST(LinkedLibraries, MatrixProductsRunOnOpenBlas) {
+  // ATLAS's single-threaded Fortran BLAS, linked ahead of libblas.so.3, made training 1.7x slower
+  // (cmake/PatchedColmap.cmake). libblas.so.3 is OpenBLAS where scripts/install_deps.sh set the alternative.
+  const torch::Tensor a = torch::rand({64, 64});
+  EXPECT_TRUE(torch::allclose(torch::mm(a, torch::eye(64)), a));
+  const std::string sgemm = LibraryDefining("sgemm_");
+  EXPECT_NE(sgemm.find("openblas"), std::string::npos)
+      << "sgemm_ comes from '" << sgemm << "'; run scripts/install_deps.sh and reconfigure the build";
+  EXPECT_EQ(sgemm.find("atlas"), std::string::npos) << sgemm;
 }
 
 }  // namespace
