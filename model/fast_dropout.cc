@@ -42,9 +42,10 @@ torch::Tensor DropoutMask(torch::IntArrayRef shape, double p, uint64_t seed) {
 
 torch::Tensor FastDropout(const torch::Tensor& input, double p, bool training) {
   if (!training || p == 0.0) return input;
+  if (!input.device().is_cpu()) return torch::dropout(input, p, training);  // the GPU's own kernel is fused
   const int64_t seed = torch::randint(std::numeric_limits<int64_t>::max(), {1}, torch::kInt64).item<int64_t>();
   const torch::Tensor mask = DropoutMask(input.sizes(), p, static_cast<uint64_t>(seed));
-  return input * mask.to(input.device(), input.scalar_type());
+  return input * mask.to(input.scalar_type());
 }
 
 torch::Tensor FastDropout(const torch::nn::DropoutImpl& dropout, const torch::Tensor& input) {

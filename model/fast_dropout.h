@@ -14,8 +14,8 @@ namespace colmapx {
 // Throws std::invalid_argument for p outside [0, 1).
 torch::Tensor DropoutMask(torch::IntArrayRef shape, double p, uint64_t seed);
 
-// input * DropoutMask(...) while training (the seed drawn from LibTorch's default generator, so that
-// torch::manual_seed makes it reproducible), else input itself.
+// input * DropoutMask(...) while training on the CPU (the seed drawn from LibTorch's default generator, so
+// that torch::manual_seed makes it reproducible), LibTorch's dropout on other devices, else input itself.
 torch::Tensor FastDropout(const torch::Tensor& input, double p, bool training);
 
 // `dropout`'s probability and training mode, the mask drawn here.
