@@ -1,5 +1,6 @@
 #include "model/fast_dropout.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
