@@ -2,6 +2,7 @@
 # the standard library only.
 add_library(colmapx_common
   atomic_file.cc
+  comma_list.cc
   file_checks.cc
   file_digest.cc
   name_order.cc

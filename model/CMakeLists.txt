@@ -32,6 +32,7 @@ add_library(colmapx_model
   rotation_network_config.cc
   rotation_training.cc
   rotation_weights.cc
+  weights_averaging.cc
   weights_sidecar.cc
   shipped_weights.cc
   sift_rotation_baseline.cc

@@ -10,6 +10,7 @@
 #include <torch/torch.h>
 
 #include "common/atomic_file.h"
+#include "common/comma_list.h"
 #include "common/file_checks.h"
 #include "common/file_digest.h"
 #include "common/option_checks.h"
@@ -68,8 +69,7 @@ std::vector<MethodPredictions> PredictWithEveryMethod(const std::vector<PairReco
   if (!network_weights.empty()) {
     methods.push_back(PredictWithNetwork(network_weights, pairs, PrecisionFromName(options.precision)));
   }
-  std::stringstream names(options.comparison_methods);
-  for (std::string name; std::getline(names, name, ',');) {
+  for (const std::string& name : SplitCommas(options.comparison_methods)) {
     if (name == "sift") {
       methods.push_back(PredictWithSift(pairs, options.crop_fov_deg));
     } else if (name == "densecorrvol") {
@@ -146,8 +146,7 @@ void MethodComparisonOptions::Check() const {
   if (!calibrate && !calibrated_weights_path.empty()) {
     throw std::invalid_argument("--calibrated_weights_path is only written with --calibrate 1");
   }
-  std::stringstream names(comparison_methods);
-  for (std::string name; std::getline(names, name, ',');) {
+  for (const std::string& name : SplitCommas(comparison_methods)) {
     if (!IsComparisonMethod(name)) {
       throw std::invalid_argument("--baselines: unknown comparison method '" + name +
                                   "' (available: " + kComparisonMethodNames + ")");

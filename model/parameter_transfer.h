@@ -3,6 +3,8 @@
 // another: all but the output convolution when their feature widths differ).
 #pragma once
 
+#include <vector>
+
 #include <torch/torch.h>
 
 namespace colmapx {
@@ -18,5 +20,11 @@ struct TransferCount {
 
 // The parameters and buffers of `to` whose name and shape match one of `from`, copied.
 TransferCount CopyMatchingTensors(const torch::nn::Module& from, torch::nn::Module& to);
+
+// Every parameter and floating-point buffer of `to` set to sum_i fractions[i] * the same-named tensor of
+// from[i] (computed in double precision); integer buffers (batch counters) are copied from from[0]. Throws
+// std::invalid_argument when the counts differ or a tensor is missing or of another shape in a source.
+void AverageParametersAndBuffers(const std::vector<const torch::nn::Module*>& from, const std::vector<double>& fractions,
+                                 torch::nn::Module& to);
 
 }  // namespace colmapx

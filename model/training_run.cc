@@ -4,11 +4,11 @@
 #include <cmath>
 #include <iostream>
 #include <random>
-#include <sstream>
 #include <stdexcept>
 
 #include <torch/torch.h>
 
+#include "common/comma_list.h"
 #include "common/file_checks.h"
 #include "common/file_digest.h"
 #include "common/option_checks.h"
@@ -18,13 +18,6 @@
 
 namespace colmapx {
 namespace {
-
-std::vector<std::string> SplitCommas(const std::string& text) {
-  std::vector<std::string> parts;
-  std::stringstream stream(text);
-  for (std::string part; std::getline(stream, part, ',');) parts.push_back(part);
-  return parts;
-}
 
 std::string ManifestsDigest(const std::string& comma_separated_paths) {
   std::string digest;

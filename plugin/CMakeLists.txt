@@ -42,6 +42,7 @@ add_library(colmapx_plugin_networks
   commands/bridged_reconstructor_command.cc
   commands/panorama_pair_generator_command.cc
   commands/rotation_estimator_command.cc
+  commands/rotation_model_averager_command.cc
   commands/rotation_model_evaluator_command.cc
   commands/rotation_model_trainer_command.cc
   commands/rotation_prior_estimator_command.cc

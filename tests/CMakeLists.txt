@@ -48,6 +48,7 @@ add_executable(fast_tests
   model/sift_rotation_baseline_test.cc
   model/sigma_calibration_command_test.cc
   model/training_run_test.cc
+  model/weights_averaging_test.cc
   model/yaw_pitch_bins_test.cc
   plugin/command_line_test.cc
   plugin/linked_libraries_test.cc

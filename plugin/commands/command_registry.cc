@@ -49,6 +49,7 @@ const std::vector<PluginCommand>& PluginCommands() {
       {"prior_pair_selector", &RunPriorPairSelector},
       {"rotation_averager", &RunRotationAverager},
       {"rotation_estimator", nullptr},
+      {"rotation_model_averager", nullptr},
       {"rotation_model_evaluator", nullptr},
       {"rotation_model_trainer", nullptr},
       {"rotation_prior_estimator", nullptr},

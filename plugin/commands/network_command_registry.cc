@@ -27,6 +27,7 @@ void RegisterPluginCommandsWithNetworks() {
       {"bridged_reconstructor", &WithLibTorchSettings<RunBridgedReconstructor>},
       {"panorama_pair_generator", &RunPanoramaPairGenerator},
       {"rotation_estimator", &WithLibTorchSettings<RunRotationEstimator>},
+      {"rotation_model_averager", &WithLibTorchSettings<RunRotationModelAverager>},
       {"rotation_model_evaluator", &WithLibTorchSettings<RunRotationModelEvaluator>},
       {"rotation_model_trainer", &WithLibTorchSettings<RunRotationModelTrainer>},
       {"rotation_prior_estimator", &WithLibTorchSettings<RunRotationPriorEstimator>},

@@ -15,6 +15,7 @@ int RunAttentionMapRenderer(int argc, char** argv);
 int RunBridgedReconstructor(int argc, char** argv);
 int RunPanoramaPairGenerator(int argc, char** argv);
 int RunRotationEstimator(int argc, char** argv);
+int RunRotationModelAverager(int argc, char** argv);
 int RunRotationModelEvaluator(int argc, char** argv);
 int RunRotationModelTrainer(int argc, char** argv);
 int RunRotationPriorEstimator(int argc, char** argv);

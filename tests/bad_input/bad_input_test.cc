@@ -14,6 +14,8 @@
 #include "base/database.h"
 #include "base/reconstruction.h"
 #include "common/file_digest.h"
+#include "model/shipped_weights.h"
+#include "model/weights_sidecar.h"
 #include "tests/support/test_support.h"
 
 namespace colmapx {
@@ -266,6 +268,36 @@ TEST_F(BadInput, BadNumbersAreRefusedBeforeWork) {
       {"batch -1", "rotation_model_trainer --train_manifest {ws}/m.csv --output_path {ws}/w.pt --batch_size -1",
        "batch_size"},
   });
+}
+
+TEST_F(BadInput, WeightsThatCannotAverageAreRefusedBeforeWork) {
+  const auto two_weights_files = [](const fs::path& ws) {
+    for (const char* name : {"a.pt", "b.pt"}) {
+      fs::copy_file(ResolveWeightsPath(""), ws / name);
+      fs::copy_file(SidecarPath(ResolveWeightsPath("")), SidecarPath((ws / name).string()));
+    }
+  };
+  const std::string averager = "rotation_model_averager --input_paths {ws}/a.pt,{ws}/b.pt ";
+  Expect({{"fractions not numbers", averager + "--fractions half,half --output_path {ws}/c.pt",
+           "'half' is not a number", two_weights_files},
+          {"fractions not summing to 1", averager + "--fractions 0.5,0.6 --output_path {ws}/c.pt", "sum to 1.1",
+           two_weights_files},
+          {"one fraction for two files", averager + "--fractions 1 --output_path {ws}/c.pt", "1 fractions for 2",
+           two_weights_files},
+          {"output is an input", averager + "--output_path {ws}/b.pt", "one of the inputs", two_weights_files},
+          {"missing input", averager + "--output_path {ws}/c.pt", "b.pt",
+           [&](const fs::path& ws) {
+             two_weights_files(ws);
+             fs::remove(ws / "b.pt");
+           }},
+          {"other network", averager + "--output_path {ws}/c.pt", "b.pt",
+           [&](const fs::path& ws) {
+             two_weights_files(ws);
+             fs::copy_file(ResolveWeightsPath("", "densecorrvol_compact.pt"), ws / "b.pt",
+                           fs::copy_options::overwrite_existing);
+             fs::copy_file(SidecarPath(ResolveWeightsPath("", "densecorrvol_compact.pt")), ws / "b.pt.json",
+                           fs::copy_options::overwrite_existing);
+           }}});
 }
 
 TEST_F(BadInput, MissingOrEmptyImageFoldersAreRefusedBeforeWork) {

@@ -35,9 +35,9 @@ TEST(ColmapExtendedBinary, HelpListsStockAndPluginCommands) {
   EXPECT_GT(num_stock, 40);
   for (const char* plugin :
        {"attention_map_renderer", "bridged_reconstructor", "model_bridger", "panorama_pair_generator",
-        "prior_pair_selector", "rotation_averager", "rotation_estimator", "rotation_model_evaluator",
-        "rotation_model_trainer", "rotation_prior_estimator", "rotation_prior_exporter", "rotation_prior_importer",
-        "view_graph_analyzer"}) {
+        "prior_pair_selector", "rotation_averager", "rotation_estimator", "rotation_model_averager",
+        "rotation_model_evaluator", "rotation_model_trainer", "rotation_prior_estimator", "rotation_prior_exporter",
+        "rotation_prior_importer", "view_graph_analyzer"}) {
     EXPECT_NE(run.output.find(std::string("\n  ") + plugin + "\n"), std::string::npos) << plugin;
   }
   const auto unknown = RunCommand(testing::ColmapExtended() + " no_such_command");
