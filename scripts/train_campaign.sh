@@ -12,8 +12,8 @@
 # NETWORK: cascade_bins (compact, yaw/pitch bins), cascade_quaternion (compact, the paper's quaternion
 # head), cascade_match (cascade_quaternion that also hands each token where its attention lands, with
 # identity-initialized query/key projections: docs/training.md, "A probe without a horizon"),
-# cascade_match16 (cascade_match at 16 x 16 tokens: one upsampling stage of the backbone), densecorrvol
-# (compact). The first stage of a network trains on Large + Small pairs only
+# cascade_match16 (cascade_match at 16 x 16 tokens: one upsampling stage of the backbone),
+# cascade_match_bins (cascade_match with the yaw/pitch bins head), densecorrvol (compact). The first stage of a network trains on Large + Small pairs only
 # (overlap first, as Cai et al.); later stages on all classes. Learning rate 5e-4, 200 warm-up steps,
 # flat for half the stage, then a linear decay to 5 %; appearance and swap augmentation; bf16 autocast
 # with channels-last tensors.
@@ -26,7 +26,11 @@
 # `CAMPAIGN_VARIANT=NAME train_campaign.sh NETWORK publish`).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-usage() { echo "usage: $0 cascade_bins|cascade_quaternion|cascade_match|cascade_match16|densecorrvol STEPS|publish [THREADS]" >&2; exit 2; }
+usage() {
+  echo "usage: $0 cascade_bins|cascade_quaternion|cascade_match|cascade_match16|cascade_match_bins|densecorrvol" \
+    "STEPS|publish [THREADS]" >&2
+  exit 2
+}
 [[ $# -ge 2 ]] || usage
 network=$1 steps=$2 threads=${3:-1}
 case $network in
@@ -36,6 +40,8 @@ case $network in
     --preset compact:match_displacement=true,attention_init=identity) ;;
   cascade_match16) model=(--architecture cascaded_attention
     --preset compact:match_displacement=true,attention_init=identity,upsampling_stages=1) ;;
+  cascade_match_bins) model=(--architecture cascaded_attention
+    --preset compact:match_displacement=true,attention_init=identity,head=yaw_pitch_bins,angle_bins=72) ;;
   densecorrvol) model=(--architecture densecorrvol --preset compact) ;;
   *) usage ;;
 esac
