@@ -326,7 +326,7 @@ torch::Tensor CascadedAttentionTrainee::Loss(const torch::Tensor& images1, const
                                              const torch::Tensor& cam2_from_cam1, const torch::Tensor& views_deg) {
   const torch::Tensor output = network_->ForwardOutput(
       images1, images2, none_pairs_train_matching_ ? torch::Tensor() : IsNoneOverlap(cam2_from_cam1));
-  if (network_->config.UsesYawPitchBins()) return YawPitchBinsLoss(output, views_deg);
+  if (network_->config.UsesYawPitchBins()) return YawPitchBinsLoss(output, views_deg, bin_label_sigma_deg_);
   return SignInvariantQuaternionLoss(output, cam2_from_cam1);
 }
 
@@ -375,7 +375,7 @@ void CascadedAttentionTrainee::Save(const std::string& weights_path, const nlohm
 
 torch::Tensor DenseCorrVolTrainee::Loss(const torch::Tensor& images1, const torch::Tensor& images2,
                                         const torch::Tensor&, const torch::Tensor& views_deg) {
-  return YawPitchBinsLoss(network_(images1, images2), views_deg);
+  return YawPitchBinsLoss(network_(images1, images2), views_deg, bin_label_sigma_deg_);
 }
 
 torch::Tensor DenseCorrVolTrainee::Predict(const torch::Tensor& images1, const torch::Tensor& images2) {

@@ -99,13 +99,17 @@ class NetworkTrainee : public TrainableNetwork {
   Network network_;
 };
 
-// The cascaded-attention network: the sign-invariant quaternion L2 loss. Without
-// `none_pairs_train_matching`, the None pairs of a batch (by their true angle) train everything after
-// Decoder-0 but not the matching before it (RotationNetworkImpl::PairOutput).
+// The cascaded-attention network: the sign-invariant quaternion L2 loss, or the bins head's cross-entropies
+// (YawPitchBinsLoss with `bin_label_sigma_deg`). Without `none_pairs_train_matching`, the None pairs of a
+// batch (by their true angle) train everything after Decoder-0 but not the matching before it
+// (RotationNetworkImpl::PairOutput).
 class CascadedAttentionTrainee : public NetworkTrainee<RotationNetwork> {
  public:
-  explicit CascadedAttentionTrainee(RotationNetwork network, bool none_pairs_train_matching = true)
-      : NetworkTrainee(std::move(network)), none_pairs_train_matching_(none_pairs_train_matching) {}
+  explicit CascadedAttentionTrainee(RotationNetwork network, bool none_pairs_train_matching = true,
+                                    double bin_label_sigma_deg = 0)
+      : NetworkTrainee(std::move(network)),
+        none_pairs_train_matching_(none_pairs_train_matching),
+        bin_label_sigma_deg_(bin_label_sigma_deg) {}
   torch::Tensor Loss(const torch::Tensor& images1, const torch::Tensor& images2, const torch::Tensor& cam2_from_cam1,
                      const torch::Tensor& views_deg) override;
   torch::Tensor Predict(const torch::Tensor& images1, const torch::Tensor& images2) override;
@@ -116,19 +120,24 @@ class CascadedAttentionTrainee : public NetworkTrainee<RotationNetwork> {
 
  private:
   bool none_pairs_train_matching_;
+  double bin_label_sigma_deg_;
 };
 
 // (B) bool: which of the quaternions (B, 4) turn by more than the None class's least angle.
 torch::Tensor IsNoneOverlap(const torch::Tensor& cam2_from_cam1);
 
-// The DenseCorrVol baseline: three angle cross-entropies on the views, bin decoding.
+// The DenseCorrVol baseline: three angle cross-entropies on the views (YawPitchBinsLoss), bin decoding.
 class DenseCorrVolTrainee : public NetworkTrainee<DenseCorrVolNetwork> {
  public:
-  using NetworkTrainee::NetworkTrainee;
+  explicit DenseCorrVolTrainee(DenseCorrVolNetwork network, double bin_label_sigma_deg = 0)
+      : NetworkTrainee(std::move(network)), bin_label_sigma_deg_(bin_label_sigma_deg) {}
   torch::Tensor Loss(const torch::Tensor& images1, const torch::Tensor& images2, const torch::Tensor& cam2_from_cam1,
                      const torch::Tensor& views_deg) override;
   torch::Tensor Predict(const torch::Tensor& images1, const torch::Tensor& images2) override;
   void Save(const std::string& weights_path, const nlohmann::json& sidecar) override;
+
+ private:
+  double bin_label_sigma_deg_;
 };
 
 // Trains `network` in place. The batch order is a function of (seed, epoch), so a resumed run sees the

@@ -51,7 +51,8 @@ Trainee MakeCascadedAttentionTrainee(const TrainingRunOptions& options) {
     std::cout << "[rotation_model_trainer] backbone from " << options.init_backbone_weights << ": " << count.copied
               << " tensors copied, " << count.skipped << " left as initialized" << std::endl;
   }
-  return {std::make_unique<CascadedAttentionTrainee>(network, options.none_pairs_train_matching),
+  return {std::make_unique<CascadedAttentionTrainee>(network, options.none_pairs_train_matching,
+                                                     options.bin_label_sigma_deg),
           network->config.image_size, init_sidecar};
 }
 
@@ -63,7 +64,8 @@ Trainee MakeDenseCorrVolTrainee(const TrainingRunOptions& options) {
     CopyParametersAndBuffers(*initial.network, *network);
     init_sidecar = initial.sidecar.json;
   }
-  return {std::make_unique<DenseCorrVolTrainee>(network), network->config.backbone.image_size, init_sidecar};
+  return {std::make_unique<DenseCorrVolTrainee>(network, options.bin_label_sigma_deg),
+          network->config.backbone.image_size, init_sidecar};
 }
 
 // The history of the weights: the stages of init_weights, then this one.
@@ -83,7 +85,8 @@ nlohmann::json TrainingStages(const nlohmann::json& init_sidecar, const std::str
                     {"steps_used", options.training.steps},
                     {"overlap_classes", options.overlap_classes},
                     {"none_share", options.none_share},
-                    {"none_pairs_train_matching", options.none_pairs_train_matching}});
+                    {"none_pairs_train_matching", options.none_pairs_train_matching},
+                    {"bin_label_sigma_deg", options.bin_label_sigma_deg}});
   return stages;
 }
 
@@ -122,6 +125,11 @@ void TrainingRunOptions::Check() const {
   CheckOptionNonNegative("max_val_pairs", max_val_pairs);
   KeepOverlapClasses({}, overlap_classes);  // throws for an unknown class name
   if (none_share != -1.0) CheckOptionInRange("none_share", none_share, 0.0, 1.0);
+  CheckOptionInRange("bin_label_sigma_deg", bin_label_sigma_deg, 0.0, 90.0);
+  if (bin_label_sigma_deg > 0 && architecture == "cascaded_attention" &&
+      !RotationNetworkConfig::FromSpec(preset).UsesYawPitchBins()) {
+    throw std::invalid_argument("--bin_label_sigma_deg is for the yaw_pitch_bins head and densecorrvol");
+  }
   training.Check();
 }
 
@@ -187,7 +195,8 @@ TrainingResult RunTrainingStage(const std::string& train_manifest, const std::st
                       {"train_manifest_digest", ManifestsDigest(train_manifest)},
                       {"overlap_classes", options.overlap_classes},
                       {"none_share", options.none_share},
-                      {"none_pairs_train_matching", options.none_pairs_train_matching}};
+                      {"none_pairs_train_matching", options.none_pairs_train_matching},
+                      {"bin_label_sigma_deg", options.bin_label_sigma_deg}};
   Trainee trainee = MakeTrainee(options);
   training.sidecar["training_stages"] = TrainingStages(trainee.init_sidecar, command_line, options);
   const int size = trainee.image_size;

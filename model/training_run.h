@@ -28,6 +28,9 @@ struct TrainingRunOptions {
   // cascaded_attention: false lets None pairs train everything after Decoder-0 but not the matching before
   // it (CascadedAttentionTrainee).
   bool none_pairs_train_matching = true;
+  // Yaw/pitch bins heads (DenseCorrVol, the cascade's yaw_pitch_bins): > 0 trains on circular Gaussian
+  // targets of this width instead of one-hot bins (YawPitchBinsLoss).
+  double bin_label_sigma_deg = 0;
   std::string init_weights;  // start from these weights (same architecture)
   // Start the backbone from these weights' (either architecture) where tensor names and shapes match.
   std::string init_backbone_weights;

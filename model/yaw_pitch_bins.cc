@@ -4,18 +4,40 @@
 
 namespace colmapx {
 
-torch::Tensor YawPitchBinLabels(const torch::Tensor& views_deg, int bins) {
+namespace {
+
+// (B, 3) angles in degrees (yaw2 - yaw1 wrapped to [-180, 180), pitch1, pitch2) of views (B, 4).
+torch::Tensor HeadAnglesDeg(const torch::Tensor& views_deg) {
   const torch::Tensor v = views_deg.to(torch::kDouble);
   const torch::Tensor yaw_difference = torch::remainder(v.select(1, 2) - v.select(1, 0) + 180.0, 360.0) - 180.0;
-  const torch::Tensor angles = torch::stack({yaw_difference, v.select(1, 1), v.select(1, 3)}, 1);
-  return torch::remainder(torch::floor((angles + 180.0) * (bins / 360.0)), bins).to(torch::kLong);
+  return torch::stack({yaw_difference, v.select(1, 1), v.select(1, 3)}, 1);
 }
 
-torch::Tensor YawPitchBinsLoss(const torch::Tensor& logits, const torch::Tensor& views_deg) {
+// (B, 3, bins) circular Gaussians of width sigma_deg about each angle, over the bin centres; rows sum to 1.
+torch::Tensor GaussianBinTargets(const torch::Tensor& angles_deg, int64_t bins, double sigma_deg) {
+  const torch::Tensor centres = (torch::arange(bins, torch::kDouble) + 0.5) * (360.0 / bins) - 180.0;
+  const torch::Tensor offsets =
+      torch::remainder(centres.view({1, 1, -1}) - angles_deg.unsqueeze(2) + 180.0, 360.0) - 180.0;
+  const torch::Tensor weights = torch::exp(-0.5 * (offsets / sigma_deg).pow(2));
+  return weights / weights.sum(2, /*keepdim=*/true);
+}
+
+}  // namespace
+
+torch::Tensor YawPitchBinLabels(const torch::Tensor& views_deg, int bins) {
+  return torch::remainder(torch::floor((HeadAnglesDeg(views_deg) + 180.0) * (bins / 360.0)), bins).to(torch::kLong);
+}
+
+torch::Tensor YawPitchBinsLoss(const torch::Tensor& logits, const torch::Tensor& views_deg, double label_sigma_deg) {
   const int64_t bins = logits.size(2);
+  const torch::Tensor scores = logits.to(torch::kFloat32);
+  if (label_sigma_deg > 0) {
+    const torch::Tensor targets =
+        GaussianBinTargets(HeadAnglesDeg(views_deg), bins, label_sigma_deg).to(torch::kFloat32);
+    return -(targets * torch::log_softmax(scores, 2)).sum(2).mean() * 3.0;
+  }
   const torch::Tensor labels = YawPitchBinLabels(views_deg, static_cast<int>(bins));
-  return torch::nn::functional::cross_entropy(logits.reshape({-1, bins}).to(torch::kFloat32), labels.reshape({-1})) *
-         3.0;
+  return torch::nn::functional::cross_entropy(scores.reshape({-1, bins}), labels.reshape({-1})) * 3.0;
 }
 
 torch::Tensor DecodeYawPitchAnglesDeg(const torch::Tensor& logits) {

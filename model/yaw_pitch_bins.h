@@ -14,8 +14,10 @@ namespace colmapx {
 // (yaw1, pitch1, yaw2, pitch2): with n bins, bin k covers [k, k + 1) * 360 / n - 180 degrees.
 torch::Tensor YawPitchBinLabels(const torch::Tensor& views_deg, int bins);
 
-// The sum of the three heads' cross-entropies; logits (B, 3, bins).
-torch::Tensor YawPitchBinsLoss(const torch::Tensor& logits, const torch::Tensor& views_deg);
+// The sum of the three heads' cross-entropies; logits (B, 3, bins). With label_sigma_deg > 0 each target
+// is a circular Gaussian of that width over the bin centres instead of the one-hot bin, so that a
+// prediction one bin off costs less than one far off.
+torch::Tensor YawPitchBinsLoss(const torch::Tensor& logits, const torch::Tensor& views_deg, double label_sigma_deg = 0);
 
 // (B, 3, bins) logits -> (B, 3) angles in degrees: the most likely bin refined to a sub-bin angle by the
 // probability-weighted mean offset of the bins within kYawPitchRefinementHalfWindow of it (circular).

@@ -105,6 +105,8 @@ void AddTrainingRunOptions(colmap::OptionManager& options, TrainingRunOptions* t
                            "leave None pairs out until they are this share of the training pairs; -1: all");
   options.AddDefaultOption("none_pairs_train_matching", &training->none_pairs_train_matching,
                            "cascaded_attention, 0: None pairs train only what follows Decoder-0");
+  options.AddDefaultOption("bin_label_sigma_deg", &training->bin_label_sigma_deg,
+                           "bins heads: circular Gaussian targets of this width, degrees; 0: one-hot bins");
   options.AddDefaultOption("steps", &training->training.steps);
   options.AddDefaultOption("batch_size", &training->training.batch_size);
   options.AddDefaultOption("learning_rate", &training->training.learning_rate);

@@ -111,6 +111,17 @@ TEST(TrainingRun, OptionsAreCheckedBeforeAnyFileIsRead) {
   options = TrainingRunOptions();
   options.none_share = 1.5;
   testing::ExpectErrorMentions([&] { options.Check(); }, {"--none_share", "1.5"});
+  options = TrainingRunOptions();
+  options.bin_label_sigma_deg = -1;
+  testing::ExpectErrorMentions([&] { options.Check(); }, {"--bin_label_sigma_deg", "-1"});
+  options.bin_label_sigma_deg = 10;  // the quaternion head has no bins
+  testing::ExpectErrorMentions([&] { options.Check(); }, {"--bin_label_sigma_deg", "yaw_pitch_bins"});
+  options.preset = "compact:head=yaw_pitch_bins";
+  EXPECT_NO_THROW(options.Check());
+  options = TrainingRunOptions();
+  options.architecture = "densecorrvol";
+  options.bin_label_sigma_deg = 10;
+  EXPECT_NO_THROW(options.Check());
 }
 
 }  // namespace

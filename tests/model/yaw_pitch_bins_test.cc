@@ -103,6 +103,27 @@ TEST(YawPitchBins, TheCascadesBinnedHeadOutputsLogitsAndDecodesToUnitQuaternions
       std::invalid_argument);
 }
 
+// Gaussian targets make the loss ordinal: with one-hot bins a prediction one bin off costs as much as one
+// half a turn off; with sigma 10 degrees it costs less, and the loss is least for the true bin. With the
+// angles at bin centres, a tiny sigma is the one-hot loss.
+TEST(YawPitchBins, GaussianTargetsCostLessForANearMissThanForAFarOne) {
+  const int bins = 72;
+  const torch::Tensor views = ViewsTensor(CropView{10.0, 2.5}, CropView{62.5, -7.5});
+  const torch::Tensor labels = YawPitchBinLabels(views, bins);
+  const auto peaked_at = [&](int64_t shift) {
+    const torch::Tensor at = torch::remainder(labels + shift, bins).view({1, 3, 1});
+    return torch::zeros({1, 3, bins}).scatter_(2, at, 8.0);
+  };
+  const auto loss = [&](int64_t shift, double sigma) {
+    return YawPitchBinsLoss(peaked_at(shift), views, sigma).item<double>();
+  };
+  EXPECT_NEAR(loss(1, 0), loss(36, 0), 1e-5);
+  EXPECT_LT(loss(0, 10.0), loss(1, 10.0));
+  EXPECT_LT(loss(1, 10.0), loss(3, 10.0));
+  EXPECT_LT(loss(3, 10.0), loss(36, 10.0));
+  for (const int64_t shift : {0, 1, 36}) EXPECT_NEAR(loss(shift, 0.01), loss(shift, 0), 1e-4) << shift;
+}
+
 TEST(YawPitchBins, TheCascadeWithBinsLearnsAFewPairs) {
   torch::manual_seed(0);
   const PairDataset data = testing::SyntheticCropPairs(8, 64, 2);
