@@ -4,22 +4,15 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <sstream>
 #include <stdexcept>
 
+#include "common/comma_list.h"
 #include "model/panorama_pairs.h"
 
 namespace colmapx {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::vector<std::string> SplitCsvLine(const std::string& line) {
-  std::vector<std::string> fields;
-  std::stringstream stream(line);
-  for (std::string field; std::getline(stream, field, ',');) fields.push_back(field);
-  return fields;
-}
 
 }  // namespace
 
@@ -36,7 +29,7 @@ std::vector<PanoramaEntry> ReadPanoramaCsv(const std::string& path) {
     return true;
   };
   if (!next_line()) throw std::runtime_error(path + ": empty panorama list");
-  const std::vector<std::string> header = SplitCsvLine(line);
+  const std::vector<std::string> header = SplitCommas(line);
   const auto optional_column = [&](const std::string& name) {
     return static_cast<size_t>(std::find(header.begin(), header.end(), name) - header.begin());
   };
@@ -49,7 +42,7 @@ std::vector<PanoramaEntry> ReadPanoramaCsv(const std::string& path) {
                file = column("file"), split = optional_column("split");
   std::vector<PanoramaEntry> entries;
   for (int number = 2; next_line(); ++number) {
-    const std::vector<std::string> f = SplitCsvLine(line);
+    const std::vector<std::string> f = SplitCommas(line);
     const std::string where = path + ":" + std::to_string(number);
     if (f.size() != header.size()) throw std::runtime_error(where + ": wrong column count");
     int view_number = 0;

@@ -68,6 +68,14 @@ Trainee MakeDenseCorrVolTrainee(const TrainingRunOptions& options) {
           network->config.backbone.image_size, init_sidecar};
 }
 
+// What a stage trained on and how, as both the sidecar and its record in "training_stages" keep it.
+nlohmann::json StageTrainingOptions(const TrainingRunOptions& options) {
+  return {{"overlap_classes", options.overlap_classes},
+          {"none_share", options.none_share},
+          {"none_pairs_train_matching", options.none_pairs_train_matching},
+          {"bin_label_sigma_deg", options.bin_label_sigma_deg}};
+}
+
 // The history of the weights: the stages of init_weights, then this one.
 nlohmann::json TrainingStages(const nlohmann::json& init_sidecar, const std::string& command_line,
                               const TrainingRunOptions& options) {
@@ -81,12 +89,10 @@ nlohmann::json TrainingStages(const nlohmann::json& init_sidecar, const std::str
            {"steps_used", init_sidecar.value("step", nlohmann::json(0))}});
     }
   }
-  stages.push_back({{"command", command_line},
-                    {"steps_used", options.training.steps},
-                    {"overlap_classes", options.overlap_classes},
-                    {"none_share", options.none_share},
-                    {"none_pairs_train_matching", options.none_pairs_train_matching},
-                    {"bin_label_sigma_deg", options.bin_label_sigma_deg}});
+  nlohmann::json stage = StageTrainingOptions(options);
+  stage["command"] = command_line;
+  stage["steps_used"] = options.training.steps;
+  stages.push_back(stage);
   return stages;
 }
 
@@ -191,12 +197,9 @@ TrainingResult RunTrainingStage(const std::string& train_manifest, const std::st
   training.seed = static_cast<uint64_t>(options.seed);
   training.checkpoint_dir = options.checkpoint_path.empty() ? output_path + ".checkpoints" : options.checkpoint_path;
   training.log = [](const std::string& line) { std::cout << "[rotation_model_trainer] " << line << std::endl; };
-  training.sidecar = {{"training_command", command_line},
-                      {"train_manifest_digest", ManifestsDigest(train_manifest)},
-                      {"overlap_classes", options.overlap_classes},
-                      {"none_share", options.none_share},
-                      {"none_pairs_train_matching", options.none_pairs_train_matching},
-                      {"bin_label_sigma_deg", options.bin_label_sigma_deg}};
+  training.sidecar = StageTrainingOptions(options);
+  training.sidecar["training_command"] = command_line;
+  training.sidecar["train_manifest_digest"] = ManifestsDigest(train_manifest);
   Trainee trainee = MakeTrainee(options);
   training.sidecar["training_stages"] = TrainingStages(trainee.init_sidecar, command_line, options);
   const int size = trainee.image_size;

@@ -13,17 +13,17 @@
 # head), cascade_match (cascade_quaternion that also hands each token where its attention lands, with
 # identity-initialized query/key projections: docs/training.md, "A probe without a horizon"),
 # cascade_match16 (cascade_match at 16 x 16 tokens: one upsampling stage of the backbone),
-# cascade_match_bins (cascade_match with the yaw/pitch bins head), densecorrvol (compact). The first stage of a network trains on Large + Small pairs only
-# (overlap first, as Cai et al.); later stages on all classes. Learning rate 5e-4, 200 warm-up steps,
-# flat for half the stage, then a linear decay to 5 %; appearance and swap augmentation; bf16 autocast
-# with channels-last tensors.
+# cascade_match_bins (cascade_match with the yaw/pitch bins head), densecorrvol (compact). The first
+# stage of a network trains on Large + Small pairs only (overlap first, as Cai et al.); later stages on
+# all classes. Learning rate 5e-4, 200 warm-up steps, flat for half the stage, then a linear decay to
+# 5 %; appearance and swap augmentation; bf16 autocast with channels-last tensors.
 # Environment: CAMPAIGN_SCENES (default 1000: the data set), CAMPAIGN_CLASSES (the stage's overlap classes,
 # e.g. Large,Small or all), CAMPAIGN_NONE_SHARE (None pairs left out until they are this share of the
 # training pairs, e.g. 0.15; default: all, a third), CAMPAIGN_NONE_TRAIN_MATCHING (0: the None pairs
 # train the cascade only after Decoder-0; default 1), CAMPAIGN_BIN_LABEL_SIGMA (bins heads: Gaussian
-# targets of this width in degrees; default 0, one-hot), CAMPAIGN_LR (default 5e-4), CAMPAIGN_VARIANT (a name:
-# the stage runs in its own folder and is not published when it ends, so that variants of one stage can
-# run side by side and the better one on validation be published with
+# targets of this width in degrees; default 0, one-hot), CAMPAIGN_LR (default 5e-4), CAMPAIGN_VARIANT (a
+# name: the stage runs in its own folder and is not published when it ends, so that variants of one
+# stage can run side by side and the better one on validation be published with
 # `CAMPAIGN_VARIANT=NAME train_campaign.sh NETWORK publish`).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -116,7 +116,8 @@ OMP_NUM_THREADS=$threads OMP_WAIT_POLICY=passive nice -n 5 "$X" rotation_model_t
   --train_manifest "$P/r${scenes}_train/pairs.csv,$P/real_train/pairs.csv" \
   --val_manifest "$P/r${scenes}_val/pairs.csv" --max_val_pairs 600 \
   --overlap_classes "$classes" --none_share "$none_share" \
-  --none_pairs_train_matching "$none_matching" --bin_label_sigma_deg "$label_sigma" --steps "$steps" --learning_rate "$lr" --warmup_steps 200 \
+  --none_pairs_train_matching "$none_matching" --bin_label_sigma_deg "$label_sigma" \
+  --steps "$steps" --learning_rate "$lr" --warmup_steps 200 \
   --decay_start_fraction 0.5 --final_lr_fraction 0.05 --appearance_augmentation 1 --precision bf16 \
   --channels_last 1 --checkpoint_every 250 --validate_every 500 --log_every 50 --seed "$stage" \
   --num_threads "$threads" --output_path "$T/out.pt" >>"$T/train.log" 2>&1
