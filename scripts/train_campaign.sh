@@ -13,10 +13,11 @@
 # head), cascade_match (cascade_quaternion that also hands each token where its attention lands, with
 # identity-initialized query/key projections: docs/training.md, "A probe without a horizon"),
 # cascade_match16 (cascade_match at 16 x 16 tokens: one upsampling stage of the backbone),
-# cascade_match_bins (cascade_match with the yaw/pitch bins head), densecorrvol (compact). The first
-# stage of a network trains on Large + Small pairs only (overlap first, as Cai et al.); later stages on
-# all classes. Learning rate 5e-4, 200 warm-up steps, flat for half the stage, then a linear decay to
-# 5 %; appearance and swap augmentation; bf16 autocast with channels-last tensors.
+# cascade_match_bins (cascade_match with the yaw/pitch bins head), cascade_match_wide (cascade_match
+# with twice the width after the backbone: d 192, feed-forward and head widths doubled), densecorrvol
+# (compact). The first stage of a network trains on Large + Small pairs only (overlap first, as Cai et
+# al.); later stages on all classes. Learning rate 5e-4, 200 warm-up steps, flat for half the stage,
+# then a linear decay to 5 %; appearance and swap augmentation; bf16 autocast with channels-last tensors.
 # Environment: CAMPAIGN_SCENES (default 1000: the data set), CAMPAIGN_CLASSES (the stage's overlap classes,
 # e.g. Large,Small or all), CAMPAIGN_NONE_SHARE (None pairs left out until they are this share of the
 # training pairs, e.g. 0.15; default: all, a third), CAMPAIGN_NONE_TRAIN_MATCHING (0: the None pairs
@@ -28,8 +29,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 usage() {
-  echo "usage: $0 cascade_bins|cascade_quaternion|cascade_match|cascade_match16|cascade_match_bins|densecorrvol" \
-    "STEPS|publish [THREADS]" >&2
+  echo "usage: $0 NETWORK STEPS|publish [THREADS] (NETWORK: cascade_bins, cascade_quaternion, cascade_match," \
+    "cascade_match16, cascade_match_bins, cascade_match_wide, densecorrvol)" >&2
   exit 2
 }
 [[ $# -ge 2 ]] || usage
@@ -43,6 +44,9 @@ case $network in
     --preset compact:match_displacement=true,attention_init=identity,upsampling_stages=1) ;;
   cascade_match_bins) model=(--architecture cascaded_attention
     --preset compact:match_displacement=true,attention_init=identity,head=yaw_pitch_bins,angle_bins=72) ;;
+  cascade_match_wide) model=(--architecture cascaded_attention
+    --preset compact:match_displacement=true,attention_init=identity,model_dim=192,decoder_ffn_dim=384,`
+      `encoder_ffn_dim=576,head_hidden_dim=192) ;;
   densecorrvol) model=(--architecture densecorrvol --preset compact) ;;
   *) usage ;;
 esac
