@@ -36,14 +36,14 @@ void CheckShares(const std::vector<WeightsFileShare>& inputs, const std::string&
   }
 }
 
-// Loads every input as the network `Loaded` holds, refusing one whose config differs from the first's.
+// Loads every input as the network `Loaded` holds, refusing one whose config differs from the first's. The
+// configs compare as loaded, defaults filled in: a sidecar written before a field existed omits it.
 template <typename Loaded, typename Load>
 std::vector<Loaded> LoadAll(const std::vector<WeightsFileShare>& inputs, Load load) {
   std::vector<Loaded> loaded;
   for (const WeightsFileShare& input : inputs) {
     loaded.push_back(load(input.path));
-    const nlohmann::json& config = loaded.back().sidecar.json.at("config");
-    if (config != loaded.front().sidecar.json.at("config")) {
+    if (loaded.back().network->config.ToJson() != loaded.front().network->config.ToJson()) {
       throw std::runtime_error(SidecarPath(input.path) + ": another network configuration than " +
                                SidecarPath(inputs.front().path) + "'s; only weights of one configuration average");
     }

@@ -1,8 +1,10 @@
 // Averages of weights files: each tensor the weighted sum of the inputs', the sidecar records them, and
 // inputs that cannot average are named errors that write nothing.
 #include <filesystem>
+#include <fstream>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "model/dense_correlation_network.h"
 #include "model/rotation_weights.h"
@@ -103,6 +105,29 @@ TEST(WeightsAveraging, DenseCorrVolWeightsAverage) {
     EXPECT_TRUE(torch::allclose(item.value(), 0.5 * (first[item.key()] + second[item.key()]), 1e-6, 1e-7))
         << item.key();
   }
+}
+
+// A sidecar written before a config field existed omits it; the configs compare with the defaults filled in
+// (the campaign's DenseCorrVol stage 6 against stages 7 and 8).
+TEST(WeightsAveraging, ASidecarWithoutLaterFieldsAveragesWithOneThatHasThem) {
+  const fs::path folder = testing::ScratchFolder("weights_averaging/older_sidecar");
+  std::vector<std::string> paths;
+  for (int seed : {10, 11}) {
+    torch::manual_seed(seed);
+    DenseCorrVolNetwork network(DenseCorrVolConfig::Compact());
+    paths.push_back((folder / ("d" + std::to_string(seed) + ".pt")).string());
+    SaveDenseCorrVolWeights(network, paths.back(), {});
+  }
+  const std::string older_sidecar = SidecarPath(paths[0]);
+  nlohmann::json sidecar = nlohmann::json::parse(std::ifstream(older_sidecar));
+  for (const char* later_field : {"attention_init", "match_displacement", "positional_init", "positional_init_scale"}) {
+    ASSERT_EQ(sidecar["config"]["backbone"].erase(later_field), 1u) << later_field;
+  }
+  std::ofstream(older_sidecar) << sidecar.dump(2);
+
+  const std::string average = (folder / "average.pt").string();
+  AverageWeightsFiles({{paths[0], 0.5}, {paths[1], 0.5}}, average);
+  EXPECT_EQ(LoadDenseCorrVolWeights(average).network->config.ToJson(), DenseCorrVolConfig::Compact().ToJson());
 }
 
 }  // namespace
