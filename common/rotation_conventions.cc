@@ -168,6 +168,10 @@ Eigen::Matrix3d PanoramaCropCamFromWorld(double yaw_rad, double pitch_rad) {
   return ColmapRotationFromCai(CaiViewMatrix(yaw_rad, pitch_rad));
 }
 
+QuaternionWxyz MirroredPairRotation(const QuaternionWxyz& cam2_from_cam1) {
+  return cam2_from_cam1.cwiseProduct(Eigen::Map<const Eigen::Vector4d>(kMirroredPairQuaternionSigns));
+}
+
 // cam1_from_cam2 = Ry(yaw) * Rx(pitch) * Rz(roll) in COLMAP axes: Ry(yaw) turns z towards +x (right),
 // Rx(pitch) turns z towards -y (up, y points down).
 Eigen::Matrix3d RelativeRotationFromYawPitchRoll(double yaw_deg, double pitch_deg, double roll_deg) {

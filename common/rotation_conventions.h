@@ -89,5 +89,10 @@ Eigen::Matrix3d RelativeRotationFromYawPitchRoll(double yaw_deg, double pitch_de
 // World->camera rotation of a panorama crop in COLMAP axes, with the world frame = the camera frame of
 // the crop at yaw = pitch = 0 (x right, y down, z forward).
 Eigen::Matrix3d PanoramaCropCamFromWorld(double yaw_rad, double pitch_rad);
+// A pair with both crops mirrored left-right (camera x negated, M = diag(-1, 1, 1)) is a pair of the
+// mirrored scene with relative rotation M * R * M: the quaternion (w, x, y, z) becomes (w, x, -y, -z).
+// A panorama crop's yaw becomes -yaw, its pitch stays.
+inline constexpr double kMirroredPairQuaternionSigns[4] = {1.0, 1.0, -1.0, -1.0};
+QuaternionWxyz MirroredPairRotation(const QuaternionWxyz& cam2_from_cam1);
 
 }  // namespace colmapx

@@ -16,6 +16,7 @@ add_library(colmapx_model
   mixed_precision.cc
   multihead_attention.cc
   network_input.cc
+  pair_augmentation.cc
   pair_manifest.cc
   panorama_crops.cc
   panorama_list.cc

@@ -15,6 +15,7 @@
 #include "model/image_io.h"
 #include "model/mixed_precision.h"
 #include "model/network_input.h"
+#include "model/pair_augmentation.h"
 #include "model/quaternion_loss.h"
 #include "model/rotation_weights.h"
 #include "model/yaw_pitch_bins.h"
@@ -23,10 +24,6 @@ namespace colmapx {
 namespace {
 
 namespace fs = std::filesystem;
-
-torch::Tensor InvertQuaternions(const torch::Tensor& q) {
-  return q * torch::tensor({1.0f, -1.0f, -1.0f, -1.0f}).view({1, 4});
-}
 
 int64_t ReadCheckpointStep(const fs::path& folder) {
   const fs::path sidecar = SidecarPath((folder / "last.pt").string());
@@ -182,12 +179,9 @@ torch::Tensor AugmentAppearance(const torch::Tensor& images, torch::Generator& g
   return x.clamp(0.0, 1.0).mul(255.0);
 }
 
-struct TrainingBatch {
-  torch::Tensor images1, images2, target, views;
-};
-
 // The batch of a step: a slice of the epoch's permutation (a function of seed and epoch, so that a resumed
-// run sees the batches an uninterrupted one would), each sample swapped with probability 1/2.
+// run sees the batches an uninterrupted one would), each sample swapped and (with mirror_augmentation)
+// mirrored with probability 1/2 each.
 class BatchSampler {
  public:
   BatchSampler(const PairDataset& train, const TrainingOptions& options)
@@ -198,7 +192,7 @@ class BatchSampler {
 
   int64_t batch_size() const { return batch_; }
 
-  TrainingBatch Batch(int64_t step) {
+  PairBatch Batch(int64_t step) {
     const int64_t epoch = step / batches_per_epoch_;
     if (epoch != order_epoch_) {
       torch::Generator generator = at::detail::createCPUGenerator(options_.seed * 1000003 + epoch);
@@ -207,21 +201,21 @@ class BatchSampler {
     }
     const int64_t first = (step % batches_per_epoch_) * batch_;
     const torch::Tensor index = order_.slice(0, first, first + batch_);
-    TrainingBatch b{train_.images1.index_select(0, index), train_.images2.index_select(0, index),
-                    train_.cam2_from_cam1.index_select(0, index), train_.views_deg.index_select(0, index)};
+    PairBatch b{train_.images1.index_select(0, index), train_.images2.index_select(0, index),
+                train_.cam2_from_cam1.index_select(0, index), train_.views_deg.index_select(0, index)};
     if (options_.appearance_augmentation) {
       torch::Generator generator = at::detail::createCPUGenerator(options_.seed * 104729 + step);
       b.images1 = AugmentAppearance(b.images1, generator);
       b.images2 = AugmentAppearance(b.images2, generator);
     }
-    if (!options_.swap_augmentation) return b;
-    torch::Generator generator = at::detail::createCPUGenerator(options_.seed * 7919 + step);
-    const torch::Tensor swap = torch::rand({batch_}, generator) < 0.5;
-    const torch::Tensor swap_images = swap.view({batch_, 1, 1, 1});
-    std::tie(b.images1, b.images2) = std::make_tuple(torch::where(swap_images, b.images2, b.images1),
-                                                     torch::where(swap_images, b.images1, b.images2));
-    b.target = torch::where(swap.view({batch_, 1}), InvertQuaternions(b.target), b.target);
-    b.views = torch::where(swap.view({batch_, 1}), b.views.index_select(1, torch::tensor({2, 3, 0, 1})), b.views);
+    if (options_.swap_augmentation) {
+      torch::Generator generator = at::detail::createCPUGenerator(options_.seed * 7919 + step);
+      SwapPairs(torch::rand({batch_}, generator) < 0.5, b);
+    }
+    if (options_.mirror_augmentation) {
+      torch::Generator generator = at::detail::createCPUGenerator(options_.seed * 15485863 + step);
+      MirrorPairs(torch::rand({batch_}, generator) < 0.5, b);
+    }
     return b;
   }
 
@@ -272,15 +266,15 @@ TrainingResult TrainNetwork(TrainableNetwork& network, const PairDataset& train,
   int64_t running_count = 0;
   const auto start_time = std::chrono::steady_clock::now();
   for (int64_t step = result.first_step; step < options.steps; ++step) {
-    const TrainingBatch batch = sampler.Batch(step);
+    const PairBatch batch = sampler.Batch(step);
     SetLearningRate(optimizer, options, step);
     optimizer.zero_grad();
     torch::Tensor loss;
     {
       const AutocastGuard autocast(precision);
       loss = network.Loss(InMemoryFormat(NormalizeForNetwork(batch.images1), options.channels_last),
-                          InMemoryFormat(NormalizeForNetwork(batch.images2), options.channels_last), batch.target,
-                          batch.views);
+                          InMemoryFormat(NormalizeForNetwork(batch.images2), options.channels_last), batch.cam2_from_cam1,
+                          batch.views_deg);
     }
     loss.backward();
     optimizer.step();

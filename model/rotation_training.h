@@ -49,6 +49,8 @@ struct TrainingOptions {
   uint64_t seed = 1;
   // Each sample is presented in swapped order (images exchanged, ground truth inverted) with probability 1/2.
   bool swap_augmentation = true;
+  // Each sample with both crops mirrored left-right with probability 1/2 (model/pair_augmentation.h).
+  bool mirror_augmentation = false;
   // Each image independently: exposure x [0.6, 1.5], white balance x [0.85, 1.15] per channel, a 3x3 blur
   // with probability 1/4 and Gaussian noise up to 3 % of the range, so that real photographs look less
   // foreign than rendered crops. A function of (seed, step), as the batch order.

@@ -22,9 +22,10 @@
 # e.g. Large,Small or all), CAMPAIGN_NONE_SHARE (None pairs left out until they are this share of the
 # training pairs, e.g. 0.15; default: all, a third), CAMPAIGN_NONE_TRAIN_MATCHING (0: the None pairs
 # train the cascade only after Decoder-0; default 1), CAMPAIGN_BIN_LABEL_SIGMA (bins heads: Gaussian
-# targets of this width in degrees; default 0, one-hot), CAMPAIGN_LR (default 5e-4), CAMPAIGN_VARIANT (a
-# name: the stage runs in its own folder and is not published when it ends, so that variants of one
-# stage can run side by side and the better one on validation be published with
+# targets of this width in degrees; default 0, one-hot), CAMPAIGN_MIRROR (1: mirror augmentation, both
+# crops of a sample mirrored left-right with probability 1/2; default 0), CAMPAIGN_LR (default 5e-4),
+# CAMPAIGN_VARIANT (a name: the stage runs in its own folder and is not published when it ends, so that
+# variants of one stage can run side by side and the better one on validation be published with
 # `CAMPAIGN_VARIANT=NAME train_campaign.sh NETWORK publish`).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -115,15 +116,16 @@ lr=${CAMPAIGN_LR:-5e-4}
 none_share=${CAMPAIGN_NONE_SHARE:--1}
 none_matching=${CAMPAIGN_NONE_TRAIN_MATCHING:-1}
 label_sigma=${CAMPAIGN_BIN_LABEL_SIGMA:-0}
-echo "[train_campaign] $network stage $stage${variant:+ ($variant)}: $steps steps on $classes pairs (None share $none_share, None pairs train matching $none_matching, bin label sigma $label_sigma), lr $lr (log: $T/train.log)"
+mirror=${CAMPAIGN_MIRROR:-0}
+echo "[train_campaign] $network stage $stage${variant:+ ($variant)}: $steps steps on $classes pairs (None share $none_share, None pairs train matching $none_matching, bin label sigma $label_sigma, mirror $mirror), lr $lr (log: $T/train.log)"
 OMP_NUM_THREADS=$threads OMP_WAIT_POLICY=passive nice -n 5 "$X" rotation_model_trainer "${model[@]}" "${init[@]}" \
   --train_manifest "$P/r${scenes}_train/pairs.csv,$P/real_train/pairs.csv" \
   --val_manifest "$P/r${scenes}_val/pairs.csv" --max_val_pairs 600 \
   --overlap_classes "$classes" --none_share "$none_share" \
   --none_pairs_train_matching "$none_matching" --bin_label_sigma_deg "$label_sigma" \
   --steps "$steps" --learning_rate "$lr" --warmup_steps 200 \
-  --decay_start_fraction 0.5 --final_lr_fraction 0.05 --appearance_augmentation 1 --precision bf16 \
-  --channels_last 1 --checkpoint_every 250 --validate_every 500 --log_every 50 --seed "$stage" \
+  --decay_start_fraction 0.5 --final_lr_fraction 0.05 --appearance_augmentation 1 --mirror_augmentation "$mirror" \
+  --precision bf16 --channels_last 1 --checkpoint_every 250 --validate_every 500 --log_every 50 --seed "$stage" \
   --num_threads "$threads" --output_path "$T/out.pt" >>"$T/train.log" 2>&1
 if [[ -n $variant ]]; then
   echo "[train_campaign] $network stage $stage ($variant) ended: $T/out.pt; publish it with CAMPAIGN_VARIANT=$variant $0 $network publish"

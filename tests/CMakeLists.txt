@@ -33,6 +33,7 @@ add_executable(fast_tests
   model/method_comparison_test.cc
   model/multihead_attention_test.cc
   model/network_input_test.cc
+  model/pair_augmentation_test.cc
   model/pair_manifest_test.cc
   model/panorama_crops_test.cc
   model/panorama_list_test.cc

@@ -120,6 +120,8 @@ void AddTrainingRunOptions(colmap::OptionManager& options, TrainingRunOptions* t
   options.AddDefaultOption("log_every", &training->training.log_every, "steps");
   options.AddDefaultOption("max_val_pairs", &training->max_val_pairs);
   options.AddDefaultOption("swap_augmentation", &training->training.swap_augmentation);
+  options.AddDefaultOption("mirror_augmentation", &training->training.mirror_augmentation,
+                           "both crops mirrored left-right, ground truth with them");
   options.AddDefaultOption("appearance_augmentation", &training->training.appearance_augmentation,
                            "exposure, white balance, blur and noise per image");
   options.AddDefaultOption("precision", &training->training.precision, "fp32, or bf16 (autocast, fp32 weights)");

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <random>
+#include <tuple>
 
 #include <gtest/gtest.h>
 #include <Eigen/Geometry>
@@ -177,6 +178,24 @@ TEST(RotationConventions, YawPitchRollOfACropPairAreTheSecondCropsAngles) {
   const Eigen::Matrix3d R = RelativeRotationFromYawPitchRoll(40.0, -10.0, 25.0);
   const Eigen::Vector3d ypr = YawPitchRollDegFromRelativeRotation(R);
   EXPECT_LT((ypr - Eigen::Vector3d(40.0, -10.0, 25.0)).norm(), 1e-9);
+}
+
+TEST(RotationConventions, MirroredPairRotationIsTheRelativeRotationOfTheMirroredCrops) {
+  const Eigen::Matrix3d mirror = Eigen::Vector3d(-1, 1, 1).asDiagonal();
+  std::mt19937 rng(11);
+  for (int i = 0; i < 10; ++i) {
+    const Eigen::Matrix3d R = RandomRotation(&rng);
+    ExpectMatrixNear(RotationMatrixFromQuaternion(MirroredPairRotation(QuaternionFromRotationMatrix(R))),
+                     mirror * R * mirror, 1e-12);
+  }
+  // Panorama crops: mirrored, a crop at yaw y looks where the crop at -y looked; pitch stays.
+  for (const auto& [y1, p1, y2, p2] : {std::tuple{-40.0, 10.0, 25.0, -15.0}, std::tuple{170.0, 30.0, -95.0, 0.0}}) {
+    const QuaternionWxyz relative = QuaternionFromRotationMatrix(RelativeRotation(
+        PanoramaCropCamFromWorld(y1 * kDeg, p1 * kDeg), PanoramaCropCamFromWorld(y2 * kDeg, p2 * kDeg)));
+    const QuaternionWxyz mirrored = QuaternionFromRotationMatrix(RelativeRotation(
+        PanoramaCropCamFromWorld(-y1 * kDeg, p1 * kDeg), PanoramaCropCamFromWorld(-y2 * kDeg, p2 * kDeg)));
+    EXPECT_TRUE(IsSameRotation(MirroredPairRotation(relative), mirrored, 1e-9));
+  }
 }
 
 }  // namespace
