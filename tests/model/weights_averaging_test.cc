@@ -87,16 +87,22 @@ TEST(WeightsAveraging, InputsThatCannotAverageAreRefusedAndNothingIsWritten) {
   EXPECT_TRUE(testing::EntriesStartingWith(folder, "average").empty());
 }
 
-// DenseCorrVol files average as well (the baseline's campaign stages).
-TEST(WeightsAveraging, DenseCorrVolWeightsAverage) {
-  const fs::path folder = testing::ScratchFolder("weights_averaging/densecorrvol");
+// Compact DenseCorrVol networks of these seeds saved in `folder` as d<seed>.pt.
+std::vector<std::string> SavedDenseCorrVols(const fs::path& folder, const std::vector<int>& seeds) {
   std::vector<std::string> paths;
-  for (int seed : {8, 9}) {
+  for (int seed : seeds) {
     torch::manual_seed(seed);
     DenseCorrVolNetwork network(DenseCorrVolConfig::Compact());
     paths.push_back((folder / ("d" + std::to_string(seed) + ".pt")).string());
     SaveDenseCorrVolWeights(network, paths.back(), {});
   }
+  return paths;
+}
+
+// DenseCorrVol files average as well (the baseline's campaign stages).
+TEST(WeightsAveraging, DenseCorrVolWeightsAverage) {
+  const fs::path folder = testing::ScratchFolder("weights_averaging/densecorrvol");
+  const std::vector<std::string> paths = SavedDenseCorrVols(folder, {8, 9});
   const std::string average = (folder / "average.pt").string();
   AverageWeightsFiles({{paths[0], 0.5}, {paths[1], 0.5}}, average);
   const auto first = LoadDenseCorrVolWeights(paths[0]).network->named_parameters();
@@ -111,13 +117,7 @@ TEST(WeightsAveraging, DenseCorrVolWeightsAverage) {
 // (the campaign's DenseCorrVol stage 6 against stages 7 and 8).
 TEST(WeightsAveraging, ASidecarWithoutLaterFieldsAveragesWithOneThatHasThem) {
   const fs::path folder = testing::ScratchFolder("weights_averaging/older_sidecar");
-  std::vector<std::string> paths;
-  for (int seed : {10, 11}) {
-    torch::manual_seed(seed);
-    DenseCorrVolNetwork network(DenseCorrVolConfig::Compact());
-    paths.push_back((folder / ("d" + std::to_string(seed) + ".pt")).string());
-    SaveDenseCorrVolWeights(network, paths.back(), {});
-  }
+  const std::vector<std::string> paths = SavedDenseCorrVols(folder, {10, 11});
   const std::string older_sidecar = SidecarPath(paths[0]);
   nlohmann::json sidecar = nlohmann::json::parse(std::ifstream(older_sidecar));
   for (const char* later_field : {"attention_init", "match_displacement", "positional_init", "positional_init_scale"}) {
