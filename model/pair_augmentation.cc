@@ -22,8 +22,7 @@ void SwapPairs(const torch::Tensor& selected, PairBatch& batch) {
   std::tie(batch.images1, batch.images2) = std::make_tuple(torch::where(images, batch.images2, batch.images1),
                                                            torch::where(images, batch.images1, batch.images2));
   constexpr double kInverseSigns[4] = {1.0, -1.0, -1.0, -1.0};  // the conjugate of a unit quaternion
-  batch.cam2_from_cam1 =
-      torch::where(rows, batch.cam2_from_cam1 * ComponentSigns(kInverseSigns), batch.cam2_from_cam1);
+  batch.cam2_from_cam1 = torch::where(rows, batch.cam2_from_cam1 * ComponentSigns(kInverseSigns), batch.cam2_from_cam1);
   batch.views_deg = torch::where(rows, batch.views_deg.index_select(1, torch::tensor({2, 3, 0, 1})), batch.views_deg);
 }
 
@@ -31,8 +30,8 @@ void MirrorPairs(const torch::Tensor& selected, PairBatch& batch) {
   const torch::Tensor images = PerSample(selected, 4), rows = PerSample(selected, 2);
   batch.images1 = torch::where(images, batch.images1.flip({3}), batch.images1);
   batch.images2 = torch::where(images, batch.images2.flip({3}), batch.images2);
-  batch.cam2_from_cam1 = torch::where(
-      rows, batch.cam2_from_cam1 * ComponentSigns(kMirroredPairQuaternionSigns), batch.cam2_from_cam1);
+  batch.cam2_from_cam1 =
+      torch::where(rows, batch.cam2_from_cam1 * ComponentSigns(kMirroredPairQuaternionSigns), batch.cam2_from_cam1);
   constexpr double kYawsNegated[4] = {-1.0, 1.0, -1.0, 1.0};
   batch.views_deg = torch::where(rows, batch.views_deg * ComponentSigns(kYawsNegated), batch.views_deg);
 }

@@ -273,8 +273,8 @@ TrainingResult TrainNetwork(TrainableNetwork& network, const PairDataset& train,
     {
       const AutocastGuard autocast(precision);
       loss = network.Loss(InMemoryFormat(NormalizeForNetwork(batch.images1), options.channels_last),
-                          InMemoryFormat(NormalizeForNetwork(batch.images2), options.channels_last), batch.cam2_from_cam1,
-                          batch.views_deg);
+                          InMemoryFormat(NormalizeForNetwork(batch.images2), options.channels_last),
+                          batch.cam2_from_cam1, batch.views_deg);
     }
     loss.backward();
     optimizer.step();
