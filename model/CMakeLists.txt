@@ -25,6 +25,7 @@ add_library(colmapx_model
   parameter_transfer.cc
   positional_encoding.cc
   quaternion_loss.cc
+  quaternion_rows.cc
   resunet_backbone.cc
   rotation_calibration.cc
   rotation_estimator.cc

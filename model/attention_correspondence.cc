@@ -5,6 +5,7 @@
 #include "common/rotation_conventions.h"
 #include "model/network_input.h"
 #include "model/panorama_crops.h"
+#include "model/quaternion_rows.h"
 #include "model/transformer_layers.h"
 
 namespace colmapx {
@@ -91,9 +92,7 @@ std::vector<AttentionCorrespondence> MeasureAttentionCorrespondence(RotationNetw
     const auto [decoded1, decoded2] = network->DecodeAgainstEachOther(tokens1, tokens2);
     for (const auto& layer : network->encoder->AttentionWeights(decoded1, decoded2)) weights.push_back(layer.first);
     for (int64_t b = begin; b < end; ++b) {
-      const torch::Tensor q = data.cam2_from_cam1[b].to(torch::kDouble);
-      const Eigen::Matrix3d rotation = RotationMatrixFromQuaternion(
-          QuaternionWxyz(q[0].item<double>(), q[1].item<double>(), q[2].item<double>(), q[3].item<double>()));
+      const Eigen::Matrix3d rotation = RotationMatrixFromQuaternion(QuaternionOfRow(data.cam2_from_cam1, b));
       std::vector<int> targets(side * side);
       for (int k = 0; k < side * side; ++k) targets[k] = CorrespondingToken(rotation, k, side, image_size, fov_deg);
       for (int s = 0; s < num_stages; ++s) stages[s].Add(weights[s][b - begin], targets, side);

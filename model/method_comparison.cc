@@ -18,6 +18,7 @@
 #include "model/image_io.h"
 #include "model/panorama_crops.h"
 #include "model/panorama_pairs.h"
+#include "model/quaternion_rows.h"
 #include "model/rotation_calibration.h"
 #include "model/rotation_estimator.h"
 #include "model/rotation_training.h"
@@ -190,7 +191,7 @@ MethodPredictions PredictWithDenseCorrVol(const std::string& weights_path, const
   LoadedDenseCorrVol loaded = LoadDenseCorrVolWeights(weights_path);
   DenseCorrVolTrainee network(loaded.network);
   const PairDataset data = PairDataset::FromPairs(pairs, loaded.network->config.backbone.image_size);
-  const torch::Tensor predicted = PredictPairs(network, data).to(torch::kDouble);
+  const std::vector<QuaternionWxyz> predicted = QuaternionsOfRows(PredictPairs(network, data));
   MethodPredictions method{
       "DenseCorrVol " + loaded.sidecar.densecorrvol_config.preset + ":" + FileDigest(weights_path).substr(0, 8),
       {},
@@ -198,12 +199,7 @@ MethodPredictions PredictWithDenseCorrVol(const std::string& weights_path, const
       {},
       {},
       nullptr};
-  for (size_t k = 0; k < pairs.size(); ++k) {
-    const auto q = predicted[static_cast<int64_t>(k)];
-    AddPrediction(pairs[k], true,
-                  QuaternionWxyz(q[0].item<double>(), q[1].item<double>(), q[2].item<double>(), q[3].item<double>()),
-                  &method);
-  }
+  for (size_t k = 0; k < pairs.size(); ++k) AddPrediction(pairs[k], true, predicted[k], &method);
   return method;
 }
 
@@ -262,7 +258,8 @@ std::string CompareRotationMethods(const std::string& manifest_path, const std::
   std::string markdown =
       "Pairs: " + manifest_path + " (" + std::to_string(pairs.size()) + ")\n\n" + ErrorTableMarkdown(rows) +
       "\nThe median error split into relative yaw (the turn about camera 2's up) and tilt (what is left: pitch "
-      "and roll):\n\n" + YawTiltTableMarkdown(rows);
+      "and roll):\n\n" +
+      YawTiltTableMarkdown(rows);
   if (options.network) markdown += SigmaCalibrationMarkdown(methods[0], network_weights, manifest_path, options);
   fs::create_directories(output_path);
   WriteFileAtomically((fs::path(output_path) / "table.md").string(), markdown);

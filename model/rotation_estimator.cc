@@ -3,17 +3,10 @@
 #include <stdexcept>
 
 #include "model/network_input.h"
+#include "model/quaternion_rows.h"
 #include "model/rotation_weights.h"
 
 namespace colmapx {
-namespace {
-
-QuaternionWxyz RowQuaternion(const torch::Tensor& q, int64_t row) {
-  const auto a = q.accessor<float, 2>();
-  return QuaternionWxyz(a[row][0], a[row][1], a[row][2], a[row][3]);
-}
-
-}  // namespace
 
 RotationEstimator::RotationEstimator(const std::string& weights_path, const std::string& expected_preset,
                                      Precision precision)
@@ -87,8 +80,8 @@ std::vector<RotationEstimate> RotationEstimator::EstimatePairs(
     const torch::Tensor e2 = torch::cat(embeddings2, embedding_batch_dim_);
     const torch::Tensor forward = PairQuaternions(e1, e2), backward = PairQuaternions(e2, e1);
     for (size_t k = start; k < end; ++k) {
-      const QuaternionWxyz q12 = CanonicalQuaternion(RowQuaternion(forward, k - start));
-      QuaternionWxyz q21_inverse = InverseQuaternion(CanonicalQuaternion(RowQuaternion(backward, k - start)));
+      const QuaternionWxyz q12 = CanonicalQuaternion(QuaternionOfRow(forward, k - start));
+      QuaternionWxyz q21_inverse = InverseQuaternion(CanonicalQuaternion(QuaternionOfRow(backward, k - start)));
       if (q12.dot(q21_inverse) < 0.0) q21_inverse = -q21_inverse;
       RotationEstimate estimate;
       estimate.cam2_from_cam1 = CanonicalQuaternion(q12 + q21_inverse);

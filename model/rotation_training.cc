@@ -17,6 +17,7 @@
 #include "model/network_input.h"
 #include "model/pair_augmentation.h"
 #include "model/quaternion_loss.h"
+#include "model/quaternion_rows.h"
 #include "model/rotation_weights.h"
 #include "model/yaw_pitch_bins.h"
 
@@ -123,15 +124,9 @@ torch::Tensor PredictPairs(TrainableNetwork& network, const PairDataset& data, i
 }
 
 std::vector<double> GeodesicErrorsDeg(const torch::Tensor& predicted, const torch::Tensor& ground_truth) {
-  const torch::Tensor p = predicted.to(torch::kDouble).contiguous(), g = ground_truth.to(torch::kDouble).contiguous();
+  const std::vector<QuaternionWxyz> p = QuaternionsOfRows(predicted), g = QuaternionsOfRows(ground_truth);
   std::vector<double> errors;
-  for (int64_t k = 0; k < p.size(0); ++k) {
-    const QuaternionWxyz qp(p[k][0].item<double>(), p[k][1].item<double>(), p[k][2].item<double>(),
-                            p[k][3].item<double>());
-    const QuaternionWxyz qg(g[k][0].item<double>(), g[k][1].item<double>(), g[k][2].item<double>(),
-                            g[k][3].item<double>());
-    errors.push_back(GeodesicErrorDeg(qp, qg));
-  }
+  for (size_t k = 0; k < p.size(); ++k) errors.push_back(GeodesicErrorDeg(p[k], g[k]));
   return errors;
 }
 
@@ -325,13 +320,11 @@ torch::Tensor CascadedAttentionTrainee::Loss(const torch::Tensor& images1, const
 }
 
 torch::Tensor IsNoneOverlap(const torch::Tensor& cam2_from_cam1) {
-  const torch::Tensor q = cam2_from_cam1.to(torch::kDouble).contiguous();
-  torch::Tensor none = torch::zeros({q.size(0)}, torch::kBool);
-  for (int64_t k = 0; k < q.size(0); ++k) {
-    const QuaternionWxyz rotation(q[k][0].item<double>(), q[k][1].item<double>(), q[k][2].item<double>(),
-                                  q[k][3].item<double>());
-    none[k] = OverlapClassFromAngleDeg(RotationAngleDeg(RotationMatrixFromQuaternion(rotation.normalized()))) ==
-              OverlapClass::kNone;
+  const std::vector<QuaternionWxyz> rotations = QuaternionsOfRows(cam2_from_cam1);
+  torch::Tensor none = torch::zeros({static_cast<int64_t>(rotations.size())}, torch::kBool);
+  for (int64_t k = 0; k < none.size(0); ++k) {
+    const double angle_deg = RotationAngleDeg(RotationMatrixFromQuaternion(rotations[k].normalized()));
+    none[k] = OverlapClassFromAngleDeg(angle_deg) == OverlapClass::kNone;
   }
   return none;
 }

@@ -40,6 +40,7 @@ add_executable(fast_tests
   model/panorama_pair_generation_test.cc
   model/panorama_pairs_test.cc
   model/quaternion_loss_test.cc
+  model/quaternion_rows_test.cc
   model/rotation_calibration_test.cc
   model/rotation_estimator_test.cc
   model/rotation_evaluation_test.cc

@@ -26,6 +26,7 @@
 #include "model/cpu_kernels.h"
 #include "model/memory_reuse.h"
 #include "model/mixed_precision.h"
+#include "model/quaternion_rows.h"
 #include "model/rotation_network.h"
 #include "model/rotation_weights.h"
 
@@ -49,15 +50,10 @@ double MeanMs(int repeats, const std::function<void()>& call) {
 
 // Geodesic angles, degrees, between the rows of two (B, 4) quaternion tensors (either sign).
 std::vector<double> RowAnglesDeg(const torch::Tensor& a, const torch::Tensor& b) {
-  const torch::Tensor x = a.to(torch::kDouble).contiguous(), y = b.to(torch::kDouble).contiguous();
+  const std::vector<colmapx::QuaternionWxyz> x = colmapx::QuaternionsOfRows(a), y = colmapx::QuaternionsOfRows(b);
   std::vector<double> angles;
-  for (int64_t k = 0; k < x.size(0); ++k) {
-    const auto row = [](const torch::Tensor& t, int64_t k) {
-      const auto r = t.accessor<double, 2>();
-      return colmapx::QuaternionWxyz(r[k][0], r[k][1], r[k][2], r[k][3]).normalized();
-    };
-    angles.push_back(colmapx::GeodesicErrorDeg(row(x, k), row(y, k)));
-  }
+  for (size_t k = 0; k < x.size(); ++k)
+    angles.push_back(colmapx::GeodesicErrorDeg(x[k].normalized(), y[k].normalized()));
   return angles;
 }
 

@@ -10,6 +10,7 @@
 #include "model/panorama_crops.h"
 #include "model/panorama_pairs.h"
 #include "model/parameter_transfer.h"
+#include "model/quaternion_rows.h"
 #include "model/rotation_estimator.h"
 #include "model/rotation_training.h"
 #include "model/rotation_weights.h"
@@ -108,12 +109,8 @@ TEST(DenseCorrVol, RotationEstimatorRunsItFromCachedFeatures) {
     const torch::Tensor a = inputs[pairs[k].first], b = inputs[pairs[k].second];
     // Embed + PairLogits is the network's forward (one Siamese pass over both images).
     EXPECT_TRUE(torch::allclose(network->PairLogits(network->Embed(a), network->Embed(b)), network(a, b), 1e-4, 1e-4));
-    const auto row = [](const torch::Tensor& q) {
-      const auto a = q.accessor<float, 2>();
-      return QuaternionWxyz(a[0][0], a[0][1], a[0][2], a[0][3]);
-    };
-    const QuaternionWxyz forward = row(DecodeYawPitchBins(network(a, b)));
-    const QuaternionWxyz backward_inverse = InverseQuaternion(row(DecodeYawPitchBins(network(b, a))));
+    const QuaternionWxyz forward = QuaternionOfRow(DecodeYawPitchBins(network(a, b)), 0);
+    const QuaternionWxyz backward_inverse = InverseQuaternion(QuaternionOfRow(DecodeYawPitchBins(network(b, a)), 0));
     const double disagreement = GeodesicErrorDeg(forward, backward_inverse);
     EXPECT_NEAR(estimates[k].swap_disagreement_deg, disagreement, 1e-3) << "pair " << k;
     EXPECT_NEAR(GeodesicErrorDeg(estimates[k].cam2_from_cam1, forward), disagreement / 2.0, 1e-3) << "pair " << k;

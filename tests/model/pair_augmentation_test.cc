@@ -10,17 +10,13 @@
 #include "model/network_input.h"
 #include "model/panorama_crops.h"
 #include "model/panorama_pairs.h"
+#include "model/quaternion_rows.h"
 #include "tests/support/synthetic_crops.h"
 
 namespace colmapx {
 namespace {
 
 constexpr int kSize = 64;
-
-QuaternionWxyz RowQuaternion(const torch::Tensor& q, int64_t row) {
-  const torch::Tensor r = q[row].to(torch::kDouble);
-  return {r[0].item<double>(), r[1].item<double>(), r[2].item<double>(), r[3].item<double>()};
-}
 
 // A batch of the given view pairs of one panorama, as the trainer holds it (uint8 images).
 PairBatch CropPairs(const cv::Mat& panorama, const std::vector<std::pair<CropView, CropView>>& views) {
@@ -42,7 +38,8 @@ double MeanAbsoluteDifference(const torch::Tensor& a, const torch::Tensor& b) {
 void ExpectSamplesEqual(const PairBatch& got, const PairBatch& expected, int64_t row) {
   EXPECT_LT(MeanAbsoluteDifference(got.images1[row], expected.images1[row]), 0.5) << "sample " << row;
   EXPECT_LT(MeanAbsoluteDifference(got.images2[row], expected.images2[row]), 0.5) << "sample " << row;
-  EXPECT_TRUE(IsSameRotation(RowQuaternion(got.cam2_from_cam1, row), RowQuaternion(expected.cam2_from_cam1, row), 1e-3))
+  EXPECT_TRUE(
+      IsSameRotation(QuaternionOfRow(got.cam2_from_cam1, row), QuaternionOfRow(expected.cam2_from_cam1, row), 1e-3))
       << "sample " << row;
   EXPECT_TRUE(torch::allclose(got.views_deg[row], expected.views_deg[row])) << "sample " << row;
 }

@@ -10,6 +10,7 @@
 
 #include "common/rotation_conventions.h"
 #include "model/quaternion_loss.h"
+#include "model/quaternion_rows.h"
 #include "model/transformer_layers.h"
 #include "tests/support/synthetic_crops.h"
 
@@ -183,11 +184,8 @@ TEST(RotationNetwork, Bf16PairStagesRunTheirLayerNormsInFp32) {
   const torch::Tensor bf16 = network->PairHead(tokens1, tokens2);
   EXPECT_EQ(bf16.scalar_type(), torch::kFloat32);
   for (int64_t k = 0; k < 3; ++k) {
-    const auto quaternion = [&](const torch::Tensor& q) {
-      const torch::Tensor row = q[k].to(torch::kDouble).contiguous();
-      return QuaternionWxyz(Eigen::Map<const Eigen::Vector4d>(row.data_ptr<double>())).normalized();
-    };
-    EXPECT_LT(GeodesicErrorDeg(quaternion(fp32), quaternion(bf16)), 3.0) << "pair " << k;
+    const QuaternionWxyz q_fp32 = QuaternionOfRow(fp32, k).normalized(), q_bf16 = QuaternionOfRow(bf16, k).normalized();
+    EXPECT_LT(GeodesicErrorDeg(q_fp32, q_bf16), 3.0) << "pair " << k;
   }
 }
 

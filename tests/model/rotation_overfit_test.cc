@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "model/memory_reuse.h"
+#include "model/quaternion_rows.h"
 #include "model/rotation_training.h"
 #include "tests/support/synthetic_crops.h"
 
@@ -33,14 +34,9 @@ TEST(RotationTraining, CompactModelOverfitsSixteenPairsAndSwapGivesTheInverse) {
   PairDataset swapped = data;
   std::swap(swapped.images1, swapped.images2);
   const torch::Tensor forward = PredictPairs(network, data), backward = PredictPairs(network, swapped);
+  const std::vector<QuaternionWxyz> q12 = QuaternionsOfRows(forward), q21 = QuaternionsOfRows(backward);
   std::vector<double> disagreement;
-  for (int64_t k = 0; k < data.size(); ++k) {
-    const QuaternionWxyz q12(forward[k][0].item<double>(), forward[k][1].item<double>(), forward[k][2].item<double>(),
-                             forward[k][3].item<double>());
-    const QuaternionWxyz q21(backward[k][0].item<double>(), backward[k][1].item<double>(),
-                             backward[k][2].item<double>(), backward[k][3].item<double>());
-    disagreement.push_back(GeodesicErrorDeg(q12, InverseQuaternion(q21)));
-  }
+  for (size_t k = 0; k < q12.size(); ++k) disagreement.push_back(GeodesicErrorDeg(q12[k], InverseQuaternion(q21[k])));
   std::sort(disagreement.begin(), disagreement.end());
   EXPECT_LT(disagreement[disagreement.size() / 2], 4.0);
 }

@@ -9,6 +9,7 @@
 #include "common/units.h"
 #include "model/network_input.h"
 #include "model/panorama_pairs.h"
+#include "model/quaternion_rows.h"
 #include "model/rotation_network.h"
 #include "model/rotation_training.h"
 #include "tests/support/synthetic_crops.h"
@@ -18,11 +19,6 @@ namespace {
 
 torch::Tensor ViewsTensor(const CropView& view1, const CropView& view2) {
   return torch::tensor({view1.yaw_deg, view1.pitch_deg, view2.yaw_deg, view2.pitch_deg}, torch::kDouble).view({1, 4});
-}
-
-QuaternionWxyz Row(const torch::Tensor& q, int64_t k = 0) {
-  const torch::Tensor d = q.to(torch::kDouble);
-  return QuaternionWxyz(d[k][0].item<double>(), d[k][1].item<double>(), d[k][2].item<double>(), d[k][3].item<double>());
 }
 
 double WrappedDifferenceDeg(double a, double b) { return std::remainder(a - b, 360.0); }
@@ -46,7 +42,7 @@ TEST(YawPitchBins, LabelsDecodeToTheCropGeneratorsGroundTruthWithinHalfABin) {
         const Eigen::Matrix3d truth =
             RelativeRotation(PanoramaCropCamFromWorld(DegToRad(view1.yaw_deg), DegToRad(view1.pitch_deg)),
                              PanoramaCropCamFromWorld(DegToRad(view2.yaw_deg), DegToRad(view2.pitch_deg)));
-        EXPECT_LT(GeodesicErrorDeg(Row(DecodeYawPitchBins(logits)), QuaternionFromRotationMatrix(truth)),
+        EXPECT_LT(GeodesicErrorDeg(QuaternionOfRow(DecodeYawPitchBins(logits), 0), QuaternionFromRotationMatrix(truth)),
                   1.5 * bin_deg);
       }
     }
