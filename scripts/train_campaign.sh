@@ -14,11 +14,14 @@
 # identity-initialized query/key projections: docs/training.md, "A probe without a horizon"),
 # cascade_match16 (cascade_match at 16 x 16 tokens: one upsampling stage of the backbone),
 # cascade_match_bins (cascade_match with the yaw/pitch bins head), cascade_match_wide (cascade_match
-# with twice the width after the backbone: d 192, feed-forward and head widths doubled), densecorrvol
-# (compact). The first stage of a network trains on Large + Small pairs only (overlap first, as Cai et
+# with twice the width after the backbone: d 192, feed-forward and head widths doubled),
+# cascade_match_dcv_backbone (cascade_match whose first stage starts its backbone from DenseCorrVol's
+# committed weights, all but the narrower output convolution), densecorrvol (compact). The first stage of a network trains on Large + Small pairs only (overlap first, as Cai et
 # al.); later stages on all classes. Learning rate 5e-4, 200 warm-up steps, flat for half the stage,
 # then a linear decay to 5 %; appearance and swap augmentation; bf16 autocast with channels-last tensors.
-# Environment: CAMPAIGN_SCENES (default 1000: the data set), CAMPAIGN_CLASSES (the stage's overlap classes,
+# Environment: CAMPAIGN_SCENES (default 1000: the data set the stage trains on), CAMPAIGN_VAL_SCENES (the
+# data set whose validation split it is measured and calibrated on; default 1000, so that every stage's curve
+# is measured on the same pairs; make_training_data.sh N makes both), CAMPAIGN_CLASSES (the stage's overlap classes,
 # e.g. Large,Small or all), CAMPAIGN_NONE_SHARE (None pairs left out until they are this share of the
 # training pairs, e.g. 0.15; default: all, a third), CAMPAIGN_NONE_TRAIN_MATCHING (0: the None pairs
 # train the cascade only after Decoder-0; default 1), CAMPAIGN_BIN_LABEL_SIGMA (bins heads: Gaussian
@@ -31,7 +34,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 usage() {
   echo "usage: $0 NETWORK STEPS|publish [THREADS] (NETWORK: cascade_bins, cascade_quaternion, cascade_match," \
-    "cascade_match16, cascade_match_bins, cascade_match_wide, densecorrvol)" >&2
+    "cascade_match16, cascade_match_bins, cascade_match_wide, cascade_match_dcv_backbone, densecorrvol)" >&2
   exit 2
 }
 [[ $# -ge 2 ]] || usage
@@ -39,7 +42,7 @@ network=$1 steps=$2 threads=${3:-1}
 case $network in
   cascade_bins) model=(--architecture cascaded_attention --preset compact:head=yaw_pitch_bins,angle_bins=72) ;;
   cascade_quaternion) model=(--architecture cascaded_attention --preset compact) ;;
-  cascade_match) model=(--architecture cascaded_attention
+  cascade_match | cascade_match_dcv_backbone) model=(--architecture cascaded_attention
     --preset compact:match_displacement=true,attention_init=identity) ;;
   cascade_match16) model=(--architecture cascaded_attention
     --preset compact:match_displacement=true,attention_init=identity,upsampling_stages=1) ;;
@@ -57,11 +60,15 @@ X=${COLMAPX_BINARY:-build/plugin/colmap-extended}
 C=${COLMAP_EXTENDED_CACHE:-/var/cache/colmap-extended}
 P=$C/data/pairs
 scenes=${CAMPAIGN_SCENES:-1000}
+val_scenes=${CAMPAIGN_VAL_SCENES:-1000}
 weights=model/weights/campaign/$network.pt
 curve=docs/training/$network.csv
 [[ -x $X ]] || { echo "$X: not built; run scripts/test.sh fast" >&2; exit 1; }
-for f in "$P/r${scenes}_train/pairs.csv" "$P/r${scenes}_val/pairs.csv" "$P/real_train/pairs.csv"; do
-  [[ -f $f ]] || { echo "$f: missing; run scripts/data/make_training_data.sh $scenes" >&2; exit 1; }
+[[ $scenes =~ ^[1-9][0-9]*$ && $val_scenes =~ ^[1-9][0-9]*$ ]] ||
+  { echo "CAMPAIGN_SCENES '$scenes', CAMPAIGN_VAL_SCENES '$val_scenes': positive numbers" >&2; exit 2; }
+for data in "$scenes r${scenes}_train" "$val_scenes r${val_scenes}_val" "$scenes real_train"; do
+  f=$P/${data#* }/pairs.csv
+  [[ -f $f ]] || { echo "$f: missing; run scripts/data/make_training_data.sh ${data% *}" >&2; exit 1; }
 done
 
 # The stage number: one more than the stages the committed weights have seen.
@@ -81,7 +88,7 @@ publish() {  # weights file of the stage's end -> the committed weights and curv
   cp "$from.json" "$weights.json.tmp" && mv "$weights.json.tmp" "$weights.json"
   # The sigma calibration of the new weights (rotation_estimator.h), fitted on the validation pairs.
   rm -rf "$T/calibration"
-  OMP_WAIT_POLICY=passive "$X" rotation_model_evaluator --manifest "$P/r${scenes}_val/pairs.csv" --weights "$weights" \
+  OMP_WAIT_POLICY=passive "$X" rotation_model_evaluator --manifest "$P/r${val_scenes}_val/pairs.csv" --weights "$weights" \
     --num_threads "$threads" --calibrate 1 --calibrated_weights_path "$T/calibrated.pt" \
     --output_path "$T/calibration" >/dev/null
   mv "$T/calibrated.pt.json" "$weights.json"
@@ -109,6 +116,14 @@ fi
 
 init=()
 [[ -f $weights ]] && init=(--init_weights "$weights")
+if [[ $network == cascade_match_dcv_backbone && $stage == 1 ]]; then
+  # A copy in the stage's folder, made once, so that a resumed stage reads the backbone it started from.
+  if [[ ! -f $T/backbone.pt.json ]]; then
+    cp model/weights/campaign/densecorrvol.pt "$T/backbone.pt"
+    cp model/weights/campaign/densecorrvol.pt.json "$T/backbone.pt.json.tmp" && mv "$T/backbone.pt.json.tmp" "$T/backbone.pt.json"
+  fi
+  init=(--init_backbone_weights "$T/backbone.pt")
+fi
 classes=all
 [[ $stage == 1 ]] && classes=Large,Small
 classes=${CAMPAIGN_CLASSES:-$classes}
@@ -117,10 +132,10 @@ none_share=${CAMPAIGN_NONE_SHARE:--1}
 none_matching=${CAMPAIGN_NONE_TRAIN_MATCHING:-1}
 label_sigma=${CAMPAIGN_BIN_LABEL_SIGMA:-0}
 mirror=${CAMPAIGN_MIRROR:-0}
-echo "[train_campaign] $network stage $stage${variant:+ ($variant)}: $steps steps on $classes pairs (None share $none_share, None pairs train matching $none_matching, bin label sigma $label_sigma, mirror $mirror), lr $lr (log: $T/train.log)"
+echo "[train_campaign] $network stage $stage${variant:+ ($variant)}: $steps steps on $classes pairs of r${scenes}_train (None share $none_share, None pairs train matching $none_matching, bin label sigma $label_sigma, mirror $mirror), lr $lr (log: $T/train.log)"
 OMP_NUM_THREADS=$threads OMP_WAIT_POLICY=passive nice -n 5 "$X" rotation_model_trainer "${model[@]}" "${init[@]}" \
   --train_manifest "$P/r${scenes}_train/pairs.csv,$P/real_train/pairs.csv" \
-  --val_manifest "$P/r${scenes}_val/pairs.csv" --max_val_pairs 600 \
+  --val_manifest "$P/r${val_scenes}_val/pairs.csv" --max_val_pairs 600 \
   --overlap_classes "$classes" --none_share "$none_share" \
   --none_pairs_train_matching "$none_matching" --bin_label_sigma_deg "$label_sigma" \
   --steps "$steps" --learning_rate "$lr" --warmup_steps 200 \
