@@ -13,20 +13,21 @@
 # head), cascade_match (cascade_quaternion that also hands each token where its attention lands, with
 # identity-initialized query/key projections: docs/training.md, "A probe without a horizon"),
 # cascade_match16 (cascade_match at 16 x 16 tokens: one upsampling stage of the backbone),
-# cascade_match_bins (cascade_match with the yaw/pitch bins head), cascade_match_wide (cascade_match
-# with twice the width after the backbone: d 192, feed-forward and head widths doubled),
+# cascade_match_bins (cascade_match with the yaw/pitch bins head), cascade_match_wide (cascade_match with
+# twice the width after the backbone: d 192, feed-forward and head widths doubled),
 # cascade_match_dcv_backbone (cascade_match whose first stage starts its backbone from DenseCorrVol's
-# committed weights, all but the narrower output convolution), densecorrvol (compact). The first stage of a network trains on Large + Small pairs only (overlap first, as Cai et
-# al.); later stages on all classes. Learning rate 5e-4, 200 warm-up steps, flat for half the stage,
-# then a linear decay to 5 %; appearance and swap augmentation; bf16 autocast with channels-last tensors.
+# committed weights, all but the narrower output convolution), densecorrvol (compact). The first stage of a
+# network trains on Large + Small pairs only (overlap first, as Cai et al.); later stages on all classes.
+# Learning rate 5e-4, 200 warm-up steps, flat for half the stage, then a linear decay to 5 %; appearance and
+# swap augmentation; bf16 autocast with channels-last tensors.
 # Environment: CAMPAIGN_SCENES (default 1000: the data set the stage trains on), CAMPAIGN_VAL_SCENES (the
-# data set whose validation split it is measured and calibrated on; default 1000, so that every stage's curve
-# is measured on the same pairs; make_training_data.sh N makes both), CAMPAIGN_CLASSES (the stage's overlap classes,
-# e.g. Large,Small or all), CAMPAIGN_NONE_SHARE (None pairs left out until they are this share of the
-# training pairs, e.g. 0.15; default: all, a third), CAMPAIGN_NONE_TRAIN_MATCHING (0: the None pairs
-# train the cascade only after Decoder-0; default 1), CAMPAIGN_BIN_LABEL_SIGMA (bins heads: Gaussian
-# targets of this width in degrees; default 0, one-hot), CAMPAIGN_MIRROR (1: mirror augmentation, both
-# crops of a sample mirrored left-right with probability 1/2; default 0), CAMPAIGN_LR (default 5e-4),
+# data set whose validation split it is measured and calibrated on; default 1000, so that every stage's
+# curve is measured on the same pairs; make_training_data.sh N makes both), CAMPAIGN_CLASSES (the stage's
+# overlap classes, e.g. Large,Small or all), CAMPAIGN_NONE_SHARE (None pairs left out until they are this
+# share of the training pairs, e.g. 0.15; default: all, a third), CAMPAIGN_NONE_TRAIN_MATCHING (0: the None
+# pairs train the cascade only after Decoder-0; default 1), CAMPAIGN_BIN_LABEL_SIGMA (bins heads: Gaussian
+# targets of this width in degrees; default 0, one-hot), CAMPAIGN_MIRROR (1: mirror augmentation, both crops
+# of a sample mirrored left-right with probability 1/2; default 0), CAMPAIGN_LR (default 5e-4),
 # CAMPAIGN_VARIANT (a name: the stage runs in its own folder and is not published when it ends, so that
 # variants of one stage can run side by side and the better one on validation be published with
 # `CAMPAIGN_VARIANT=NAME train_campaign.sh NETWORK publish`).
