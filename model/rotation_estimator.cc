@@ -78,10 +78,11 @@ std::vector<RotationEstimate> RotationEstimator::EstimatePairs(
     }
     const torch::Tensor e1 = torch::cat(embeddings1, embedding_batch_dim_);
     const torch::Tensor e2 = torch::cat(embeddings2, embedding_batch_dim_);
-    const torch::Tensor forward = PairQuaternions(e1, e2), backward = PairQuaternions(e2, e1);
+    const std::vector<QuaternionWxyz> forward = QuaternionsOfRows(PairQuaternions(e1, e2));
+    const std::vector<QuaternionWxyz> backward = QuaternionsOfRows(PairQuaternions(e2, e1));
     for (size_t k = start; k < end; ++k) {
-      const QuaternionWxyz q12 = CanonicalQuaternion(QuaternionOfRow(forward, k - start));
-      QuaternionWxyz q21_inverse = InverseQuaternion(CanonicalQuaternion(QuaternionOfRow(backward, k - start)));
+      const QuaternionWxyz q12 = CanonicalQuaternion(forward[k - start]);
+      QuaternionWxyz q21_inverse = InverseQuaternion(CanonicalQuaternion(backward[k - start]));
       if (q12.dot(q21_inverse) < 0.0) q21_inverse = -q21_inverse;
       RotationEstimate estimate;
       estimate.cam2_from_cam1 = CanonicalQuaternion(q12 + q21_inverse);
