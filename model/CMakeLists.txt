@@ -42,6 +42,9 @@ add_library(colmapx_model
   transformer_layers.cc
   yaw_pitch_bins.cc)
 target_include_directories(colmapx_model PUBLIC ${PROJECT_SOURCE_DIR})
-target_compile_definitions(colmapx_model PRIVATE COLMAPX_WEIGHTS_FOLDER="${PROJECT_SOURCE_DIR}/model/weights")
+# Absolute paths only on the one file that reads them: a clone at another path then misses ccache on that
+# file alone, not on every file of the target.
+set_source_files_properties(shipped_weights.cc PROPERTIES
+  COMPILE_DEFINITIONS COLMAPX_WEIGHTS_FOLDER="${PROJECT_SOURCE_DIR}/model/weights")
 target_link_libraries(colmapx_model PUBLIC colmapx_common ${TORCH_LIBRARIES} ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
 target_compile_options(colmapx_model PUBLIC ${TORCH_CXX_FLAGS})

@@ -9,11 +9,14 @@ add_library(colmapx_test_support STATIC support/ground_truth_priors.cc support/s
             support/synthetic_line_segments.cc support/synthetic_view_graph.cc support/synthetic_workspace.cc
             support/test_support.cc)
 target_link_libraries(colmapx_test_support PUBLIC colmapx_plugin_networks GTest::gtest)
-target_compile_definitions(colmapx_test_support PUBLIC
+# The absolute paths go to test_support.cc alone (the only reader), so that a clone at another path misses
+# ccache on that one file rather than on every test.
+set(test_support_paths
   COLMAPX_BINARY="$<TARGET_FILE:colmap-extended>"
   COLMAPX_DEBIAN_COLMAP="${DEBIAN_COLMAP}"
   COLMAPX_TEST_SCRATCH="${CMAKE_BINARY_DIR}/test_scratch"
   COLMAPX_SCENES="${COLMAPX_SCENES}")
+set_source_files_properties(support/test_support.cc PROPERTIES COMPILE_DEFINITIONS "${test_support_paths}")
 
 # Unit and component tests: seconds each, no rendered scenes. One file per module, mirroring the source tree.
 add_executable(fast_tests
