@@ -40,7 +40,9 @@ budget() {
 stages = json.load(open(sys.argv[1])).get("training_stages")
 k = sum(s["steps_used"] for s in stages) * 20 / 1000 if stages else 0
 print(("%g M" % (k / 1000) if k >= 1000 else "%gk" % k) + " pair-steps in %d stages" % len(stages) if stages
-      else "the steps of its training command")' "$1.json"
+      else "the steps of its training command")
+if stages and "--init_backbone_weights" in stages[0]["command"]:
+    print("; its backbone started from a trained DenseCorrVol backbone")' "$1.json" | tr -d '\n'
 }
 mkdir -p docs
 {
