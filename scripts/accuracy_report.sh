@@ -39,10 +39,11 @@ budget() {
   /usr/bin/python3 -c 'import json, sys
 stages = json.load(open(sys.argv[1])).get("training_stages")
 k = sum(s["steps_used"] for s in stages) * 20 / 1000 if stages else 0
-print(("%g M" % (k / 1000) if k >= 1000 else "%gk" % k) + " pair-steps in %d stages" % len(stages) if stages
-      else "the steps of its training command")
+text = (("%g M" % (k / 1000) if k >= 1000 else "%gk" % k) + " pair-steps in %d stages" % len(stages) if stages
+        else "the steps of its training command")
 if stages and "--init_backbone_weights" in stages[0]["command"]:
-    print("; its backbone started from a trained DenseCorrVol backbone")' "$1.json" | tr -d '\n'
+    text += "; its backbone started from a trained DenseCorrVol backbone"
+print(text)' "$1.json"
 }
 mkdir -p docs
 {
