@@ -6,7 +6,8 @@
 #   scripts/data/make_training_data.sh [SCENES]     (default 1000)
 # Writes under ${COLMAP_EXTENDED_CACHE:-/var/cache/colmap-extended}/data:
 #   rendered/panoramas_SCENES.csv, real/panoramas.csv, and pairs/
-#   r${SCENES}_train (6000 pairs per overlap class), r${SCENES}_val (200), r${SCENES}_test and _test_T (about 333),
+#   r${SCENES}_train (6000 pairs per overlap class), r${SCENES}_val (200: the trainer's curves),
+#   r${SCENES}_val_ab (1000 of the same scenes: scripts/ab_weights.sh), r${SCENES}_test and _test_T (about 333),
 #   real_train (600), real_val (100), real_test (about 333).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -45,6 +46,7 @@ pairs() {  # folder, panorama list, split, pairs per class, [more generator opti
 }
 pairs "r${scenes}_train" "$R/panoramas_$scenes.csv" train 6000
 pairs "r${scenes}_val" "$R/panoramas_$scenes.csv" val 200
+pairs "r${scenes}_val_ab" "$R/panoramas_$scenes.csv" val 1000 --seed 2
 pairs "r${scenes}_test" "$R/panoramas_$scenes.csv" test 333
 pairs "r${scenes}_test_T" "$R/panoramas_$scenes.csv" test 333 --translation 1
 pairs real_train "$D/real/panoramas.csv" train 600
