@@ -37,12 +37,16 @@ done
 # "250k pair-steps in 3 stages" from a sidecar's training stages (the campaign's batch of 20).
 budget() {
   /usr/bin/python3 -c 'import json, sys
-stages = json.load(open(sys.argv[1])).get("training_stages")
+sidecar = json.load(open(sys.argv[1]))
+stages = sidecar.get("training_stages")
 k = sum(s["steps_used"] for s in stages) * 20 / 1000 if stages else 0
 text = (("%g M" % (k / 1000) if k >= 1000 else "%gk" % k) + " pair-steps in %d stages" % len(stages) if stages
         else "the steps of its training command")
 if stages and "--init_backbone_weights" in stages[0]["command"]:
     text += "; its backbone started from a trained DenseCorrVol backbone"
+if "averaged_from" in sidecar:  # rotation_model_averager: the stages are those of its last input
+    earlier = len(sidecar["averaged_from"]) - 1
+    text += "; averaged with %d earlier weights file%s of that campaign" % (earlier, "s" * (earlier != 1))
 print(text)' "$1.json"
 }
 mkdir -p docs
