@@ -197,7 +197,8 @@ BridgedReconstruction RunBridgedReconstruction(const std::string& image_path, co
   result.summary = BuildReconstructionSummary(image_path, names.size(), stock_models, bridging, paths.bridged, stages);
   if (!options.ground_truth_path.empty()) {
     result.summary["rotation_error"] =
-        RotationErrorsAgainst(bridging.reconstruction, options.ground_truth_path, bridging.bridges.GroupOfImage());
+        RotationErrorsAgainst(bridging.reconstruction, bridging.graph, options.ground_truth_path,
+                              bridging.bridges.GroupOfImage());
   }
   std::vector<std::string> pictures = DrawViewGraphs(paths, bridging, stock_model_of_image);
   pictures.push_back(DrawCameraLayoutPicture(paths, stock_models, bridging, options.ground_truth_path));

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "common/rotation_conventions.h"
+#include "common/units.h"
 #include "plugin/sfm/sparse_model_files.h"
 
 namespace colmapx {
@@ -14,6 +15,27 @@ nlohmann::json DescribeErrors(std::vector<double> errors) {
   if (errors.empty()) return nullptr;
   std::sort(errors.begin(), errors.end());
   return {{"pairs", errors.size()}, {"median_deg", errors[errors.size() / 2]}, {"max_deg", errors.back()}};
+}
+
+double Median(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  return values[values.size() / 2];
+}
+
+nlohmann::json PriorErrorsAgainst(const ViewGraph& graph, const colmap::Reconstruction& truth) {
+  std::vector<double> errors, sigmas;
+  for (const RelativeRotationEdge& edge : graph.edges) {
+    if (edge.source != EdgeSource::kRotationPrior) continue;
+    const colmap::Image* image1 = truth.FindImageWithName(graph.image_names.at(edge.image_id1));
+    const colmap::Image* image2 = truth.FindImageWithName(graph.image_names.at(edge.image_id2));
+    if (image1 == nullptr || image2 == nullptr) continue;
+    errors.push_back(GeodesicErrorDeg(edge.cam2_from_cam1, RelativeRotation(image1->RotationMatrix(),
+                                                                             image2->RotationMatrix())));
+    sigmas.push_back(RadToDeg(edge.sigma_rad));
+  }
+  nlohmann::json described = DescribeErrors(errors);
+  if (!described.is_null()) described["median_sigma_deg"] = Median(sigmas);
+  return described;
 }
 
 }  // namespace
@@ -26,7 +48,8 @@ std::map<ImageId, int> ModelOfImage(const std::vector<SparseModel>& models) {
   return model_of_image;
 }
 
-nlohmann::json RotationErrorsAgainst(const colmap::Reconstruction& reconstruction, const std::string& ground_truth_path,
+nlohmann::json RotationErrorsAgainst(const colmap::Reconstruction& reconstruction, const ViewGraph& graph,
+                                     const std::string& ground_truth_path,
                                      const std::unordered_map<ImageId, int>& group_of_image) {
   const colmap::Reconstruction truth = ReadSparseModel(ground_truth_path);
   struct Pose {
@@ -54,6 +77,7 @@ nlohmann::json RotationErrorsAgainst(const colmap::Reconstruction& reconstructio
   return {{"images_compared", poses.size()},
           {"within_groups", DescribeErrors(within)},
           {"across_bridges", DescribeErrors(across)},
+          {"rotation_priors", PriorErrorsAgainst(graph, truth)},
           {"ground_truth", ground_truth_path}};
 }
 
@@ -117,12 +141,17 @@ std::string SummaryMarkdown(const nlohmann::json& summary) {
     const nlohmann::json& error = summary["rotation_error"];
     out << "Relative-rotation error vs ground truth (image pairs):\n\n"
         << "| pairs | count | median° | max° |\n|---|---:|---:|---:|\n";
-    for (const char* kind : {"within_groups", "across_bridges"}) {
+    for (const char* kind : {"within_groups", "across_bridges", "rotation_priors"}) {
       if (!error.contains(kind) || error[kind].is_null()) continue;
       out << "| " << kind << " | " << error[kind]["pairs"] << " | " << error[kind]["median_deg"].get<double>() << " | "
           << error[kind]["max_deg"].get<double>() << " |\n";
     }
     out << "\n";
+    if (error.contains("rotation_priors") && !error["rotation_priors"].is_null()) {
+      out << "The rotation priors kept (row rotation_priors: each one against the ground truth) claim a median "
+             "sigma of "
+          << error["rotation_priors"]["median_sigma_deg"].get<double>() << "°.\n\n";
+    }
   }
   out << "Rotation priors used: " << summary["num_rotation_priors"];
   if (!summary["contradicted_network_priors"].empty()) {

@@ -27,8 +27,10 @@ std::map<ImageId, int> ModelOfImage(const std::vector<SparseModel>& models);
 
 // Relative-rotation errors (gauge-free) of every image pair against a ground-truth model, split into pairs
 // inside one of the bridging's camera groups (a stock model, or images that verified geometry joins) and
-// pairs across bridges.
-nlohmann::json RotationErrorsAgainst(const colmap::Reconstruction& reconstruction, const std::string& ground_truth_path,
+// pairs across bridges; and the errors of the rotation priors the view graph kept, with their median sigma
+// (whether a refused bridge's priors were wrong, and whether their sigma said so).
+nlohmann::json RotationErrorsAgainst(const colmap::Reconstruction& reconstruction, const ViewGraph& graph,
+                                     const std::string& ground_truth_path,
                                      const std::unordered_map<ImageId, int>& group_of_image);
 
 nlohmann::json BuildReconstructionSummary(const std::string& image_path, size_t num_images,

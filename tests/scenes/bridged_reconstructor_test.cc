@@ -2,10 +2,13 @@
 // COLMAP leaves two models) and tripod (pure rotation, stock COLMAP builds no model): every part is either
 // bridged with its rotation right across the bridge or kept apart with the reason in the summary. The
 // Debian colmap reads the results.
+#include <algorithm>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include <gtest/gtest.h>
+#include <sqlite3.h>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
@@ -23,6 +26,7 @@ struct PipelineRun {
   testing::CommandResult command;
   nlohmann::json summary;
   fs::path workspace;
+  fs::path ground_truth;
 };
 
 PipelineRun Reconstruct(const std::string& scene_name) {
@@ -30,10 +34,11 @@ PipelineRun Reconstruct(const std::string& scene_name) {
   const nlohmann::json info = nlohmann::json::parse(std::ifstream(scene / "scene.json"));
   PipelineRun run;
   run.workspace = testing::ScratchFolder("bridged_reconstructor_" + scene_name);
+  run.ground_truth = scene / "ground_truth";
   run.command = RunCommand(testing::ColmapExtended() + " bridged_reconstructor --image_path " +
                            (scene / "images").string() + " --workspace_path " + run.workspace.string() +
                            " --camera_model PINHOLE --camera_params " + info["camera_params"].get<std::string>() +
-                           " --ground_truth_path " + (scene / "ground_truth").string());
+                           " --ground_truth_path " + run.ground_truth.string());
   if (run.command.exit_code == 0) run.summary = nlohmann::json::parse(std::ifstream(run.workspace / "summary.json"));
   return run;
 }
@@ -56,6 +61,56 @@ double MaxWithinGroupErrorDeg(const fs::path& model_path, const fs::path& truth_
     }
   }
   return worst;
+}
+
+// The errors against the truth of the priors the view graph kept, read from the workspace's database
+// (SQLite, not the summary): every stored prior but those the summary lists as contradicted.
+std::vector<double> KeptPriorErrorsDeg(const PipelineRun& run) {
+  std::set<std::pair<std::string, std::string>> contradicted;
+  for (const nlohmann::json& prior : run.summary["contradicted_network_priors"]) {
+    contradicted.insert(std::minmax(prior["image1"].get<std::string>(), prior["image2"].get<std::string>()));
+  }
+  colmap::Reconstruction truth;
+  truth.Read(run.ground_truth.string());
+  sqlite3* handle = nullptr;
+  EXPECT_EQ(sqlite3_open_v2((run.workspace / "database.db").c_str(), &handle, SQLITE_OPEN_READONLY, nullptr),
+            SQLITE_OK);
+  const char* sql =
+      "SELECT a.name, b.name, p.qw, p.qx, p.qy, p.qz FROM rotation_priors p "
+      "JOIN images a ON a.image_id = p.image_id1 JOIN images b ON b.image_id = p.image_id2";
+  sqlite3_stmt* statement = nullptr;
+  EXPECT_EQ(sqlite3_prepare_v2(handle, sql, -1, &statement, nullptr), SQLITE_OK) << sqlite3_errmsg(handle);
+  std::vector<double> errors;
+  while (sqlite3_step(statement) == SQLITE_ROW) {
+    const std::string name1 = reinterpret_cast<const char*>(sqlite3_column_text(statement, 0));
+    const std::string name2 = reinterpret_cast<const char*>(sqlite3_column_text(statement, 1));
+    if (contradicted.count(std::minmax(name1, name2))) continue;
+    const Eigen::Vector4d cam2_from_cam1(sqlite3_column_double(statement, 2), sqlite3_column_double(statement, 3),
+                                         sqlite3_column_double(statement, 4), sqlite3_column_double(statement, 5));
+    errors.push_back(GeodesicErrorDeg(RotationMatrixFromQuaternion(cam2_from_cam1),
+                                      RelativeRotation(truth.FindImageWithName(name1)->RotationMatrix(),
+                                                       truth.FindImageWithName(name2)->RotationMatrix())));
+  }
+  sqlite3_finalize(statement);
+  sqlite3_close(handle);
+  std::sort(errors.begin(), errors.end());
+  return errors;
+}
+
+// The summary's row of the kept priors against the truth is what the database and the truth say.
+void ExpectPriorErrorsOfTheDatabase(const PipelineRun& run) {
+  const std::vector<double> errors = KeptPriorErrorsDeg(run);
+  const nlohmann::json& priors = run.summary["rotation_error"]["rotation_priors"];
+  EXPECT_EQ(errors.size(), run.summary["num_rotation_priors"].get<size_t>());
+  if (errors.empty()) {
+    EXPECT_TRUE(priors.is_null()) << priors.dump(2);
+    return;
+  }
+  ASSERT_FALSE(priors.is_null());
+  EXPECT_EQ(priors["pairs"].get<size_t>(), errors.size());
+  EXPECT_NEAR(priors["median_deg"].get<double>(), errors[errors.size() / 2], 1e-6);
+  EXPECT_NEAR(priors["max_deg"].get<double>(), errors.back(), 1e-6);
+  EXPECT_GT(priors["median_sigma_deg"].get<double>(), 0.0);
 }
 
 void ExpectDebianColmapReads(const fs::path& model, int images) {
@@ -86,6 +141,7 @@ void ExpectBridgedCorrectlyOrRefused(const PipelineRun& run, int num_images) {
     }
   }
   EXPECT_EQ(run.summary["bridged"]["registered"], bridged_images);
+  ExpectPriorErrorsOfTheDatabase(run);
   if (refused == 0) {
     EXPECT_EQ(verdict.rfind("bridged:", 0), 0u) << verdict;
     EXPECT_EQ(bridged_images, num_images);
@@ -94,7 +150,9 @@ void ExpectBridgedCorrectlyOrRefused(const PipelineRun& run, int num_images) {
   } else {
     EXPECT_EQ(verdict.rfind("not bridged:", 0), 0u) << verdict;
     EXPECT_EQ(run.summary["kept_apart"]["images"].get<int>() + bridged_images, num_images);
-    if (!across.is_null()) EXPECT_LE(across["max_deg"].get<double>(), 5.0) << verdict;
+    if (!across.is_null()) {
+      EXPECT_LE(across["max_deg"].get<double>(), 5.0) << verdict;
+    }
   }
 }
 
@@ -167,6 +225,7 @@ TEST(BridgedReconstructor, FramesInsideTheTurnBridgeItFromVerifiedGeometry) {
     }
   }
   EXPECT_GT(geometric_pairs, 0);
+  ExpectPriorErrorsOfTheDatabase(run);
   ExpectDebianColmapReads(run.workspace / "sparse" / "bridged", 28);
 }
 
