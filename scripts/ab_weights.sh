@@ -2,9 +2,9 @@
 # The A/B that decides which weights ship: every weights file estimated (the estimator's form: both orders
 # averaged) on the A/B validation pairs (r1000_val_ab: 1000 pairs a class of the validation scenes against
 # the 200 of the trainer's r1000_val, whose medians cannot tell two stages of one campaign apart), and each
-# one after the first compared with the first: the difference of its Med° and % <= 10° per class, with a 90 % interval
-# from resampling the validation scenes (pairs of one scene are not independent). An interval that holds 0
-# is no difference.
+# one after the first compared with the first: the difference of its Med° and % <= 10° per class, with a
+# 90 % interval from resampling the validation scenes (pairs of one scene are not independent). An
+# interval that holds 0 is no difference.
 #   scripts/ab_weights.sh BASELINE.pt CANDIDATE.pt [MORE.pt ...]   (one thread; prints a Markdown table)
 set -euo pipefail
 cd "$(dirname "$0")/.."
