@@ -1,5 +1,6 @@
 #include "model/rotation_estimator.h"
 
+#include <filesystem>
 #include <stdexcept>
 
 #include "model/network_input.h"
@@ -35,6 +36,31 @@ RotationEstimator::RotationEstimator(const std::string& weights_path, const std:
     }
     if (densecorrvol_) ToChannelsLast(*densecorrvol_);
   }
+  if (sidecar_.overlap_specialist) LoadOverlapSpecialist(weights_path);
+}
+
+void RotationEstimator::LoadOverlapSpecialist(const std::string& weights_path) {
+  const std::string sidecar_path = SidecarPath(weights_path);
+  const std::string path =
+      (std::filesystem::path(weights_path).parent_path() / sidecar_.overlap_specialist->weights).string();
+  if (!std::filesystem::is_regular_file(path)) {
+    throw std::runtime_error(sidecar_path + ": overlap_specialist.weights " + path + " is missing");
+  }
+  if (ReadWeightsSidecar(SidecarPath(path)).overlap_specialist) {
+    throw std::runtime_error(sidecar_path + ": the overlap specialist " + path + " names a specialist of its own");
+  }
+  overlap_specialist_ = std::make_unique<RotationEstimator>(path, "", precision_);
+  if (overlap_specialist_->image_size() != image_size_ || overlap_specialist_->fov_deg() != fov_deg()) {
+    throw std::runtime_error(sidecar_path + ": the overlap specialist " + path + " takes other crops (" +
+                             std::to_string(overlap_specialist_->image_size()) + " px, " +
+                             std::to_string(overlap_specialist_->fov_deg()) + " deg) than these weights");
+  }
+  weights_id_ += "+overlap:" + overlap_specialist_->weights_id();
+}
+
+void RotationEstimator::ClearImages() {
+  embeddings_.clear();
+  if (overlap_specialist_) overlap_specialist_->ClearImages();
 }
 
 bool RotationEstimator::UsesChannelsLast() const { return precision_ == Precision::kBFloat16; }
@@ -60,6 +86,7 @@ void RotationEstimator::AddImage(const std::string& key, const cv::Mat& crop_bgr
   torch::NoGradGuard no_grad;
   embeddings_[key] = Embed(NormalizeForNetwork(RgbTensorFromImage(crop_bgr).unsqueeze(0)));
   ++num_embeddings_computed_;
+  if (overlap_specialist_) overlap_specialist_->AddImage(key, crop_bgr);
 }
 
 std::vector<RotationEstimate> RotationEstimator::EstimatePairs(
@@ -91,7 +118,27 @@ std::vector<RotationEstimate> RotationEstimator::EstimatePairs(
       estimates.push_back(estimate);
     }
   }
+  if (overlap_specialist_) RouteToOverlapSpecialist(pairs, batch_size, &estimates);
   return estimates;
+}
+
+void RotationEstimator::RouteToOverlapSpecialist(const std::vector<std::pair<std::string, std::string>>& pairs,
+                                                 int batch_size, std::vector<RotationEstimate>* estimates) {
+  const double max_angle_deg = sidecar_.overlap_specialist->max_predicted_angle_deg;
+  std::vector<size_t> routed;
+  std::vector<std::pair<std::string, std::string>> routed_pairs;
+  for (size_t k = 0; k < pairs.size(); ++k) {
+    if (RotationAngleDeg(RotationMatrixFromQuaternion((*estimates)[k].cam2_from_cam1)) <= max_angle_deg) {
+      routed.push_back(k);
+      routed_pairs.push_back(pairs[k]);
+    }
+  }
+  if (routed.empty()) return;
+  const std::vector<RotationEstimate> specialist = overlap_specialist_->EstimatePairs(routed_pairs, batch_size);
+  for (size_t r = 0; r < routed.size(); ++r) {
+    (*estimates)[routed[r]] = specialist[r];
+    (*estimates)[routed[r]].from_overlap_specialist = true;
+  }
 }
 
 }  // namespace colmapx

@@ -6,9 +6,12 @@
 // its backbone features; pair head = correlation volume, heads and bin decoding), told by the sidecar.
 // In bf16 the backbone runs under bf16 autocast with channels-last tensors (mixed_precision.h) and the
 // cascade's pair stages in bf16 weights (RotationNetworkImpl::CastPairStagesTo); the outputs are fp32.
+// When the sidecar names an overlap specialist (weights_sidecar.h), it is loaded beside, embeds every image
+// too, and gives the estimate of each pair whose estimate here turns by at most its angle.
 #pragma once
 
 #include <map>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -29,6 +32,7 @@ struct RotationEstimate {
   QuaternionWxyz cam2_from_cam1 = QuaternionWxyz(1, 0, 0, 0);  // COLMAP camera axes, w >= 0
   double sigma_deg = 0.0;                                      // per-axis standard deviation
   double swap_disagreement_deg = 0.0;                          // angle between f(I1, I2) and f(I2, I1)^-1
+  bool from_overlap_specialist = false;
 };
 
 class RotationEstimator {
@@ -46,14 +50,16 @@ class RotationEstimator {
   const SigmaCalibration& calibration() const { return sidecar_.calibration; }
   Precision precision() const { return precision_; }
   // "preset:digest" ("densecorrvol-preset:digest" for DenseCorrVol) of the weights file, the `source` of
-  // the priors it writes.
+  // the priors it writes; with an overlap specialist, "preset:digest+overlap:ITS_ID".
   const std::string& weights_id() const { return weights_id_; }
 
   // Embeds a network-ready crop (image_size() square, 8-bit BGR) under `key`, once.
   void AddImage(const std::string& key, const cv::Mat& crop_bgr);
   bool HasImage(const std::string& key) const { return embeddings_.count(key) > 0; }
   int64_t num_embeddings_computed() const { return num_embeddings_computed_; }
-  void ClearImages() { embeddings_.clear(); }
+  void ClearImages();
+  // The overlap specialist's estimator (its weights as RotationEstimator reads them), or nullptr.
+  const RotationEstimator* overlap_specialist() const { return overlap_specialist_.get(); }
 
   // Both keys must have been added. Batches of `batch_size` pairs.
   std::vector<RotationEstimate> EstimatePairs(const std::vector<std::pair<std::string, std::string>>& pairs,
@@ -64,6 +70,10 @@ class RotationEstimator {
   torch::Tensor Embed(const torch::Tensor& normalized_images);
   // (B, 4) cam2_from_cam1 quaternions of embeddings batched along embedding_batch_dim_.
   torch::Tensor PairQuaternions(const torch::Tensor& embeddings1, const torch::Tensor& embeddings2);
+  void LoadOverlapSpecialist(const std::string& weights_path);
+  // Replaces the estimates that turn by at most the specialist's angle with the specialist's.
+  void RouteToOverlapSpecialist(const std::vector<std::pair<std::string, std::string>>& pairs, int batch_size,
+                                std::vector<RotationEstimate>* estimates);
 
   RotationNetwork network_{nullptr};           // cascaded-attention weights, or
   DenseCorrVolNetwork densecorrvol_{nullptr};  // DenseCorrVol weights
@@ -74,6 +84,7 @@ class RotationEstimator {
   Precision precision_ = Precision::kFloat32;
   std::map<std::string, torch::Tensor> embeddings_;  // batch of one along embedding_batch_dim_
   int64_t num_embeddings_computed_ = 0;
+  std::unique_ptr<RotationEstimator> overlap_specialist_;
 };
 
 }  // namespace colmapx

@@ -22,6 +22,24 @@ double NetworkFovDeg(const nlohmann::json& sidecar) {
   return fov_deg;
 }
 
+namespace {
+
+OverlapSpecialist OverlapSpecialistFromJson(const nlohmann::json& json) {
+  if (!json.is_object()) throw std::invalid_argument("overlap_specialist is not a JSON object");
+  const nlohmann::json weights = json.value("weights", nlohmann::json());
+  const nlohmann::json angle = json.value("max_predicted_angle_deg", nlohmann::json());
+  if (!weights.is_string() || weights.get<std::string>().empty()) {
+    throw std::invalid_argument("overlap_specialist.weights must name a weights file, not " + weights.dump());
+  }
+  if (!angle.is_number() || !(angle.get<double>() > 0.0 && angle.get<double>() <= 180.0)) {
+    throw std::invalid_argument("overlap_specialist.max_predicted_angle_deg must be in (0, 180], not " +
+                                angle.dump());
+  }
+  return {weights.get<std::string>(), angle.get<double>()};
+}
+
+}  // namespace
+
 WeightsSidecar ParseWeightsSidecar(const std::string& text, const std::string& source) {
   WeightsSidecar sidecar;
   sidecar.json = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
@@ -45,6 +63,9 @@ WeightsSidecar ParseWeightsSidecar(const std::string& text, const std::string& s
     sidecar.calibration = SigmaCalibration::FromJson(
         sidecar.json.contains("sigma_calibration") ? sidecar.json.at("sigma_calibration") : nlohmann::json());
     sidecar.fov_deg = NetworkFovDeg(sidecar.json);
+    if (sidecar.json.contains("overlap_specialist")) {
+      sidecar.overlap_specialist = OverlapSpecialistFromJson(sidecar.json.at("overlap_specialist"));
+    }
   } catch (const std::exception& error) {
     throw std::runtime_error(source + ": " + error.what());
   }

@@ -3,6 +3,7 @@
 // checked here, without LibTorch, so that a damaged sidecar is a named error before any network is built.
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -18,6 +19,15 @@ inline constexpr const char* kDenseCorrVolSidecarFormat = "colmap-extended dense
 
 std::string SidecarPath(const std::string& weights_path);
 
+// A second network for the pairs this one finds overlapping: where this network's estimate turns by at most
+// max_predicted_angle_deg, the specialist's estimate and its sigma are taken instead (rotation_estimator.h).
+// An overlap specialist (trained on Large + Small pairs only) is more precise there and guesses on no-overlap
+// pairs; the generalist's predicted angle keeps the no-overlap pairs away from it.
+struct OverlapSpecialist {
+  std::string weights;  // relative to the sidecar's folder
+  double max_predicted_angle_deg = 0.0;
+};
+
 struct WeightsSidecar {
   nlohmann::json json;  // all of it, as read
   bool is_densecorrvol = false;
@@ -25,10 +35,12 @@ struct WeightsSidecar {
   DenseCorrVolConfig densecorrvol_config;   // when is_densecorrvol
   SigmaCalibration calibration;             // the defaults when the sidecar has none
   double fov_deg = kNetworkFovDeg;          // input.fov_deg, when the sidecar has it
+  std::optional<OverlapSpecialist> overlap_specialist;
 };
 
 // Parses and checks a sidecar's text: JSON object, one of the two formats, a config that passes Check(),
-// the field of view in (0, 180), a usable sigma calibration. Throws std::runtime_error starting with `source`.
+// the field of view in (0, 180), a usable sigma calibration, an overlap specialist (when named) with a
+// weights path and an angle in (0, 180]. Throws std::runtime_error starting with `source`.
 WeightsSidecar ParseWeightsSidecar(const std::string& text, const std::string& source);
 
 // ParseWeightsSidecar of the file; throws std::runtime_error naming it when it is missing or unreadable.

@@ -5,19 +5,43 @@
 # model/weights/compact.pt (+ sidecar) through temporaries; then docs/accuracy.md is regenerated. The
 # regression scenes read the new default: run the full label (scripts/test.sh full) and put their verdicts
 # in plugin/README.md.
-#   scripts/ship_weights.sh WEIGHTS.pt [MORE.pt ...]
+# With --overlap_specialist, those weights become model/weights/compact_overlap.pt, named in compact.pt's
+# sidecar: the pairs whose shipped estimate turns by at most --max_predicted_angle_deg get the specialist's
+# estimate (model/weights_sidecar.h). Its sigma is calibrated on the validation pairs routed to it. Without
+# it, a compact_overlap.pt shipped before is removed.
+#   scripts/ship_weights.sh [--overlap_specialist SPECIALIST.pt --max_predicted_angle_deg DEG] WEIGHTS.pt [MORE.pt ...]
 set -euo pipefail
 cd "$(dirname "$0")/.."
-[[ $# -ge 1 ]] || { echo "usage: $0 WEIGHTS.pt [MORE.pt ...]" >&2; exit 2; }
+usage="usage: $0 [--overlap_specialist SPECIALIST.pt --max_predicted_angle_deg DEG] WEIGHTS.pt [MORE.pt ...]"
+specialist="" max_angle=""
+while [[ $# -gt 0 && $1 == --* ]]; do
+  [[ $# -ge 2 ]] || { echo "$usage" >&2; exit 2; }
+  case $1 in
+    --overlap_specialist) specialist=$2 ;;
+    --max_predicted_angle_deg) max_angle=$2 ;;
+    *) echo "$1: unknown option; $usage" >&2; exit 2 ;;
+  esac
+  shift 2
+done
+[[ $# -ge 1 ]] || { echo "$usage" >&2; exit 2; }
+[[ -z $specialist && -z $max_angle ]] || [[ -n $specialist && -n $max_angle ]] ||
+  { echo "--overlap_specialist and --max_predicted_angle_deg go together; $usage" >&2; exit 2; }
+if [[ -n $max_angle ]]; then
+  /usr/bin/python3 -c "import sys; a = float(sys.argv[1]); sys.exit(0 if 0 < a <= 180 else 1)" "$max_angle" 2>/dev/null ||
+    { echo "--max_predicted_angle_deg $max_angle: must be a number in (0, 180]" >&2; exit 2; }
+fi
 val=${COLMAP_EXTENDED_CACHE:-/var/cache/colmap-extended}/data/pairs/r${ACCURACY_SCENES:-1000}_val/pairs.csv
 bin=build/plugin/colmap-extended
 out=build/ship_weights
 shipped=model/weights/compact.pt
+shipped_specialist=model/weights/compact_overlap.pt
 threads=${ACCURACY_THREADS:-2}
 [[ -f $val ]] || { echo "$val: missing; run scripts/data/make_training_data.sh" >&2; exit 1; }
 [[ -x $bin ]] || { echo "$bin: not built; run scripts/test.sh fast" >&2; exit 1; }
-for w in "$@"; do
+for w in "$@" ${specialist:+"$specialist"}; do
   [[ -f $w && -f $w.json ]] || { echo "$w: missing (or its .json sidecar)" >&2; exit 1; }
+  ! grep -q '"overlap_specialist"' "$w.json" ||
+    { echo "$w.json: names an overlap specialist; give the weights of each network on their own" >&2; exit 1; }
 done
 rm -rf "$out" && mkdir -p "$out"
 candidate=$1
@@ -25,9 +49,44 @@ if [[ $# -gt 1 ]]; then
   candidate=$out/average.pt
   OMP_NUM_THREADS=$threads "$bin" rotation_model_averager --input_paths "$(IFS=,; echo "$*")" --output_path "$candidate"
 fi
-OMP_WAIT_POLICY=passive "$bin" rotation_model_evaluator --manifest "$val" --weights "$candidate" --num_threads "$threads" \
-  --calibrate 1 --calibrated_weights_path "$out/calibrated.pt" --output_path "$out/calibration" >/dev/null
+calibrate() {  # WEIGHTS MANIFEST NAME: $out/NAME.pt (+ .json), calibrated on MANIFEST
+  OMP_WAIT_POLICY=passive "$bin" rotation_model_evaluator --manifest "$2" --weights "$1" --num_threads "$threads" \
+    --calibrate 1 --calibrated_weights_path "$out/$3.pt" --output_path "$out/$3_calibration" >/dev/null
+}
+calibrate "$candidate" "$val" calibrated
+if [[ -n $specialist ]]; then
+  # The validation pairs the shipped weights route (their estimate's angle, from the calibration run).
+  /usr/bin/python3 - "$val" "$out/calibrated_calibration/predictions.csv" "$max_angle" "$out/routed_val.csv" <<'PY'
+import csv, math, os, sys
+manifest, predictions, max_angle, target = sys.argv[1], sys.argv[2], float(sys.argv[3]), sys.argv[4]
+routed = {r["pair_id"] for r in csv.DictReader(open(predictions))
+          if r["has_estimate"] == "1" and math.degrees(2 * math.acos(min(1.0, abs(float(r["qw"]))))) <= max_angle}
+folder = os.path.dirname(os.path.abspath(manifest))
+lines = [l for l in open(manifest) if not l.startswith("#")]
+rows = list(csv.DictReader(lines))
+with open(target, "w", newline="") as f:
+    writer = csv.DictWriter(f, fieldnames=list(rows[0].keys()), lineterminator="\n")
+    writer.writeheader()
+    for row in rows:
+        if row["pair_id"] in routed:
+            row["image1"], row["image2"] = (os.path.join(folder, row[k]) for k in ("image1", "image2"))
+            writer.writerow(row)
+print(f"[ship_weights] {len(routed)} of {len(rows)} validation pairs routed to the overlap specialist")
+PY
+  calibrate "$specialist" "$out/routed_val.csv" specialist
+  /usr/bin/python3 - "$out/calibrated.pt.json" "$(basename "$shipped_specialist")" "$max_angle" <<'PY'
+import json, sys
+path, weights, max_angle = sys.argv[1], sys.argv[2], float(sys.argv[3])
+sidecar = json.load(open(path))
+sidecar["overlap_specialist"] = {"weights": weights, "max_predicted_angle_deg": max_angle}
+json.dump(sidecar, open(path, "w"), indent=2, ensure_ascii=False)
+open(path, "a").write("\n")
+PY
+  cp "$out/specialist.pt" "$shipped_specialist.tmp" && cp "$out/specialist.pt.json" "$shipped_specialist.json.tmp"
+  mv "$shipped_specialist.tmp" "$shipped_specialist" && mv "$shipped_specialist.json.tmp" "$shipped_specialist.json"
+fi
 cp "$out/calibrated.pt" "$shipped.tmp" && cp "$out/calibrated.pt.json" "$shipped.json.tmp"
 mv "$shipped.tmp" "$shipped" && mv "$shipped.json.tmp" "$shipped.json"
-echo "[ship_weights] $shipped (+ .json): $*, calibrated on $val"
+[[ -n $specialist ]] || rm -f "$shipped_specialist" "$shipped_specialist.json"
+echo "[ship_weights] $shipped (+ .json): $*, calibrated on $val${specialist:+; overlap specialist $specialist as $shipped_specialist at <= $max_angle deg}"
 bash scripts/accuracy_report.sh

@@ -1,4 +1,5 @@
 // The estimator embeds each image once and reports symmetric estimates.
+#include <algorithm>
 #include <filesystem>
 
 #include <gtest/gtest.h>
@@ -36,6 +37,64 @@ TEST(RotationEstimator, EmbedsEachImageOnceAndReportsSymmetricEstimates) {
   EXPECT_GT(estimates[2].sigma_deg, 0.0);
   EXPECT_NEAR(estimates[0].cam2_from_cam1.norm(), 1.0, 1e-6);
   EXPECT_THROW(estimator.EstimatePairs({{"yaw0", "unknown"}}), std::invalid_argument);
+}
+
+// With an overlap specialist named in the sidecar, each pair whose estimate turns by at most its angle gets
+// the specialist's estimate and sigma, every other pair the generalist's, exactly as each network alone gives
+// them. The shipped weights of both networks (the cascade as generalist), the angle between the generalist's
+// estimated angles so that both branches run.
+TEST(RotationEstimator, PairsItFindsOverlappingGetTheOverlapSpecialistsEstimate) {
+  const fs::path folder = testing::ScratchFolder("rotation_estimator_overlap_specialist");
+  for (const auto& [shipped, copy] : std::vector<std::pair<std::string, std::string>>{
+           {"compact.pt", "generalist.pt"}, {"densecorrvol_compact.pt", "specialist.pt"}}) {
+    const std::string path = ResolveWeightsPath("", shipped);
+    nlohmann::json sidecar = ReadWeightsSidecar(SidecarPath(path)).json;
+    sidecar.erase("overlap_specialist");
+    fs::copy_file(path, folder / copy);
+    WriteRotationSidecar((folder / copy).string(), sidecar);
+  }
+  const cv::Mat panorama = testing::SyntheticPanorama(4);
+  const std::vector<std::pair<std::string, std::string>> pairs = {
+      {"yaw0", "yaw40"}, {"yaw40", "yaw90"}, {"yaw0", "yaw150"}, {"yaw90", "yaw250"}, {"yaw150", "yaw0"}, {"yaw250", "yaw40"}};
+  const auto estimate = [&](const fs::path& weights) {
+    RotationEstimator estimator(weights.string());
+    for (const int yaw : {0, 40, 90, 150, 250}) {
+      estimator.AddImage("yaw" + std::to_string(yaw), RenderPerspectiveCrop(panorama, {double(yaw), 0.0}, 128, 90.0));
+    }
+    return estimator.EstimatePairs(pairs, 4);
+  };
+  const std::vector<RotationEstimate> generalist = estimate(folder / "generalist.pt");
+  const std::vector<RotationEstimate> specialist = estimate(folder / "specialist.pt");
+  std::vector<double> angles;
+  for (const RotationEstimate& e : generalist) angles.push_back(RotationAngleDeg(RotationMatrixFromQuaternion(e.cam2_from_cam1)));
+  std::vector<double> sorted = angles;
+  std::sort(sorted.begin(), sorted.end());
+  ASSERT_GT(sorted[3] - sorted[2], 1e-3) << "the generalist's estimates must turn by different angles";
+  const double max_angle_deg = 0.5 * (sorted[2] + sorted[3]);
+
+  fs::copy_file(folder / "generalist.pt", folder / "routed.pt");
+  nlohmann::json sidecar = ReadWeightsSidecar(SidecarPath((folder / "generalist.pt").string())).json;
+  sidecar["overlap_specialist"] = {{"weights", "specialist.pt"}, {"max_predicted_angle_deg", max_angle_deg}};
+  WriteRotationSidecar((folder / "routed.pt").string(), sidecar);
+  RotationEstimator routed_estimator((folder / "routed.pt").string());
+  ASSERT_NE(routed_estimator.overlap_specialist(), nullptr);
+  EXPECT_NE(routed_estimator.weights_id().find("+overlap:densecorrvol-compact:"), std::string::npos) << routed_estimator.weights_id();
+  const std::vector<RotationEstimate> routed = estimate(folder / "routed.pt");
+  for (size_t k = 0; k < pairs.size(); ++k) {
+    const bool to_specialist = angles[k] <= max_angle_deg;
+    const RotationEstimate& expected = to_specialist ? specialist[k] : generalist[k];
+    EXPECT_EQ(routed[k].from_overlap_specialist, to_specialist) << "pair " << k;
+    EXPECT_TRUE(IsSameRotation(routed[k].cam2_from_cam1, expected.cam2_from_cam1, 1e-4)) << "pair " << k;
+    EXPECT_NEAR(routed[k].sigma_deg, expected.sigma_deg, 1e-4) << "pair " << k;
+  }
+
+  // A specialist that is missing, or that names one of its own, is a named error.
+  sidecar["overlap_specialist"]["weights"] = "gone.pt";
+  WriteRotationSidecar((folder / "routed.pt").string(), sidecar);
+  testing::ExpectErrorMentions([&] { RotationEstimator((folder / "routed.pt").string()); }, {"routed.pt.json", "gone.pt", "missing"});
+  sidecar["overlap_specialist"]["weights"] = "routed.pt";
+  WriteRotationSidecar((folder / "routed.pt").string(), sidecar);
+  testing::ExpectErrorMentions([&] { RotationEstimator((folder / "routed.pt").string()); }, {"names a specialist of its own"});
 }
 
 // bf16 inference (autocast, channels-last) on the shipped weights of both networks: the same estimates as

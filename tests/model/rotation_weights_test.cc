@@ -42,7 +42,7 @@ TEST(RotationWeights, ReloadIsBitIdenticalAndBadFilesAreRejected) {
 
 // Damaged sidecars are named errors before any network is built: a size far beyond any network's (which
 // used to ask LibTorch for gigabytes), an unusable calibration, a field of view that is not a number, another
-// format, no config. The shipped sidecars of both formats pass.
+// format, no config, an overlap specialist without weights or angle. The shipped sidecars of both formats pass.
 TEST(RotationWeights, DamagedSidecarsAreRefusedBeforeAnyNetworkIsBuilt) {
   for (const char* shipped : {"compact.pt", "densecorrvol_compact.pt"}) {
     const WeightsSidecar sidecar = ReadWeightsSidecar(SidecarPath(ResolveWeightsPath("", shipped)));
@@ -69,6 +69,13 @@ TEST(RotationWeights, DamagedSidecarsAreRefusedBeforeAnyNetworkIsBuilt) {
   refused([](nlohmann::json* s) { (*s)["input"]["fov_deg"] = "wide"; }, "input.fov_deg is not a number");
   refused([](nlohmann::json* s) { (*s)["format"] = "something else v9"; }, "not a colmap-extended weights sidecar");
   refused([](nlohmann::json* s) { s->erase("config"); }, "no config");
+  refused([](nlohmann::json* s) { (*s)["overlap_specialist"] = "overlap.pt"; }, "overlap_specialist is not a JSON object");
+  refused([](nlohmann::json* s) { (*s)["overlap_specialist"] = {{"max_predicted_angle_deg", 75}}; },
+          "overlap_specialist.weights must name a weights file");
+  refused([](nlohmann::json* s) { (*s)["overlap_specialist"] = {{"weights", "o.pt"}, {"max_predicted_angle_deg", 0}}; },
+          "max_predicted_angle_deg must be in (0, 180]");
+  refused([](nlohmann::json* s) { (*s)["overlap_specialist"] = {{"weights", "o.pt"}, {"max_predicted_angle_deg", "75"}}; },
+          "max_predicted_angle_deg must be in (0, 180]");
   ExpectErrorMentions([&] { ParseWeightsSidecar("[1, 2", "cut.pt.json"); }, {"cut.pt.json", "not valid JSON"});
 }
 
