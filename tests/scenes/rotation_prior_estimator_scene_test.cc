@@ -3,6 +3,7 @@
 // each pair is estimated once whatever the list repeats, priors of other sources are kept, and a pair
 // list naming an unknown image fails without writing anything.
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 
 #include <gtest/gtest.h>
@@ -50,9 +51,15 @@ TEST_F(RoomTurnPriorEstimation, WritesOnePriorPerSelectedPairAndIsIdempotent) {
   ASSERT_EQ(run.exit_code, 0) << run.output;
   const std::vector<colmap::RotationPrior> first = Priors();
   ASSERT_GE(first.size(), 5u);
-  const std::string digest = FileDigest(Weights());
+  // The source names the weights file, and the overlap specialist its sidecar names.
+  std::string source = "rotation_network:compact:" + FileDigest(Weights());
+  const WeightsSidecar sidecar = ReadWeightsSidecar(SidecarPath(Weights()));
+  if (sidecar.overlap_specialist) {
+    source += "+overlap:compact:" +
+              FileDigest((std::filesystem::path(Weights()).parent_path() / sidecar.overlap_specialist->weights).string());
+  }
   for (const colmap::RotationPrior& prior : first) {
-    EXPECT_EQ(prior.source, "rotation_network:compact:" + digest);
+    EXPECT_EQ(prior.source, source);
     EXPECT_NEAR(prior.qvec.norm(), 1.0, 1e-9);
     EXPECT_GT(prior.sigma, 0.0);
   }
