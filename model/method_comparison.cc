@@ -89,8 +89,13 @@ std::vector<MethodPredictions> PredictWithEveryMethod(const std::vector<PairReco
 }
 
 // Before any work: the calibrated copy goes to a new path, never over the weights or their sidecar, and
-// is fitted on enough pairs.
+// is fitted on enough pairs of one network (each network of a routed pair has its own calibration).
 void RequireCalibrationTarget(const std::string& weights_path, const std::string& target, size_t num_pairs) {
+  if (ReadWeightsSidecar(SidecarPath(weights_path)).overlap_specialist) {
+    throw std::invalid_argument("--calibrate: " + SidecarPath(weights_path) +
+                                " names an overlap specialist; calibrate each network's weights on their own "
+                                "(scripts/ship_weights.sh)");
+  }
   const auto same = [](const std::string& a, const std::string& b) {
     return fs::weakly_canonical(fs::absolute(a)) == fs::weakly_canonical(fs::absolute(b));
   };

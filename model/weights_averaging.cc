@@ -54,6 +54,7 @@ std::vector<Loaded> LoadAll(const std::vector<WeightsFileShare>& inputs, Load lo
 nlohmann::json AveragedSidecar(const std::vector<WeightsFileShare>& inputs, const nlohmann::json& last_sidecar) {
   nlohmann::json sidecar = last_sidecar;
   sidecar.erase("sigma_calibration");
+  sidecar.erase("overlap_specialist");  // an average is one network; routing is the shipper's choice
   nlohmann::json sources = nlohmann::json::array();
   for (const WeightsFileShare& input : inputs) {
     sources.push_back({{"path", input.path}, {"fraction", input.fraction}, {"weights_digest", FileDigest(input.path)}});

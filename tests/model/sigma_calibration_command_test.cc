@@ -30,20 +30,34 @@ TEST(SigmaCalibrationCommand, WritesACalibratedCopyAndNeverTheInputWeights) {
                        " --num_large 40 --num_small 40 --num_none 40")
                 .exit_code,
             0);
-  // A copy of the shipped weights, so that nothing here can touch the repository's.
+  // A copy of the shipped weights (one network: the overlap specialist left out), so that nothing here can
+  // touch the repository's.
   const std::string weights = (folder / "weights.pt").string();
   fs::copy_file(ResolveWeightsPath(""), weights);
-  fs::copy_file(SidecarPath(ResolveWeightsPath("")), SidecarPath(weights));
+  nlohmann::json one_network = ReadWeightsSidecar(SidecarPath(ResolveWeightsPath(""))).json;
+  one_network.erase("overlap_specialist");
+  WriteRotationSidecar(weights, one_network);
+  // The same weights routing to themselves as their overlap specialist: a pair of networks, refused.
+  const std::string routed = (folder / "routed.pt").string();
+  fs::copy_file(weights, routed);
+  nlohmann::json routed_sidecar = one_network;
+  routed_sidecar["overlap_specialist"] = {{"weights", "weights.pt"}, {"max_predicted_angle_deg", 75.0}};
+  WriteRotationSidecar(routed, routed_sidecar);
   const std::string weights_digest = FileDigest(weights), sidecar_digest = FileDigest(SidecarPath(weights));
-  const std::string evaluate = testing::ColmapExtended() + " rotation_model_evaluator --manifest " + manifest +
-                               " --weights " + weights + " --num_threads 1 --calibrate 1 --output_path ";
+  const auto evaluate_with = [&](const std::string& weights_path) {
+    return testing::ColmapExtended() + " rotation_model_evaluator --manifest " + manifest + " --weights " +
+           weights_path + " --num_threads 1 --calibrate 1 --output_path ";
+  };
+  const std::string evaluate = evaluate_with(weights);
 
-  for (const auto& [target, extra, words] : std::vector<std::tuple<std::string, std::string, std::string>>{
-           {weights, "", "new path"},
-           {SidecarPath(weights), "", "new path"},
-           {(folder / "calibrated.pt").string(), " --max_pairs 9", "at least 100"}}) {
-    const auto refused =
-        RunCommand(evaluate + (folder / "refused").string() + " --calibrated_weights_path " + target + extra);
+  for (const auto& [input, target, extra, words] :
+       std::vector<std::tuple<std::string, std::string, std::string, std::string>>{
+           {weights, weights, "", "new path"},
+           {weights, SidecarPath(weights), "", "new path"},
+           {weights, (folder / "calibrated.pt").string(), " --max_pairs 9", "at least 100"},
+           {routed, (folder / "calibrated.pt").string(), "", "names an overlap specialist"}}) {
+    const auto refused = RunCommand(evaluate_with(input) + (folder / "refused").string() +
+                                    " --calibrated_weights_path " + target + extra);
     EXPECT_NE(refused.exit_code, 0) << target;
     EXPECT_NE(refused.output.find(words), std::string::npos) << refused.output;
     EXPECT_FALSE(fs::exists(folder / "refused"));

@@ -29,6 +29,9 @@ std::string SavedNetwork(const fs::path& folder, const std::string& name, int se
 TEST(WeightsAveraging, EveryTensorIsTheWeightedSumAndTheSidecarNamesTheInputs) {
   const fs::path folder = testing::ScratchFolder("weights_averaging/sum");
   const std::string a = SavedNetwork(folder, "a.pt", 1), b = SavedNetwork(folder, "b.pt", 2);
+  nlohmann::json routed_b = ReadWeightsSidecar(SidecarPath(b)).json;  // the last input routes to a specialist
+  routed_b["overlap_specialist"] = {{"weights", "a.pt"}, {"max_predicted_angle_deg", 75.0}};
+  WriteRotationSidecar(b, routed_b);
   const std::string average = (folder / "average.pt").string();
   AverageWeightsFiles({{a, 0.25}, {b, 0.75}}, average);
 
@@ -44,6 +47,7 @@ TEST(WeightsAveraging, EveryTensorIsTheWeightedSumAndTheSidecarNamesTheInputs) {
   EXPECT_GT(compared, 50);
   EXPECT_EQ(loaded.sidecar.json.at("training_command"), "b.pt");  // the last input's record
   EXPECT_FALSE(loaded.sidecar.calibration.calibrated);
+  EXPECT_FALSE(loaded.sidecar.overlap_specialist);  // an average is one network
   const nlohmann::json& sources = loaded.sidecar.json.at("averaged_from");
   ASSERT_EQ(sources.size(), 2u);
   EXPECT_EQ(sources[0].at("path"), a);
