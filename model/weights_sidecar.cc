@@ -32,8 +32,7 @@ OverlapSpecialist OverlapSpecialistFromJson(const nlohmann::json& json) {
     throw std::invalid_argument("overlap_specialist.weights must name a weights file, not " + weights.dump());
   }
   if (!angle.is_number() || !(angle.get<double>() > 0.0 && angle.get<double>() <= 180.0)) {
-    throw std::invalid_argument("overlap_specialist.max_predicted_angle_deg must be in (0, 180], not " +
-                                angle.dump());
+    throw std::invalid_argument("overlap_specialist.max_predicted_angle_deg must be in (0, 180], not " + angle.dump());
   }
   return {weights.get<std::string>(), angle.get<double>()};
 }

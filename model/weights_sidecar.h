@@ -31,10 +31,10 @@ struct OverlapSpecialist {
 struct WeightsSidecar {
   nlohmann::json json;  // all of it, as read
   bool is_densecorrvol = false;
-  RotationNetworkConfig network_config;     // when !is_densecorrvol
-  DenseCorrVolConfig densecorrvol_config;   // when is_densecorrvol
-  SigmaCalibration calibration;             // the defaults when the sidecar has none
-  double fov_deg = kNetworkFovDeg;          // input.fov_deg, when the sidecar has it
+  RotationNetworkConfig network_config;    // when !is_densecorrvol
+  DenseCorrVolConfig densecorrvol_config;  // when is_densecorrvol
+  SigmaCalibration calibration;            // the defaults when the sidecar has none
+  double fov_deg = kNetworkFovDeg;         // input.fov_deg, when the sidecar has it
   std::optional<OverlapSpecialist> overlap_specialist;
 };
 

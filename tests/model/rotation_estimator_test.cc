@@ -54,8 +54,9 @@ TEST(RotationEstimator, PairsItFindsOverlappingGetTheOverlapSpecialistsEstimate)
     WriteRotationSidecar((folder / copy).string(), sidecar);
   }
   const cv::Mat panorama = testing::SyntheticPanorama(4);
-  const std::vector<std::pair<std::string, std::string>> pairs = {
-      {"yaw0", "yaw40"}, {"yaw40", "yaw90"}, {"yaw0", "yaw150"}, {"yaw90", "yaw250"}, {"yaw150", "yaw0"}, {"yaw250", "yaw40"}};
+  const std::vector<std::pair<std::string, std::string>> pairs = {{"yaw0", "yaw40"},  {"yaw40", "yaw90"},
+                                                                  {"yaw0", "yaw150"}, {"yaw90", "yaw250"},
+                                                                  {"yaw150", "yaw0"}, {"yaw250", "yaw40"}};
   const auto estimate = [&](const fs::path& weights) {
     RotationEstimator estimator(weights.string());
     for (const int yaw : {0, 40, 90, 150, 250}) {
@@ -66,7 +67,8 @@ TEST(RotationEstimator, PairsItFindsOverlappingGetTheOverlapSpecialistsEstimate)
   const std::vector<RotationEstimate> generalist = estimate(folder / "generalist.pt");
   const std::vector<RotationEstimate> specialist = estimate(folder / "specialist.pt");
   std::vector<double> angles;
-  for (const RotationEstimate& e : generalist) angles.push_back(RotationAngleDeg(RotationMatrixFromQuaternion(e.cam2_from_cam1)));
+  for (const RotationEstimate& e : generalist)
+    angles.push_back(RotationAngleDeg(RotationMatrixFromQuaternion(e.cam2_from_cam1)));
   std::vector<double> sorted = angles;
   std::sort(sorted.begin(), sorted.end());
   ASSERT_GT(sorted[3] - sorted[2], 1e-3) << "the generalist's estimates must turn by different angles";
@@ -78,7 +80,8 @@ TEST(RotationEstimator, PairsItFindsOverlappingGetTheOverlapSpecialistsEstimate)
   WriteRotationSidecar((folder / "routed.pt").string(), sidecar);
   RotationEstimator routed_estimator((folder / "routed.pt").string());
   ASSERT_NE(routed_estimator.overlap_specialist(), nullptr);
-  EXPECT_NE(routed_estimator.weights_id().find("+overlap:densecorrvol-compact:"), std::string::npos) << routed_estimator.weights_id();
+  EXPECT_NE(routed_estimator.weights_id().find("+overlap:densecorrvol-compact:"), std::string::npos)
+      << routed_estimator.weights_id();
   const std::vector<RotationEstimate> routed = estimate(folder / "routed.pt");
   for (size_t k = 0; k < pairs.size(); ++k) {
     const bool to_specialist = angles[k] <= max_angle_deg;
@@ -91,10 +94,12 @@ TEST(RotationEstimator, PairsItFindsOverlappingGetTheOverlapSpecialistsEstimate)
   // A specialist that is missing, or that names one of its own, is a named error.
   sidecar["overlap_specialist"]["weights"] = "gone.pt";
   WriteRotationSidecar((folder / "routed.pt").string(), sidecar);
-  testing::ExpectErrorMentions([&] { RotationEstimator((folder / "routed.pt").string()); }, {"routed.pt.json", "gone.pt", "missing"});
+  testing::ExpectErrorMentions([&] { RotationEstimator((folder / "routed.pt").string()); },
+                               {"routed.pt.json", "gone.pt", "missing"});
   sidecar["overlap_specialist"]["weights"] = "routed.pt";
   WriteRotationSidecar((folder / "routed.pt").string(), sidecar);
-  testing::ExpectErrorMentions([&] { RotationEstimator((folder / "routed.pt").string()); }, {"names a specialist of its own"});
+  testing::ExpectErrorMentions([&] { RotationEstimator((folder / "routed.pt").string()); },
+                               {"names a specialist of its own"});
 }
 
 // bf16 inference (autocast, channels-last) on the shipped weights of both networks: the same estimates as
@@ -102,8 +107,8 @@ TEST(RotationEstimator, PairsItFindsOverlappingGetTheOverlapSpecialistsEstimate)
 // (80 and 120 deg), fp32 outputs, and the same embeddings cache behaviour.
 TEST(RotationEstimator, Bf16EstimatesAgreeWithFp32OnTheShippedWeights) {
   const cv::Mat panorama = testing::SyntheticPanorama(6);
-  const std::vector<std::pair<std::string, std::string>> pairs = {{"yaw0", "yaw30"}, {"yaw30", "yaw80"},
-                                                                  {"yaw0", "yaw80"}, {"yaw80", "yaw200"}};
+  const std::vector<std::pair<std::string, std::string>> pairs = {
+      {"yaw0", "yaw30"}, {"yaw30", "yaw80"}, {"yaw0", "yaw80"}, {"yaw80", "yaw200"}};
   for (const char* weights : {"compact.pt", "densecorrvol_compact.pt"}) {
     std::vector<std::vector<RotationEstimate>> by_precision;
     for (const Precision precision : {Precision::kFloat32, Precision::kBFloat16}) {

@@ -69,12 +69,14 @@ TEST(RotationWeights, DamagedSidecarsAreRefusedBeforeAnyNetworkIsBuilt) {
   refused([](nlohmann::json* s) { (*s)["input"]["fov_deg"] = "wide"; }, "input.fov_deg is not a number");
   refused([](nlohmann::json* s) { (*s)["format"] = "something else v9"; }, "not a colmap-extended weights sidecar");
   refused([](nlohmann::json* s) { s->erase("config"); }, "no config");
-  refused([](nlohmann::json* s) { (*s)["overlap_specialist"] = "overlap.pt"; }, "overlap_specialist is not a JSON object");
-  refused([](nlohmann::json* s) { (*s)["overlap_specialist"] = {{"max_predicted_angle_deg", 75}}; },
-          "overlap_specialist.weights must name a weights file");
-  refused([](nlohmann::json* s) { (*s)["overlap_specialist"] = {{"weights", "o.pt"}, {"max_predicted_angle_deg", 0}}; },
+  const auto specialist = [](const nlohmann::json& value) {
+    return [value](nlohmann::json* s) { (*s)["overlap_specialist"] = value; };
+  };
+  refused(specialist("overlap.pt"), "overlap_specialist is not a JSON object");
+  refused(specialist({{"max_predicted_angle_deg", 75}}), "overlap_specialist.weights must name a weights file");
+  refused(specialist({{"weights", "o.pt"}, {"max_predicted_angle_deg", 0}}),
           "max_predicted_angle_deg must be in (0, 180]");
-  refused([](nlohmann::json* s) { (*s)["overlap_specialist"] = {{"weights", "o.pt"}, {"max_predicted_angle_deg", "75"}}; },
+  refused(specialist({{"weights", "o.pt"}, {"max_predicted_angle_deg", "75"}}),
           "max_predicted_angle_deg must be in (0, 180]");
   ExpectErrorMentions([&] { ParseWeightsSidecar("[1, 2", "cut.pt.json"); }, {"cut.pt.json", "not valid JSON"});
 }

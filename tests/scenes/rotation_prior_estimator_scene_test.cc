@@ -55,8 +55,9 @@ TEST_F(RoomTurnPriorEstimation, WritesOnePriorPerSelectedPairAndIsIdempotent) {
   std::string source = "rotation_network:compact:" + FileDigest(Weights());
   const WeightsSidecar sidecar = ReadWeightsSidecar(SidecarPath(Weights()));
   if (sidecar.overlap_specialist) {
-    source += "+overlap:compact:" +
-              FileDigest((std::filesystem::path(Weights()).parent_path() / sidecar.overlap_specialist->weights).string());
+    source +=
+        "+overlap:compact:" +
+        FileDigest((std::filesystem::path(Weights()).parent_path() / sidecar.overlap_specialist->weights).string());
   }
   for (const colmap::RotationPrior& prior : first) {
     EXPECT_EQ(prior.source, source);
