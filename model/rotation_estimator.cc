@@ -41,8 +41,7 @@ RotationEstimator::RotationEstimator(const std::string& weights_path, const std:
 
 void RotationEstimator::LoadOverlapSpecialist(const std::string& weights_path) {
   const std::string sidecar_path = SidecarPath(weights_path);
-  const std::string path =
-      (std::filesystem::path(weights_path).parent_path() / sidecar_.overlap_specialist->weights).string();
+  const std::string path = OverlapSpecialistPath(weights_path, *sidecar_.overlap_specialist);
   if (!std::filesystem::is_regular_file(path)) {
     throw std::runtime_error(sidecar_path + ": overlap_specialist.weights " + path + " is missing");
   }

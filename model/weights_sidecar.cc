@@ -1,5 +1,6 @@
 #include "model/weights_sidecar.h"
 
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -38,6 +39,10 @@ OverlapSpecialist OverlapSpecialistFromJson(const nlohmann::json& json) {
 }
 
 }  // namespace
+
+std::string OverlapSpecialistPath(const std::string& weights_path, const OverlapSpecialist& specialist) {
+  return (std::filesystem::path(weights_path).parent_path() / specialist.weights).string();
+}
 
 WeightsSidecar ParseWeightsSidecar(const std::string& text, const std::string& source) {
   WeightsSidecar sidecar;

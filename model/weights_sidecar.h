@@ -43,6 +43,9 @@ struct WeightsSidecar {
 // weights path and an angle in (0, 180]. Throws std::runtime_error starting with `source`.
 WeightsSidecar ParseWeightsSidecar(const std::string& text, const std::string& source);
 
+// The specialist's weights file: its name taken relative to the folder of `weights_path`, whose sidecar names it.
+std::string OverlapSpecialistPath(const std::string& weights_path, const OverlapSpecialist& specialist);
+
 // ParseWeightsSidecar of the file; throws std::runtime_error naming it when it is missing or unreadable.
 WeightsSidecar ReadWeightsSidecar(const std::string& sidecar_path);
 

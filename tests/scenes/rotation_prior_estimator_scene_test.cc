@@ -3,7 +3,6 @@
 // each pair is estimated once whatever the list repeats, priors of other sources are kept, and a pair
 // list naming an unknown image fails without writing anything.
 #include <cmath>
-#include <filesystem>
 #include <fstream>
 
 #include <gtest/gtest.h>
@@ -55,9 +54,7 @@ TEST_F(RoomTurnPriorEstimation, WritesOnePriorPerSelectedPairAndIsIdempotent) {
   std::string source = "rotation_network:compact:" + FileDigest(Weights());
   const WeightsSidecar sidecar = ReadWeightsSidecar(SidecarPath(Weights()));
   if (sidecar.overlap_specialist) {
-    source +=
-        "+overlap:compact:" +
-        FileDigest((std::filesystem::path(Weights()).parent_path() / sidecar.overlap_specialist->weights).string());
+    source += "+overlap:compact:" + FileDigest(OverlapSpecialistPath(Weights(), *sidecar.overlap_specialist));
   }
   for (const colmap::RotationPrior& prior : first) {
     EXPECT_EQ(prior.source, source);
