@@ -83,6 +83,10 @@ QuaternionWxyz RelativeRotation(const QuaternionWxyz& cam1_from_world, const Qua
 
 double RotationAngleDeg(const Eigen::Matrix3d& R) { return GeodesicErrorDeg(R, Eigen::Matrix3d::Identity()); }
 
+double OpticalAxisAngleDeg(const Eigen::Matrix3d& cam2_from_cam1) {
+  return RadToDeg(std::acos(std::clamp(cam2_from_cam1(2, 2), -1.0, 1.0)));
+}
+
 double GeodesicErrorDeg(const Eigen::Matrix3d& R_pred, const Eigen::Matrix3d& R_gt) {
   const double cosine = ((R_pred.transpose() * R_gt).trace() - 1.0) / 2.0;
   return RadToDeg(std::acos(std::clamp(cosine, -1.0, 1.0)));

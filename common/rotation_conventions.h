@@ -50,6 +50,9 @@ QuaternionWxyz RelativeRotation(const QuaternionWxyz& cam1_from_world, const Qua
 // --- comparison and error --------------------------------------------------------------------------------
 // Rotation angle of R in degrees, in [0, 180].
 double RotationAngleDeg(const Eigen::Matrix3d& R);
+// The angle between the two cameras' optical axes, in degrees: camera 2's axis in camera 1's frame is
+// R^T e_z, so its angle to e_z is acos(R(2, 2)).
+double OpticalAxisAngleDeg(const Eigen::Matrix3d& cam2_from_cam1);
 // acos((tr(R_pred^T R_gt) - 1) / 2) in degrees, the cosine clamped to [-1, 1].
 double GeodesicErrorDeg(const Eigen::Matrix3d& R_pred, const Eigen::Matrix3d& R_gt);
 double GeodesicErrorDeg(const QuaternionWxyz& q_pred, const QuaternionWxyz& q_gt);

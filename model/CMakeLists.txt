@@ -24,6 +24,7 @@ add_library(colmapx_model
   panorama_pairs.cc
   parameter_transfer.cc
   positional_encoding.cc
+  prediction_table.cc
   quaternion_loss.cc
   quaternion_rows.cc
   resunet_backbone.cc

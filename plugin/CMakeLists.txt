@@ -39,6 +39,7 @@ target_link_libraries(colmapx_plugin PUBLIC colmapx_priors colmap_patched nlohma
 
 add_library(colmapx_plugin_networks
   commands/attention_map_renderer_command.cc
+  commands/bridge_vote_calibrator_command.cc
   commands/bridged_reconstructor_command.cc
   commands/panorama_pair_generator_command.cc
   commands/rotation_estimator_command.cc
@@ -51,6 +52,7 @@ add_library(colmapx_plugin_networks
   pipeline/bridged_reconstruction.cc
   pipeline/bridged_reconstruction_summary.cc
   pipeline/stock_stages.cc
+  sfm/bridge_vote_calibration.cc
   sfm/rotation_prior_estimation.cc)
 target_link_libraries(colmapx_plugin_networks PUBLIC colmapx_plugin colmapx_model)
 

@@ -3,6 +3,7 @@
 find_package(Ceres REQUIRED)
 add_library(colmapx_priors
   bridge_rotation_consensus.cc
+  bridge_vote_reliability.cc
   connected_components.cc
   image_pair_list.cc
   known_rotation_translation.cc

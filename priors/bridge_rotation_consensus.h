@@ -21,6 +21,8 @@ struct CrossPairRotation {
   Eigen::Matrix3d b_from_a = Eigen::Matrix3d::Identity();
   double sigma_rad = 0.0;  // the measurement's sigma
   EdgeSource source = EdgeSource::kRotationPrior;
+  bool from_network = false;    // a rotation prior the rotation network estimated ...
+  double pair_angle_deg = 0.0;  // ... and the angle its cam2_from_cam1 turns by: the overlap it claims
 };
 
 struct BridgeRotationConsensusOptions {

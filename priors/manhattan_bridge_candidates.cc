@@ -216,6 +216,7 @@ std::vector<Eigen::Matrix3d> ManhattanBridgeCandidates(const GroupManhattanFrame
 void CandidateVoteOptions::Check() const {
   CheckOptionInRange("Bridging.candidate_outlier_probability", outlier_probability, 0.0, 0.99);
   CheckOptionInRange("Bridging.min_candidate_probability", min_probability, 0.0, 1.0);
+  CheckOptionInRange("Bridging.no_overlap_prior_weight", no_overlap_prior_weight, 0.0, 1.0);
 }
 
 CandidateVote VoteOnBridgeCandidates(const std::vector<Eigen::Matrix3d>& candidates, double candidate_sigma_deg,
@@ -235,6 +236,9 @@ CandidateVote VoteOnBridgeCandidates(const std::vector<Eigen::Matrix3d>& candida
   const double pair_weight = vote.num_independent / pairs.size();
   const double candidate_sigma = DegToRad(candidate_sigma_deg);
   for (const CrossPairRotation& pair : pairs) {
+    const bool claims_no_overlap =
+        pair.from_network && OverlapClassFromAngleDeg(pair.pair_angle_deg) == OverlapClass::kNone;
+    const double weight = claims_no_overlap ? pair_weight * options.no_overlap_prior_weight : pair_weight;
     const double variance = pair.sigma_rad * pair.sigma_rad + candidate_sigma * candidate_sigma;
     size_t nearest = 0;
     double nearest_angle = std::numeric_limits<double>::infinity();
@@ -242,7 +246,7 @@ CandidateVote VoteOnBridgeCandidates(const std::vector<Eigen::Matrix3d>& candida
       const double angle = AngleAxisFromRotationMatrix(candidates[c].transpose() * pair.b_from_a).norm();
       const double likelihood =
           options.outlier_probability + (1.0 - options.outlier_probability) * std::exp(-0.5 * angle * angle / variance);
-      vote.log_likelihood[c] += pair_weight * std::log(likelihood);
+      vote.log_likelihood[c] += weight * std::log(likelihood);
       if (angle < nearest_angle) {
         nearest_angle = angle;
         nearest = c;

@@ -91,6 +91,11 @@ struct CandidateVoteOptions {
   // together. Priors of sigma 5 deg choose with 3 images a side; priors of sigma 40 deg that lie 30 deg from
   // one candidate and 60 from the next do not choose with up to 8.
   double min_probability = 0.999;
+  // The weight of a network prior that claims no overlap (its rotation turns by more than 90 deg): 44 % of
+  // the shipped network's such priors lie nearer a wrong quarter turn, and at weight 1 one in 13 of the
+  // votes of its validation scenes' no-overlap pairs that reach the rule chose a wrong candidate
+  // (bridge_vote_calibrator, plugin/README.md). The largest weight at which none did.
+  double no_overlap_prior_weight = 0.3;
 
   void Check() const;
 };
@@ -108,7 +113,8 @@ struct CandidateVote {
 };
 
 // Pairs sharing an image share its errors: their log-likelihoods are scaled by the number of distinct
-// images on the thinner side over the number of pairs.
+// images on the thinner side over the number of pairs, and those of network priors that claim no overlap by
+// options.no_overlap_prior_weight.
 CandidateVote VoteOnBridgeCandidates(const std::vector<Eigen::Matrix3d>& candidates, double candidate_sigma_deg,
                                      const std::vector<CrossPairRotation>& pairs, const CandidateVoteOptions& options);
 

@@ -22,6 +22,7 @@ struct RelativeRotationEdge {
   double sigma_rad = 0.0;
   int num_inliers = 0;  // feature matches behind the edge; 0 for priors
   EdgeSource source = EdgeSource::kTwoViewGeometry;
+  bool from_network = false;  // a rotation prior the rotation network estimated
 };
 
 }  // namespace colmapx

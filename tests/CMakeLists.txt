@@ -55,6 +55,7 @@ add_executable(fast_tests
   model/training_run_test.cc
   model/weights_averaging_test.cc
   model/yaw_pitch_bins_test.cc
+  plugin/bridge_vote_calibrator_test.cc
   plugin/command_line_test.cc
   plugin/linked_libraries_test.cc
   plugin/option_checks_test.cc
@@ -68,6 +69,7 @@ add_executable(fast_tests
   plugin/view_graph_test.cc
   plugin/weak_match_bridging_test.cc
   priors/bridge_rotation_consensus_test.cc
+  priors/bridge_vote_reliability_test.cc
   priors/connected_components_test.cc
   priors/known_rotation_translation_test.cc
   priors/manhattan_bridge_candidates_test.cc

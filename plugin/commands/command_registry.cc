@@ -42,6 +42,7 @@ int RunInNetworksExecutable(const std::string& command, int argc, char** argv) {
 const std::vector<PluginCommand>& PluginCommands() {
   static const std::vector<PluginCommand> commands = {
       {"attention_map_renderer", nullptr},
+      {"bridge_vote_calibrator", nullptr},
       {"bridged_reconstructor", nullptr},
       {"bundle_adjuster", &RunBundleAdjuster},
       {"model_bridger", &RunModelBridger},

@@ -24,6 +24,7 @@ int WithLibTorchSettings(int argc, char** argv) {
 void RegisterPluginCommandsWithNetworks() {
   static const std::map<std::string, CommandFunction> network_commands = {
       {"attention_map_renderer", &WithLibTorchSettings<RunAttentionMapRenderer>},
+      {"bridge_vote_calibrator", &RunBridgeVoteCalibrator},
       {"bridged_reconstructor", &WithLibTorchSettings<RunBridgedReconstructor>},
       {"panorama_pair_generator", &RunPanoramaPairGenerator},
       {"rotation_estimator", &WithLibTorchSettings<RunRotationEstimator>},

@@ -12,6 +12,7 @@ namespace colmapx {
 void RegisterPluginCommandsWithNetworks();
 
 int RunAttentionMapRenderer(int argc, char** argv);
+int RunBridgeVoteCalibrator(int argc, char** argv);
 int RunBridgedReconstructor(int argc, char** argv);
 int RunPanoramaPairGenerator(int argc, char** argv);
 int RunRotationEstimator(int argc, char** argv);

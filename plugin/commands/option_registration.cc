@@ -122,6 +122,8 @@ void AddModelBridgingOptions(colmap::OptionManager& options, ModelBridgingOption
                            "bridge with candidates only when the pairs across give one this posterior probability");
   options.AddDefaultOption("Bridging.candidate_outlier_probability", &decision->candidate_vote.outlier_probability,
                            "in the candidates' vote, the chance that a pair across says nothing");
+  options.AddDefaultOption("Bridging.no_overlap_prior_weight", &decision->candidate_vote.no_overlap_prior_weight,
+                           "in the candidates' vote, the weight of a network prior that claims no overlap");
   AddManhattanFrameOptions(options, &bridging->manhattan, &decision->group_frame);
 }
 

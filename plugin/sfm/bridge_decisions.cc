@@ -76,7 +76,7 @@ void CollectCrossPairs(const ViewGraph& graph, const std::unordered_map<ImageId,
     pairs->push_back(
         {bridged, other,
          ModelToModelRotation(cam_from_bridged.at(bridged), other_from_bridged, group.cam_from_group.at(other)),
-         edge.sigma_rad, edge.source});
+         edge.sigma_rad, edge.source, edge.from_network, RotationAngleDeg(edge.cam2_from_cam1)});
     edges->push_back(static_cast<int>(e));
   }
 }

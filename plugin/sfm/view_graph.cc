@@ -139,9 +139,7 @@ std::map<std::pair<ImageId, ImageId>, ContradictedPrior> ContradictedNetworkPrio
     const auto match = matched.find(std::minmax(prior.image_id1, prior.image_id2));
     const bool matching_tried = match != matched.end();
     if (matching_tried && IsVerifiedPair(match->second, options.min_num_inliers)) continue;
-    // Camera 2's optical axis in camera 1's frame is R^T e_z: its angle to e_z is acos(R(2, 2)).
-    const double axis_angle_deg =
-        RadToDeg(std::acos(std::clamp(RotationMatrixFromQuaternion(prior.cam2_from_cam1)(2, 2), -1.0, 1.0)));
+    const double axis_angle_deg = OpticalAxisAngleDeg(RotationMatrixFromQuaternion(prior.cam2_from_cam1));
     const double half_fov_deg =
         0.5 * std::min(HorizontalFovDeg(database.ReadCamera(images.at(prior.image_id1).CameraId())),
                        HorizontalFovDeg(database.ReadCamera(images.at(prior.image_id2).CameraId())));
@@ -172,6 +170,7 @@ void AddPriorEdges(const colmap::Database& database, const std::string& database
     edge.cam2_from_cam1 = RotationMatrixFromQuaternion(prior.cam2_from_cam1);
     edge.sigma_rad = std::isnan(prior.sigma_rad) ? DegToRad(options.default_prior_sigma_deg) : prior.sigma_rad;
     edge.source = EdgeSource::kRotationPrior;
+    edge.from_network = prior.source.rfind(kNetworkPriorSourcePrefix, 0) == 0;
     graph->edges.push_back(edge);
   }
 }

@@ -209,5 +209,40 @@ TEST(CandidateVote, OutlierPairsDoNotOutvoteTheRest) {
   EXPECT_LT(AngleToTruth(vote, groups), 1.0);
 }
 
+// The pairs across with the network's flag and the angle each pair's own estimate turns by.
+std::vector<CrossPairRotation> NetworkPairsClaiming(std::vector<CrossPairRotation> pairs, double pair_angle_deg) {
+  for (CrossPairRotation& pair : pairs) {
+    pair.from_network = true;
+    pair.pair_angle_deg = pair_angle_deg;
+  }
+  return pairs;
+}
+
+TEST(CandidateVote, NetworkPriorsThatClaimNoOverlapCountWithTheirWeight) {
+  const TwoGroups groups = MakeTwoGroups(120.0);
+  const auto candidates = ManhattanBridgeCandidates(groups.frame_a, groups.frame_b);
+  const std::vector<CrossPairRotation> pairs =
+      PairsAcross(groups, RelativeRotationFromYawPitchRoll(8.0, 0.0, 0.0) * groups.b_from_a, 5.0);
+  CandidateVoteOptions options;
+  options.no_overlap_prior_weight = 1.0;
+  const CandidateVote full = VoteOnBridgeCandidates(candidates, 1.0, NetworkPairsClaiming(pairs, 120.0), options);
+  options.no_overlap_prior_weight = 0.3;
+  const CandidateVote weighted = VoteOnBridgeCandidates(candidates, 1.0, NetworkPairsClaiming(pairs, 120.0), options);
+  for (size_t c = 0; c < candidates.size(); ++c) {
+    EXPECT_NEAR(weighted.log_likelihood[c], 0.3 * full.log_likelihood[c], 1e-9);
+  }
+  EXPECT_EQ(weighted.winner, full.winner);
+  EXPECT_LT(weighted.probability[weighted.winner], full.probability[full.winner]);
+  // Priors that claim overlap (at most 90 deg), and priors from elsewhere (imported, tests), count in full.
+  const CandidateVote overlapping = VoteOnBridgeCandidates(candidates, 1.0, NetworkPairsClaiming(pairs, 90.0), options);
+  const CandidateVote imported = VoteOnBridgeCandidates(candidates, 1.0, pairs, options);
+  for (size_t c = 0; c < candidates.size(); ++c) {
+    EXPECT_NEAR(overlapping.log_likelihood[c], full.log_likelihood[c], 1e-9);
+    EXPECT_NEAR(imported.log_likelihood[c], full.log_likelihood[c], 1e-9);
+  }
+  options.no_overlap_prior_weight = 1.5;
+  EXPECT_THROW(options.Check(), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace colmapx
