@@ -4,7 +4,10 @@
 # the 200 of the trainer's r1000_val, whose medians cannot tell two stages of one campaign apart), and each
 # one after the first compared with the first: the difference of its Med° and % <= 10° per class, with a
 # 90 % interval from resampling the validation scenes (pairs of one scene are not independent). An
-# interval that holds 0 is no difference.
+# interval that holds 0 is no difference. Then, per weights file, whether the bridger's candidate vote can
+# trust its priors: bridge_vote_calibrator's simulated bridges of the same pairs (no-overlap pairs, and
+# all classes), the largest weight of no-overlap priors at which no decisive vote is wrong against the
+# bridger's --Bridging.no_overlap_prior_weight. Weights below it merge scenes wrong: do not ship them.
 #   scripts/ab_weights.sh BASELINE.pt CANDIDATE.pt [MORE.pt ...]   (one thread; prints a Markdown table)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -79,3 +82,12 @@ for index, (name, errs) in enumerate(per_run):
             deltas.append(f"{delta:+.2f} [{low:+.2f}, {high:+.2f}]")
     print(f"| `{name}` | " + " | ".join(cells) + " | " + " | ".join(deltas) + " |")
 PY
+echo
+echo "Candidate vote on simulated bridges of these pairs (bridge_vote_calibrator; plugin/README.md):"
+for i in $(seq 1 $#); do
+  for classes in None Large,Small,None; do
+    verdict=$("$bin" bridge_vote_calibrator --manifest "$split/pairs.csv" --predictions "$out/$i/predictions.csv" \
+      --classes "$classes" --output_path "$out/$i/votes_${classes//,/_}.md" | tail -1)
+    echo "- \`${!i}\`, $classes pairs: $verdict"
+  done
+done

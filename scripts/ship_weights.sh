@@ -8,7 +8,9 @@
 # With --overlap_specialist, those weights become model/weights/compact_overlap.pt, named in compact.pt's
 # sidecar: the pairs whose shipped estimate turns by at most --max_predicted_angle_deg get the specialist's
 # estimate (model/weights_sidecar.h). Its sigma is calibrated on the validation pairs routed to it. Without
-# it, a compact_overlap.pt shipped before is removed.
+# it, a compact_overlap.pt shipped before is removed. Weights whose priors would make the bridger's candidate
+# vote decide wrong on simulated bridges of the A/B validation pairs (bridge_vote_calibrator
+# --require_safe_default) are not shipped.
 #   scripts/ship_weights.sh [--overlap_specialist SPECIALIST.pt --max_predicted_angle_deg DEG] WEIGHTS.pt [MORE.pt ...]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -31,12 +33,15 @@ if [[ -n $max_angle ]]; then
     { echo "--max_predicted_angle_deg $max_angle: must be a number in (0, 180]" >&2; exit 2; }
 fi
 val=${COLMAP_EXTENDED_CACHE:-/var/cache/colmap-extended}/data/pairs/r${ACCURACY_SCENES:-1000}_val/pairs.csv
+val_ab=${val%_val/pairs.csv}_val_ab/pairs.csv
 bin=build/plugin/colmap-extended
 out=build/ship_weights
 shipped=model/weights/compact.pt
 shipped_specialist=model/weights/compact_overlap.pt
 threads=${ACCURACY_THREADS:-2}
-[[ -f $val ]] || { echo "$val: missing; run scripts/data/make_training_data.sh" >&2; exit 1; }
+for manifest in "$val" "$val_ab"; do
+  [[ -f $manifest ]] || { echo "$manifest: missing; run scripts/data/make_training_data.sh" >&2; exit 1; }
+done
 [[ -x $bin ]] || { echo "$bin: not built; run scripts/test.sh fast" >&2; exit 1; }
 for w in "$@" ${specialist:+"$specialist"}; do
   [[ -f $w && -f $w.json ]] || { echo "$w: missing (or its .json sidecar)" >&2; exit 1; }
@@ -82,6 +87,21 @@ sidecar["overlap_specialist"] = {"weights": weights, "max_predicted_angle_deg": 
 json.dump(sidecar, open(path, "w"), indent=2, ensure_ascii=False)
 open(path, "a").write("\n")
 PY
+  # Beside the calibrated weights under the name their sidecar gives it, so that the pair runs from $out.
+  cp "$out/specialist.pt" "$out/$(basename "$shipped_specialist")"
+  cp "$out/specialist.pt.json" "$out/$(basename "$shipped_specialist").json"
+fi
+# The bridger must be able to trust what ships: simulated bridges of the A/B validation pairs
+# (bridge_vote_calibrator) with no decisive vote wrong at its default weight, else nothing is written.
+OMP_WAIT_POLICY=passive "$bin" rotation_model_evaluator --manifest "$val_ab" --weights "$out/calibrated.pt" \
+  --num_threads "$threads" --output_path "$out/val_ab" >/dev/null
+for classes in None Large,Small,None; do
+  "$bin" bridge_vote_calibrator --manifest "$val_ab" --predictions "$out/val_ab/predictions.csv" --classes "$classes" \
+    --require_safe_default 1 --output_path "$out/votes_${classes//,/_}.md" >/dev/null ||
+    { echo "[ship_weights] not shipped: their priors mislead the candidate vote (tables: $out/votes_*.md)" >&2; exit 1; }
+done
+echo "[ship_weights] candidate vote on simulated bridges of $val_ab: no decisive vote wrong at the bridger's weight"
+if [[ -n $specialist ]]; then
   cp "$out/specialist.pt" "$shipped_specialist.tmp" && cp "$out/specialist.pt.json" "$shipped_specialist.json.tmp"
   mv "$shipped_specialist.tmp" "$shipped_specialist" && mv "$shipped_specialist.json.tmp" "$shipped_specialist.json"
 fi

@@ -6,6 +6,7 @@
 
 #include "common/atomic_file.h"
 #include "common/file_checks.h"
+#include "common/number_format.h"
 #include "plugin/commands/command_support.h"
 #include "plugin/commands/network_command_registry.h"
 #include "plugin/sfm/bridge_vote_calibration.h"
@@ -27,6 +28,8 @@ int RunBridgeVoteCalibrator(int argc, char** argv) {
   options.AddDefaultOption("crop_fov_deg", &calibration.crop_fov_deg, "the crops' horizontal field of view");
   options.AddDefaultOption("weights_to_try", &calibration.weights_to_try,
                            "weights of network priors that claim no overlap, comma-separated");
+  options.AddDefaultOption("require_safe_default", &calibration.require_safe_default,
+                           "fail when a decisive vote is wrong at the bridger's default weight");
   options.AddDefaultOption("Bridging.min_candidate_probability", &calibration.vote.min_probability);
   options.AddDefaultOption("Bridging.candidate_outlier_probability", &calibration.vote.outlier_probability);
   options.Parse(argc, argv);
@@ -40,6 +43,13 @@ int RunBridgeVoteCalibrator(int argc, char** argv) {
     const BridgeVoteCalibration result = CalibrateBridgeVote(manifest_path, predictions_path, calibration);
     if (!output_path.empty()) WriteFileAtomically(output_path, result.markdown);
     std::cout << result.markdown << std::flush;
+    const VoteReliability& at_default = result.reliabilities[result.default_index];
+    if (calibration.require_safe_default && at_default.num_decisive_wrong > 0) {
+      throw std::runtime_error(
+          predictions_path + ": " + std::to_string(at_default.num_decisive_wrong) + " of " +
+          std::to_string(at_default.num_decisive) + " decisive votes wrong at the bridger's weight " +
+          FixedDecimals(at_default.no_overlap_prior_weight, 2) + ": these priors would merge scenes wrong");
+    }
   });
 }
 

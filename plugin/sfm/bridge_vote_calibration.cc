@@ -109,7 +109,10 @@ BridgeVoteCalibration CalibrateBridgeVote(const std::string& manifest_path, cons
   reliability_options.candidate_sigma_deg = options.candidate_sigma_deg;
   reliability_options.max_pairs = options.max_pairs;
   reliability_options.vote = options.vote;
-  for (const double weight : ParseCommaSeparatedNumbers("weights_to_try", options.weights_to_try)) {
+  const double default_weight = CandidateVoteOptions().no_overlap_prior_weight;
+  std::vector<double> weights = ParseCommaSeparatedNumbers("weights_to_try", options.weights_to_try);
+  if (std::find(weights.begin(), weights.end(), default_weight) == weights.end()) weights.push_back(default_weight);
+  for (const double weight : weights) {
     reliability_options.vote.no_overlap_prior_weight = weight;
     calibration.reliabilities.push_back(MeasureVoteReliability(scene_list, reliability_options));
     if (calibration.reliabilities.back().num_decisive_wrong == 0) {
@@ -117,6 +120,8 @@ BridgeVoteCalibration CalibrateBridgeVote(const std::string& manifest_path, cons
     }
   }
 
+  calibration.default_index =
+      static_cast<size_t>(std::find(weights.begin(), weights.end(), default_weight) - weights.begin());
   std::ostringstream md;
   md << "Simulated bridges of " << calibration.method << ": " << calibration.num_pairs << " " << options.classes
      << " pairs of " << calibration.num_scenes << " panoramas (" << manifest_path << "; " << calibration.num_left_out
@@ -129,8 +134,7 @@ BridgeVoteCalibration CalibrateBridgeVote(const std::string& manifest_path, cons
     md << "Every weight tried leaves a decisive vote wrong.\n";
   } else {
     md << "Largest weight at which no decisive vote is wrong: **" << FixedDecimals(calibration.largest_safe_weight, 2)
-       << "** (the bridger's --Bridging.no_overlap_prior_weight is "
-       << FixedDecimals(CandidateVoteOptions().no_overlap_prior_weight, 2) << ").\n";
+       << "** (the bridger's --Bridging.no_overlap_prior_weight is " << FixedDecimals(default_weight, 2) << ").\n";
   }
   calibration.markdown = md.str();
   return calibration;

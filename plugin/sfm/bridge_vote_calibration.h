@@ -19,9 +19,12 @@ struct BridgeVoteCalibrationOptions {
   std::string classes = "None";  // the overlap classes (by the truth) of the pairs that vote, comma-separated
   int max_pairs = 5;
   double candidate_sigma_deg = 2.0;
-  double crop_fov_deg = 90.0;  // the manifest's crops'
-  std::string weights_to_try = "1,0.7,0.5,0.4,0.3,0.2,0.1";
+  double crop_fov_deg = 90.0;                                // the manifest's crops'
+  std::string weights_to_try = "1,0.7,0.5,0.4,0.3,0.2,0.1";  // the bridger's default is added if missing
   CandidateVoteOptions vote;
+  // Fail (after printing) when a decisive vote is wrong at the bridger's default weight: for scripts
+  // that must not ship such weights.
+  bool require_safe_default = false;
 
   // Throws std::invalid_argument naming the first bad value.
   void Check() const;
@@ -34,6 +37,7 @@ struct BridgeVoteCalibration {
   int num_left_out = 0;                        // priors that claim overlap matching would verify
   std::vector<VoteReliability> reliabilities;  // per weight tried, in the order given
   double largest_safe_weight = -1.0;           // -1: every weight tried gave a decisive wrong vote
+  size_t default_index = 0;                    // of the bridger's default weight in `reliabilities`
   std::string markdown;
 };
 

@@ -79,6 +79,17 @@ TEST(BridgeVoteCalibrator, FindsTheLargestWeightAtWhichNoDecisiveVoteIsWrong) {
   std::stringstream text;
   text << written.rdbuf();
   EXPECT_NE(run.output.find(text.str()), std::string::npos);
+
+  // At the bridger's weight (0.3) p3's three priors do not decide; with a 100 times smaller outlier
+  // probability they do, and a script that asks for a safe default is told so.
+  EXPECT_EQ(Calibrate(files, "--require_safe_default 1").exit_code, 0);
+  const testing::CommandResult strict =
+      Calibrate(files, "--require_safe_default 1 --Bridging.candidate_outlier_probability 0.0001");
+  EXPECT_NE(strict.exit_code, 0);
+  EXPECT_NE(
+      strict.output.find(files.predictions.string() + ": 1 of 4 decisive votes wrong at the bridger's weight 0.30"),
+      std::string::npos)
+      << strict.output;
 }
 
 TEST(BridgeVoteCalibrator, BadInputIsRefusedNamingTheProblem) {
