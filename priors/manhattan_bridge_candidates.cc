@@ -166,8 +166,8 @@ GroupManhattanFrame EstimatePooledGroupManhattanFrame(const std::vector<GroupIma
   for (size_t k = 0; k < images.size(); ++k) {
     std::vector<LineSegmentPlane> others(pooled.begin(), pooled.begin() + first_of_image[k]);
     others.insert(others.end(), pooled.begin() + first_of_image[k + 1], pooled.end());
-    const double deviation = GeodesicErrorDeg(
-        RefineManhattanFrame(others, frame_options, estimate.cam_from_frame), estimate.cam_from_frame);
+    const double deviation =
+        GeodesicErrorDeg(RefineManhattanFrame(others, frame_options, estimate.cam_from_frame), estimate.cam_from_frame);
     squared_sum += deviation * deviation;
     if (!images[k].has_frame) continue;
     const Eigen::Matrix3d own = images[k].cam_from_group.transpose() * images[k].cam_from_frame;
@@ -217,6 +217,7 @@ void CandidateVoteOptions::Check() const {
   CheckOptionInRange("Bridging.candidate_outlier_probability", outlier_probability, 0.0, 0.99);
   CheckOptionInRange("Bridging.min_candidate_probability", min_probability, 0.0, 1.0);
   CheckOptionInRange("Bridging.no_overlap_prior_weight", no_overlap_prior_weight, 0.0, 1.0);
+  CheckOptionInRange("Bridging.small_overlap_prior_weight", small_overlap_prior_weight, 0.0, 1.0);
 }
 
 CandidateVote VoteOnBridgeCandidates(const std::vector<Eigen::Matrix3d>& candidates, double candidate_sigma_deg,
@@ -236,9 +237,12 @@ CandidateVote VoteOnBridgeCandidates(const std::vector<Eigen::Matrix3d>& candida
   const double pair_weight = vote.num_independent / pairs.size();
   const double candidate_sigma = DegToRad(candidate_sigma_deg);
   for (const CrossPairRotation& pair : pairs) {
-    const bool claims_no_overlap =
-        pair.from_network && OverlapClassFromAngleDeg(pair.pair_angle_deg) == OverlapClass::kNone;
-    const double weight = claims_no_overlap ? pair_weight * options.no_overlap_prior_weight : pair_weight;
+    double weight = pair_weight;
+    if (pair.from_network) {
+      const OverlapClass claimed = OverlapClassFromAngleDeg(pair.pair_angle_deg);
+      if (claimed == OverlapClass::kNone) weight *= options.no_overlap_prior_weight;
+      if (claimed == OverlapClass::kSmall) weight *= options.small_overlap_prior_weight;
+    }
     const double variance = pair.sigma_rad * pair.sigma_rad + candidate_sigma * candidate_sigma;
     size_t nearest = 0;
     double nearest_angle = std::numeric_limits<double>::infinity();

@@ -96,6 +96,10 @@ struct CandidateVoteOptions {
   // votes of its validation scenes' no-overlap pairs that reach the rule chose a wrong candidate
   // (bridge_vote_calibrator, plugin/README.md). The largest weight at which none did.
   double no_overlap_prior_weight = 0.3;
+  // ... and of one that claims small overlap (45-90 deg): the campaign's stage 20 (routed to stage 15) put
+  // four such priors of one validation panorama's no-overlap pairs on one wrong quarter turn (sigma 7-12
+  // deg), decisive at weight 1 whatever the weight above; at 0.8 no decisive vote was wrong.
+  double small_overlap_prior_weight = 0.8;
 
   void Check() const;
 };
@@ -113,8 +117,8 @@ struct CandidateVote {
 };
 
 // Pairs sharing an image share its errors: their log-likelihoods are scaled by the number of distinct
-// images on the thinner side over the number of pairs, and those of network priors that claim no overlap by
-// options.no_overlap_prior_weight.
+// images on the thinner side over the number of pairs, and those of network priors that claim no or small
+// overlap by options.no_overlap_prior_weight and options.small_overlap_prior_weight.
 CandidateVote VoteOnBridgeCandidates(const std::vector<Eigen::Matrix3d>& candidates, double candidate_sigma_deg,
                                      const std::vector<CrossPairRotation>& pairs, const CandidateVoteOptions& options);
 

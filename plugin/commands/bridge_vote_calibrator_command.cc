@@ -32,6 +32,7 @@ int RunBridgeVoteCalibrator(int argc, char** argv) {
                            "fail when a decisive vote is wrong at the bridger's default weight");
   options.AddDefaultOption("Bridging.min_candidate_probability", &calibration.vote.min_probability);
   options.AddDefaultOption("Bridging.candidate_outlier_probability", &calibration.vote.outlier_probability);
+  options.AddDefaultOption("Bridging.small_overlap_prior_weight", &calibration.vote.small_overlap_prior_weight);
   options.Parse(argc, argv);
   return RunCommandBody("bridge_vote_calibrator", [&] {
     if (!output_path.empty()) {

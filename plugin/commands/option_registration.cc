@@ -124,6 +124,8 @@ void AddModelBridgingOptions(colmap::OptionManager& options, ModelBridgingOption
                            "in the candidates' vote, the chance that a pair across says nothing");
   options.AddDefaultOption("Bridging.no_overlap_prior_weight", &decision->candidate_vote.no_overlap_prior_weight,
                            "in the candidates' vote, the weight of a network prior that claims no overlap");
+  options.AddDefaultOption("Bridging.small_overlap_prior_weight", &decision->candidate_vote.small_overlap_prior_weight,
+                           "... and of one that claims small overlap (45-90 deg)");
   AddManhattanFrameOptions(options, &bridging->manhattan, &decision->group_frame);
 }
 

@@ -128,7 +128,9 @@ BridgeVoteCalibration CalibrateBridgeVote(const std::string& manifest_path, cons
      << " more left out: their priors claim overlap that matching would verify), every subset of up to "
      << options.max_pairs << " pairs of a panorama voting among the 4 quarter turns (candidate sigma "
      << FixedDecimals(options.candidate_sigma_deg, 1) << " deg); columns: the weight of network priors that "
-     << "claim no overlap; cells: votes, the winner's mean p, the share whose winner is right.\n\n"
+     << "claim no overlap (those that claim small overlap: weight "
+     << FixedDecimals(options.vote.small_overlap_prior_weight, 2)
+     << "); cells: votes, the winner's mean p, the share whose winner is right.\n\n"
      << VoteReliabilityMarkdown(calibration.reliabilities) << "\n";
   if (calibration.largest_safe_weight < 0) {
     md << "Every weight tried leaves a decisive vote wrong.\n";

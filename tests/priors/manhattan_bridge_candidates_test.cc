@@ -69,8 +69,7 @@ struct SegmentGroup {
   std::vector<GroupImageSegments> images;
 };
 
-SegmentGroup MakeSegmentGroup(const Eigen::Matrix3d& group_from_world, int num_images, int per_direction,
-                              int clutter) {
+SegmentGroup MakeSegmentGroup(const Eigen::Matrix3d& group_from_world, int num_images, int per_direction, int clutter) {
   SegmentGroup group;
   group.segments.reserve(num_images);  // the images point into it
   for (int k = 0; k < num_images; ++k) {
@@ -218,7 +217,7 @@ std::vector<CrossPairRotation> NetworkPairsClaiming(std::vector<CrossPairRotatio
   return pairs;
 }
 
-TEST(CandidateVote, NetworkPriorsThatClaimNoOverlapCountWithTheirWeight) {
+TEST(CandidateVote, NetworkPriorsThatClaimLittleOrNoOverlapCountWithTheirWeight) {
   const TwoGroups groups = MakeTwoGroups(120.0);
   const auto candidates = ManhattanBridgeCandidates(groups.frame_a, groups.frame_b);
   const std::vector<CrossPairRotation> pairs =
@@ -233,14 +232,21 @@ TEST(CandidateVote, NetworkPriorsThatClaimNoOverlapCountWithTheirWeight) {
   }
   EXPECT_EQ(weighted.winner, full.winner);
   EXPECT_LT(weighted.probability[weighted.winner], full.probability[full.winner]);
-  // Priors that claim overlap (at most 90 deg), and priors from elsewhere (imported, tests), count in full.
-  const CandidateVote overlapping = VoteOnBridgeCandidates(candidates, 1.0, NetworkPairsClaiming(pairs, 90.0), options);
+  // Priors that claim small overlap (45-90 deg) count with their own weight; those that claim more, and
+  // priors from elsewhere (imported, tests), in full.
+  options.small_overlap_prior_weight = 0.8;
+  const CandidateVote small = VoteOnBridgeCandidates(candidates, 1.0, NetworkPairsClaiming(pairs, 90.0), options);
+  const CandidateVote large = VoteOnBridgeCandidates(candidates, 1.0, NetworkPairsClaiming(pairs, 44.0), options);
   const CandidateVote imported = VoteOnBridgeCandidates(candidates, 1.0, pairs, options);
   for (size_t c = 0; c < candidates.size(); ++c) {
-    EXPECT_NEAR(overlapping.log_likelihood[c], full.log_likelihood[c], 1e-9);
+    EXPECT_NEAR(small.log_likelihood[c], 0.8 * full.log_likelihood[c], 1e-9);
+    EXPECT_NEAR(large.log_likelihood[c], full.log_likelihood[c], 1e-9);
     EXPECT_NEAR(imported.log_likelihood[c], full.log_likelihood[c], 1e-9);
   }
   options.no_overlap_prior_weight = 1.5;
+  EXPECT_THROW(options.Check(), std::invalid_argument);
+  options.no_overlap_prior_weight = 0.3;
+  options.small_overlap_prior_weight = -0.1;
   EXPECT_THROW(options.Check(), std::invalid_argument);
 }
 
