@@ -3,8 +3,8 @@
 // of one scene, each pair's estimate carried into the scene's world frame (where the truth is the
 // identity), and every subset of them up to a size voting among the quarter turns about the world's up.
 // The pairs of one scene share its errors (one room, one network), as the pairs across a real bridge do.
-// It measures CandidateVoteOptions::no_overlap_prior_weight: the weight at which a vote that reaches the
-// rule is right.
+// It measures CandidateVoteOptions::no_overlap_prior_weight and small_overlap_prior_weight: the weights of
+// network priors at which a vote that reaches the rule is right.
 #pragma once
 
 #include <string>

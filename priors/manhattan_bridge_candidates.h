@@ -92,9 +92,10 @@ struct CandidateVoteOptions {
   // one candidate and 60 from the next do not choose with up to 8.
   double min_probability = 0.999;
   // The weight of a network prior that claims no overlap (its rotation turns by more than 90 deg): 44 % of
-  // the shipped network's such priors lie nearer a wrong quarter turn, and at weight 1 one in 13 of the
-  // votes of its validation scenes' no-overlap pairs that reach the rule chose a wrong candidate
-  // (bridge_vote_calibrator, plugin/README.md). The largest weight at which none did.
+  // such priors of the campaign's stage 12 -> 15 lie nearer a wrong quarter turn, and at weight 1 one in 13
+  // of the votes of its validation scenes' no-overlap pairs that reach the rule chose a wrong candidate
+  // (bridge_vote_calibrator, plugin/README.md). The largest weight at which none did, for it and for the
+  // pairs shipped after it (ship_weights.sh checks every pair it ships).
   double no_overlap_prior_weight = 0.3;
   // ... and of one that claims small overlap (45-90 deg): the campaign's stage 20 (routed to stage 15) put
   // four such priors of one validation panorama's no-overlap pairs on one wrong quarter turn (sigma 7-12

@@ -48,14 +48,18 @@ def table(path):
     rows = sqlite3.connect(path).execute("SELECT pair_id, qw, qx, qy, qz, sigma, source FROM rotation_priors")
     return {r[0]: r[1:] for r in rows}
 single, sharded = table(sys.argv[1]), table(sys.argv[2])
+# Float32 inference is not bit-reproducible from run to run: with the same inputs one pair's estimate has
+# differed by 0.0017 deg between two runs of this test, and its sigma moves with it. A merge that mixed up
+# pairs or shards would be off by degrees.
+MAX_ANGLE_DEG, MAX_SIGMA_CHANGE = 0.01, 0.01
 assert len(single) >= 5, f"the single-process run wrote only {len(single)} priors"
 assert single.keys() == sharded.keys(), f"pairs differ: {sorted(single.keys() ^ sharded.keys())}"
 for pair, a in single.items():
     b = sharded[pair]
     dot = abs(sum(x * y for x, y in zip(a[:4], b[:4])))
     angle = 2 * math.degrees(math.acos(min(1.0, dot)))
-    assert angle < 1e-3, f"pair {pair}: the merged prior is {angle} deg from the single run's"
-    assert abs(a[4] - b[4]) <= 1e-4 * a[4], f"pair {pair}: sigma {b[4]} vs {a[4]}"
+    assert angle < MAX_ANGLE_DEG, f"pair {pair}: the merged prior is {angle} deg from the single run's"
+    assert abs(a[4] - b[4]) <= MAX_SIGMA_CHANGE * a[4], f"pair {pair}: sigma {b[4]} vs {a[4]}"
     assert a[5] == b[5], f"pair {pair}: source {b[5]} vs {a[5]}"
 print(f"PASS: {len(single)} priors from 3 Slurm array tasks and one merge job equal the single-process run's")
 PY
