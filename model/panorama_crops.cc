@@ -29,11 +29,14 @@ Eigen::Vector3d PanoramaDirectionOfPixel(double column, double row, int panorama
   return {std::cos(latitude) * std::sin(longitude), -std::sin(latitude), std::cos(latitude) * std::cos(longitude)};
 }
 
+Eigen::Matrix3d CropCamFromPanorama(const CropView& view) {
+  return PanoramaCropCamFromWorld(DegToRad(view.yaw_deg), DegToRad(view.pitch_deg));
+}
+
 Eigen::Vector3d CropPixelDirection(const CropView& view, double column, double row, int size, double fov_deg) {
   const double focal = CropFocalLengthPx(size, fov_deg);
   const Eigen::Vector3d in_camera((column + 0.5 - 0.5 * size) / focal, (row + 0.5 - 0.5 * size) / focal, 1.0);
-  const Eigen::Matrix3d cam_from_world = PanoramaCropCamFromWorld(DegToRad(view.yaw_deg), DegToRad(view.pitch_deg));
-  return (cam_from_world.transpose() * in_camera).normalized();
+  return (CropCamFromPanorama(view).transpose() * in_camera).normalized();
 }
 
 cv::Mat RenderPerspectiveCrop(const cv::Mat& panorama, const CropView& view, int size, double fov_deg) {

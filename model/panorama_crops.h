@@ -17,6 +17,10 @@ struct CropView {
   double pitch_deg = 0.0;  // > 0 looks up
 };
 
+// The crop's world->camera rotation, world = the panorama frame: PanoramaCropCamFromWorld of the view's
+// angles.
+Eigen::Matrix3d CropCamFromPanorama(const CropView& view);
+
 // Focal length in pixels of a square crop of `size` pixels with horizontal field of view `fov_deg`.
 double CropFocalLengthPx(int size, double fov_deg);
 

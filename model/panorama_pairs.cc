@@ -1,5 +1,4 @@
 #include "model/panorama_pairs.h"
-#include "common/units.h"
 
 namespace colmapx {
 namespace {
@@ -12,13 +11,11 @@ uint64_t Fnv1a(const std::string& text, uint64_t hash = 1469598103934665603ull) 
 }  // namespace
 
 QuaternionWxyz CropPairRotation(const CropView& view1, const CropView& view2) {
-  return QuaternionFromRotationMatrix(
-      RelativeRotation(PanoramaCropCamFromWorld(DegToRad(view1.yaw_deg), DegToRad(view1.pitch_deg)),
-                       PanoramaCropCamFromWorld(DegToRad(view2.yaw_deg), DegToRad(view2.pitch_deg))));
+  return QuaternionFromRotationMatrix(RelativeRotation(CropCamFromPanorama(view1), CropCamFromPanorama(view2)));
 }
 
 Eigen::Vector3d CropUpInCamera(const CropView& view) {
-  return PanoramaCropCamFromWorld(DegToRad(view.yaw_deg), DegToRad(view.pitch_deg)) * Eigen::Vector3d(0.0, -1.0, 0.0);
+  return CropCamFromPanorama(view) * Eigen::Vector3d(0.0, -1.0, 0.0);
 }
 
 std::pair<CropView, CropView> SampleViewPair(OverlapClass overlap, double max_pitch_deg, std::mt19937_64& rng) {

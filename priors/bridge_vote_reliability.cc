@@ -13,9 +13,6 @@
 namespace colmapx {
 namespace {
 
-// Scenes with more pairs than this would make too many subsets to vote on.
-constexpr int kMaxPairsPerScene = 20;
-
 struct Tally {
   int votes = 0;
   double probability_sum = 0.0;
@@ -63,7 +60,7 @@ std::vector<Eigen::Matrix3d> QuarterTurnsAbout(const Eigen::Vector3d& up) {
 void VoteReliabilityOptions::Check() const {
   if (candidates.size() < 2) throw std::invalid_argument("a simulated vote needs at least two candidates");
   CheckOptionPositive("candidate_sigma_deg", candidate_sigma_deg);
-  CheckOptionInRange("max_pairs", max_pairs, 1, kMaxPairsPerScene);
+  CheckOptionInRange("max_pairs", max_pairs, 1, kMaxSimulatedBridgePairs);
   vote.Check();
 }
 
@@ -76,9 +73,9 @@ VoteReliability MeasureVoteReliability(const std::vector<SimulatedBridgeScene>& 
   double loss_sum = 0.0;
   for (const SimulatedBridgeScene& scene : scenes) {
     const int m = static_cast<int>(scene.pairs.size());
-    if (m > kMaxPairsPerScene) {
+    if (m > kMaxSimulatedBridgePairs) {
       throw std::invalid_argument("scene " + scene.name + ": " + std::to_string(m) + " pairs (at most " +
-                                  std::to_string(kMaxPairsPerScene) + ")");
+                                  std::to_string(kMaxSimulatedBridgePairs) + ")");
     }
     for (unsigned subset = 1; subset < (1u << m); ++subset) {
       const int size = __builtin_popcount(subset);

@@ -26,6 +26,9 @@ struct SimulatedBridgeScene {
 // The rotations by 0, 90, 180 and 270 deg about `up` (the first is the truth of a simulated bridge).
 std::vector<Eigen::Matrix3d> QuarterTurnsAbout(const Eigen::Vector3d& up);
 
+// The most pairs a scene may have (every subset of them votes) and the largest bridge simulated.
+inline constexpr int kMaxSimulatedBridgePairs = 20;
+
 struct VoteReliabilityOptions {
   std::vector<Eigen::Matrix3d> candidates;  // [0]: the truth
   double candidate_sigma_deg = 2.0;         // the two group frames' sigmas combined (bridge_decisions.cc)

@@ -12,6 +12,7 @@
 #include "common/rotation_conventions.h"
 #include "common/units.h"
 #include "model/pair_manifest.h"
+#include "model/panorama_crops.h"
 #include "model/panorama_pairs.h"
 #include "model/prediction_table.h"
 
@@ -20,10 +21,6 @@ namespace {
 
 // The manifest's rotation must be the one its crop views give, else the world frame below is not the truth's.
 constexpr double kMaxViewDisagreementDeg = 0.01;
-
-Eigen::Matrix3d CamFromPanorama(const CropView& view) {
-  return PanoramaCropCamFromWorld(DegToRad(view.yaw_deg), DegToRad(view.pitch_deg));
-}
 
 std::set<OverlapClass> ParseClasses(const std::string& classes) {
   std::set<OverlapClass> parsed;
@@ -51,7 +48,7 @@ std::map<std::string, PairPrediction> PredictionsByPair(const std::string& path)
 
 void BridgeVoteCalibrationOptions::Check() const {
   ParseClasses(classes);
-  CheckOptionInRange("max_pairs", max_pairs, 1, 20);
+  CheckOptionInRange("max_pairs", max_pairs, 1, kMaxSimulatedBridgePairs);
   CheckOptionPositive("candidate_sigma_deg", candidate_sigma_deg);
   CheckOptionInRange("crop_fov_deg", crop_fov_deg, 1.0, 179.0);
   const std::vector<double> weights = ParseCommaSeparatedNumbers("weights_to_try", weights_to_try);
@@ -76,8 +73,8 @@ BridgeVoteCalibration CalibrateBridgeVote(const std::string& manifest_path, cons
       throw std::runtime_error(predictions_path + ": no prediction for pair " + pair.pair_id + " of " + manifest_path);
     }
     if (!prediction->second.has_estimate) continue;
-    const Eigen::Matrix3d cam1_from_world = CamFromPanorama(pair.view1);
-    const Eigen::Matrix3d cam2_from_world = CamFromPanorama(pair.view2);
+    const Eigen::Matrix3d cam1_from_world = CropCamFromPanorama(pair.view1);
+    const Eigen::Matrix3d cam2_from_world = CropCamFromPanorama(pair.view2);
     if (GeodesicErrorDeg(RelativeRotation(cam1_from_world, cam2_from_world),
                          RotationMatrixFromQuaternion(pair.cam2_from_cam1)) > kMaxViewDisagreementDeg) {
       throw std::runtime_error(manifest_path + ": pair " + pair.pair_id +

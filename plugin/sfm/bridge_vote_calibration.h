@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "model/rotation_network_config.h"
 #include "priors/bridge_vote_reliability.h"
 
 namespace colmapx {
@@ -19,7 +20,7 @@ struct BridgeVoteCalibrationOptions {
   std::string classes = "None";  // the overlap classes (by the truth) of the pairs that vote, comma-separated
   int max_pairs = 5;
   double candidate_sigma_deg = 2.0;
-  double crop_fov_deg = 90.0;                                // the manifest's crops'
+  double crop_fov_deg = kNetworkFovDeg;                      // the manifest's crops'
   std::string weights_to_try = "1,0.7,0.5,0.4,0.3,0.2,0.1";  // the bridger's default is added if missing
   CandidateVoteOptions vote;
   // Fail (after printing) when a decisive vote is wrong at the bridger's default weight: for scripts
