@@ -7,6 +7,7 @@ add_library(colmapx_common
   file_digest.cc
   name_order.cc
   rotation_conventions.cc
+  rotation_mean.cc
   text_file.cc)
 target_include_directories(colmapx_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(colmapx_common PUBLIC Eigen3::Eigen)

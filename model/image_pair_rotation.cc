@@ -42,7 +42,7 @@ nlohmann::json EstimateImagePairRotation(const std::string& image_path1, const s
       {"angle_deg", RotationAngleDeg(R)},
       {"sigma_deg", estimate.sigma_deg},
       {"swap_disagreement_deg", estimate.swap_disagreement_deg},
-      {"sigma_calibrated", estimator.sidecar().contains("sigma_calibration")},
+      {"sigma_calibrated", estimator.calibration().calibrated},
       {"weights", estimator.weights_id()}};
   if (!output_path.empty()) WriteFileAtomically(output_path, result.dump(2) + "\n");
   return result;

@@ -121,9 +121,11 @@ std::string SigmaCalibrationMarkdown(MethodPredictions& network, const std::stri
                                      const std::string& manifest_path, const MethodComparisonOptions& options) {
   std::vector<double> errors;
   for (const EvaluatedPair& pair : network.evaluated) errors.push_back(pair.error_deg);
-  const SigmaCalibration calibration =
-      options.calibrate ? FitSigmaCalibration(network.disagreement_deg, errors)
-                        : SigmaCalibration::FromJson(network.sidecar.value("sigma_calibration", nlohmann::json()));
+  SigmaCalibration calibration = network.calibration;
+  if (options.calibrate) {
+    calibration = FitSigmaCalibration(network.disagreement_deg, errors);
+    calibration.mirror_ensemble = network.sidecar.value("mirror_ensemble", false);
+  }
   std::string markdown;
   if (options.calibrate) {
     network.sidecar["sigma_calibration"] = calibration.ToJson();
@@ -172,7 +174,8 @@ MethodPredictions PredictWithNetwork(const std::string& weights_path, const std:
     estimator.AddImage(pair.image2_path, ReadColorImage(pair.image2_path));
     keys.emplace_back(pair.image1_path, pair.image2_path);
   }
-  MethodPredictions method{"network " + estimator.weights_id(), {}, {}, {}, {}, estimator.sidecar()};
+  MethodPredictions method{"network " + estimator.weights_id(), {}, {}, {}, {}, estimator.sidecar(),
+                           estimator.calibration()};
   const std::vector<RotationEstimate> estimates = estimator.EstimatePairs(keys);
   for (size_t k = 0; k < pairs.size(); ++k) {
     AddPrediction(pairs[k], true, estimates[k].cam2_from_cam1, &method, estimates[k].sigma_deg,
@@ -182,7 +185,7 @@ MethodPredictions PredictWithNetwork(const std::string& weights_path, const std:
 }
 
 MethodPredictions PredictWithSift(const std::vector<PairRecord>& pairs, double crop_fov_deg) {
-  MethodPredictions method{"SIFT+RANSAC", {}, {}, {}, {}, nullptr};
+  MethodPredictions method{"SIFT+RANSAC", {}, {}, {}, {}, nullptr, {}};
   for (const PairRecord& pair : pairs) {
     const cv::Mat image1 = ReadColorImage(pair.image1_path), image2 = ReadColorImage(pair.image2_path);
     const SiftRotationEstimate estimate =
@@ -203,7 +206,8 @@ MethodPredictions PredictWithDenseCorrVol(const std::string& weights_path, const
       {},
       {},
       {},
-      nullptr};
+      nullptr,
+      {}};
   for (size_t k = 0; k < pairs.size(); ++k) AddPrediction(pairs[k], true, predicted[k], &method);
   return method;
 }
@@ -218,7 +222,7 @@ bool IsComparisonMethod(const std::string& name) {
 
 MethodPredictions PredictReference(const std::string& name, const std::vector<PairRecord>& pairs, uint64_t seed) {
   if (!IsReferenceMethod(name)) throw std::invalid_argument("not a reference method: '" + name + "'");
-  MethodPredictions method{name, {}, {}, {}, {}, nullptr};
+  MethodPredictions method{name, {}, {}, {}, {}, nullptr, {}};
   std::mt19937_64 random(seed);
   std::uniform_real_distribution<double> yaw(-180.0, 180.0);
   for (const PairRecord& pair : pairs) {
@@ -233,7 +237,7 @@ MethodPredictions PredictReference(const std::string& name, const std::vector<Pa
 }
 
 MethodPredictions PredictIdentity(const std::vector<PairRecord>& pairs) {
-  MethodPredictions method{"identity", {}, {}, {}, {}, nullptr};
+  MethodPredictions method{"identity", {}, {}, {}, {}, nullptr, {}};
   for (const PairRecord& pair : pairs) AddPrediction(pair, true, QuaternionWxyz(1, 0, 0, 0), &method);
   return method;
 }

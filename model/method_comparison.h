@@ -15,6 +15,7 @@
 #include "model/mixed_precision.h"
 #include "model/network_input.h"
 #include "model/pair_manifest.h"
+#include "model/rotation_calibration.h"
 #include "model/rotation_evaluation.h"
 
 namespace colmapx {
@@ -47,6 +48,7 @@ struct MethodPredictions {
   std::vector<QuaternionWxyz> predictions;
   std::vector<double> sigma_deg, disagreement_deg;  // NaN where the method has none
   nlohmann::json sidecar;                           // the network's weights sidecar (null for the others)
+  SigmaCalibration calibration;                     // the network's, as its estimator applies it
 };
 
 MethodPredictions PredictWithNetwork(const std::string& weights_path, const std::vector<PairRecord>& pairs,

@@ -25,7 +25,8 @@ nlohmann::json SigmaCalibration::ToJson() const {
   return {{"model", "sigma_deg = scale * (swap_disagreement_deg + offset_deg)"},
           {"scale", scale},
           {"offset_deg", offset_deg},
-          {"calibrated", calibrated}};
+          {"calibrated", calibrated},
+          {"mirror_ensemble", mirror_ensemble}};
 }
 
 SigmaCalibration SigmaCalibration::FromJson(const nlohmann::json& json) {
@@ -35,6 +36,7 @@ SigmaCalibration SigmaCalibration::FromJson(const nlohmann::json& json) {
     calibration.scale = json.at("scale").get<double>();
     calibration.offset_deg = json.at("offset_deg").get<double>();
     calibration.calibrated = json.value("calibrated", false);
+    calibration.mirror_ensemble = json.value("mirror_ensemble", false);
   } catch (const nlohmann::json::exception& error) {
     throw std::invalid_argument(std::string("sigma_calibration: ") + error.what());
   }

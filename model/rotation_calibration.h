@@ -1,5 +1,6 @@
 // Calibrating the rotation network's uncertainty. The network has none of its own (nor does the paper);
-// the disagreement d between f(I1, I2) and f(I2, I1)^-1 is a per-pair signal, mapped to a per-axis
+// the disagreement d between f(I1, I2) and f(I2, I1)^-1 (of all four members with the mirror ensemble:
+// rotation_estimator.h) is a per-pair signal, mapped to a per-axis
 // standard deviation sigma = scale * (d + offset_deg). `scale` and `offset_deg` are fitted on validation
 // pairs so that, as for an isotropic 3-D Gaussian rotation error, the median of error / sigma is the
 // Maxwell median 1.5382 in each disagreement quartile on average (the reliability curve shows how well).
@@ -19,6 +20,7 @@ struct SigmaCalibration {
   double scale = 1.0;
   double offset_deg = 5.0;  // uncalibrated defaults: generous
   bool calibrated = false;
+  bool mirror_ensemble = false;  // fitted on the disagreement of the mirror ensemble (weights_sidecar.h)
 
   double SigmaDeg(double swap_disagreement_deg) const { return scale * (swap_disagreement_deg + offset_deg); }
   nlohmann::json ToJson() const;

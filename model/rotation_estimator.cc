@@ -3,6 +3,9 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include <opencv2/core.hpp>
+
+#include "common/rotation_mean.h"
 #include "model/network_input.h"
 #include "model/quaternion_rows.h"
 #include "model/rotation_weights.h"
@@ -59,6 +62,7 @@ void RotationEstimator::LoadOverlapSpecialist(const std::string& weights_path) {
 
 void RotationEstimator::ClearImages() {
   embeddings_.clear();
+  mirrored_embeddings_.clear();
   if (overlap_specialist_) overlap_specialist_->ClearImages();
 }
 
@@ -84,8 +88,33 @@ void RotationEstimator::AddImage(const std::string& key, const cv::Mat& crop_bgr
   }
   torch::NoGradGuard no_grad;
   embeddings_[key] = Embed(NormalizeForNetwork(RgbTensorFromImage(crop_bgr).unsqueeze(0)));
+  if (sidecar_.mirror_ensemble) {
+    cv::Mat mirrored;
+    cv::flip(crop_bgr, mirrored, /*flipCode=*/1);
+    mirrored_embeddings_[key] = Embed(NormalizeForNetwork(RgbTensorFromImage(mirrored).unsqueeze(0)));
+  }
   ++num_embeddings_computed_;
   if (overlap_specialist_) overlap_specialist_->AddImage(key, crop_bgr);
+}
+
+void RotationEstimator::AppendSwapMembers(const std::map<std::string, torch::Tensor>& embeddings,
+                                          const std::vector<std::pair<std::string, std::string>>& pairs,
+                                          size_t start, size_t end, bool mirrored,
+                                          std::vector<std::vector<QuaternionWxyz>>* members) {
+  std::vector<torch::Tensor> embeddings1, embeddings2;
+  for (size_t k = start; k < end; ++k) {
+    embeddings1.push_back(embeddings.at(pairs[k].first));
+    embeddings2.push_back(embeddings.at(pairs[k].second));
+  }
+  const torch::Tensor e1 = torch::cat(embeddings1, embedding_batch_dim_);
+  const torch::Tensor e2 = torch::cat(embeddings2, embedding_batch_dim_);
+  const std::vector<QuaternionWxyz> forward = QuaternionsOfRows(PairQuaternions(e1, e2));
+  const std::vector<QuaternionWxyz> backward = QuaternionsOfRows(PairQuaternions(e2, e1));
+  for (size_t k = start; k < end; ++k) {
+    for (const QuaternionWxyz& member : {forward[k - start], InverseQuaternion(backward[k - start])}) {
+      (*members)[k - start].push_back(mirrored ? MirroredPairRotation(member) : member);
+    }
+  }
 }
 
 std::vector<RotationEstimate> RotationEstimator::EstimatePairs(
@@ -94,25 +123,19 @@ std::vector<RotationEstimate> RotationEstimator::EstimatePairs(
   std::vector<RotationEstimate> estimates;
   for (size_t start = 0; start < pairs.size(); start += batch_size) {
     const size_t end = std::min(pairs.size(), start + static_cast<size_t>(batch_size));
-    std::vector<torch::Tensor> embeddings1, embeddings2;
     for (size_t k = start; k < end; ++k) {
       for (const std::string& key : {pairs[k].first, pairs[k].second}) {
         if (!HasImage(key)) throw std::invalid_argument(key + ": image not embedded (AddImage first)");
       }
-      embeddings1.push_back(embeddings_.at(pairs[k].first));
-      embeddings2.push_back(embeddings_.at(pairs[k].second));
     }
-    const torch::Tensor e1 = torch::cat(embeddings1, embedding_batch_dim_);
-    const torch::Tensor e2 = torch::cat(embeddings2, embedding_batch_dim_);
-    const std::vector<QuaternionWxyz> forward = QuaternionsOfRows(PairQuaternions(e1, e2));
-    const std::vector<QuaternionWxyz> backward = QuaternionsOfRows(PairQuaternions(e2, e1));
-    for (size_t k = start; k < end; ++k) {
-      const QuaternionWxyz q12 = CanonicalQuaternion(forward[k - start]);
-      QuaternionWxyz q21_inverse = InverseQuaternion(CanonicalQuaternion(backward[k - start]));
-      if (q12.dot(q21_inverse) < 0.0) q21_inverse = -q21_inverse;
+    std::vector<std::vector<QuaternionWxyz>> members(end - start);
+    AppendSwapMembers(embeddings_, pairs, start, end, /*mirrored=*/false, &members);
+    if (sidecar_.mirror_ensemble) AppendSwapMembers(mirrored_embeddings_, pairs, start, end, true, &members);
+    for (const std::vector<QuaternionWxyz>& pair_members : members) {
+      const QuaternionWxyz mean = MeanRotationQuaternion(pair_members);
       RotationEstimate estimate;
-      estimate.cam2_from_cam1 = CanonicalQuaternion(q12 + q21_inverse);
-      estimate.swap_disagreement_deg = GeodesicErrorDeg(q12, q21_inverse);
+      estimate.cam2_from_cam1 = mean;
+      estimate.swap_disagreement_deg = 2.0 * RootMeanSquareAngleDeg(pair_members, mean);
       estimate.sigma_deg = sidecar_.calibration.SigmaDeg(estimate.swap_disagreement_deg);
       estimates.push_back(estimate);
     }

@@ -31,7 +31,9 @@ namespace colmapx {
 struct RotationEstimate {
   QuaternionWxyz cam2_from_cam1 = QuaternionWxyz(1, 0, 0, 0);  // COLMAP camera axes, w >= 0
   double sigma_deg = 0.0;                                      // per-axis standard deviation
-  double swap_disagreement_deg = 0.0;                          // angle between f(I1, I2) and f(I2, I1)^-1
+  // The angle between f(I1, I2) and f(I2, I1)^-1; with the mirror ensemble, twice the root-mean-square
+  // angle of its four members to their mean (which is that angle for two members).
+  double swap_disagreement_deg = 0.0;
   bool from_overlap_specialist = false;
 };
 
@@ -70,6 +72,11 @@ class RotationEstimator {
   torch::Tensor Embed(const torch::Tensor& normalized_images);
   // (B, 4) cam2_from_cam1 quaternions of embeddings batched along embedding_batch_dim_.
   torch::Tensor PairQuaternions(const torch::Tensor& embeddings1, const torch::Tensor& embeddings2);
+  // Appends to members[k - start] f(I1, I2) and f(I2, I1)^-1 of pairs[start, end) from `embeddings`,
+  // mirrored back when they are the mirrored crops'.
+  void AppendSwapMembers(const std::map<std::string, torch::Tensor>& embeddings,
+                         const std::vector<std::pair<std::string, std::string>>& pairs, size_t start, size_t end,
+                         bool mirrored, std::vector<std::vector<QuaternionWxyz>>* members);
   void LoadOverlapSpecialist(const std::string& weights_path);
   // Replaces the estimates that turn by at most the specialist's angle with the specialist's.
   void RouteToOverlapSpecialist(const std::vector<std::pair<std::string, std::string>>& pairs, int batch_size,
@@ -83,6 +90,7 @@ class RotationEstimator {
   std::string weights_id_;
   Precision precision_ = Precision::kFloat32;
   std::map<std::string, torch::Tensor> embeddings_;  // batch of one along embedding_batch_dim_
+  std::map<std::string, torch::Tensor> mirrored_embeddings_;  // of the mirrored crops (mirror ensemble)
   int64_t num_embeddings_computed_ = 0;
   std::unique_ptr<RotationEstimator> overlap_specialist_;
 };

@@ -67,6 +67,12 @@ WeightsSidecar ParseWeightsSidecar(const std::string& text, const std::string& s
     sidecar.calibration = SigmaCalibration::FromJson(
         sidecar.json.contains("sigma_calibration") ? sidecar.json.at("sigma_calibration") : nlohmann::json());
     sidecar.fov_deg = NetworkFovDeg(sidecar.json);
+    if (sidecar.json.contains("mirror_ensemble")) {
+      const nlohmann::json& mirror = sidecar.json.at("mirror_ensemble");
+      if (!mirror.is_boolean()) throw std::invalid_argument("mirror_ensemble must be true or false, not " + mirror.dump());
+      sidecar.mirror_ensemble = mirror.get<bool>();
+    }
+    if (sidecar.calibration.mirror_ensemble != sidecar.mirror_ensemble) sidecar.calibration = SigmaCalibration();
     if (sidecar.json.contains("overlap_specialist")) {
       sidecar.overlap_specialist = OverlapSpecialistFromJson(sidecar.json.at("overlap_specialist"));
     }

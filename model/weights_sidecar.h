@@ -36,11 +36,15 @@ struct WeightsSidecar {
   SigmaCalibration calibration;            // the defaults when the sidecar has none
   double fov_deg = kNetworkFovDeg;         // input.fov_deg, when the sidecar has it
   std::optional<OverlapSpecialist> overlap_specialist;
+  // Each pair estimated on the crops and on both crops mirrored left-right too (rotation_estimator.h).
+  bool mirror_ensemble = false;
 };
 
 // Parses and checks a sidecar's text: JSON object, one of the two formats, a config that passes Check(),
 // the field of view in (0, 180), a usable sigma calibration, an overlap specialist (when named) with a
-// weights path and an angle in (0, 180]. Throws std::runtime_error starting with `source`.
+// weights path and an angle in (0, 180], mirror_ensemble (when present) a boolean. A sigma calibration
+// fitted under the other mirror_ensemble setting does not fit these estimates' disagreement: it is read as
+// the uncalibrated defaults. Throws std::runtime_error starting with `source`.
 WeightsSidecar ParseWeightsSidecar(const std::string& text, const std::string& source);
 
 // The specialist's weights file: its name taken relative to the folder of `weights_path`, whose sidecar names it.

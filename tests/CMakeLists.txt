@@ -25,6 +25,7 @@ add_executable(fast_tests
   common/name_order_test.cc
   common/parallel_for_test.cc
   common/rotation_conventions_test.cc
+  common/rotation_mean_test.cc
   model/attention_correspondence_test.cc
   model/attention_map_test.cc
   model/cpu_kernels_test.cc

@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include <gtest/gtest.h>
+#include <opencv2/core.hpp>
 
 #include "model/panorama_crops.h"
 #include "model/panorama_pairs.h"
@@ -37,6 +38,63 @@ TEST(RotationEstimator, EmbedsEachImageOnceAndReportsSymmetricEstimates) {
   EXPECT_GT(estimates[2].sigma_deg, 0.0);
   EXPECT_NEAR(estimates[0].cam2_from_cam1.norm(), 1.0, 1e-6);
   EXPECT_THROW(estimator.EstimatePairs({{"yaw0", "unknown"}}), std::invalid_argument);
+}
+
+// With the sidecar's mirror_ensemble, mirroring both crops mirrors the estimate (the four members are the
+// same ones, mirrored), each image counts as embedded once, and the estimate lies between the plain
+// estimates of the crops and of the mirrored crops (mirrored back). A sigma calibration fitted without the
+// ensemble is not applied to it; a mirror_ensemble that is not a boolean is a named error.
+TEST(RotationEstimator, MirrorEnsembleMirrorsWithTheCropsAndJoinsBothEstimates) {
+  const fs::path folder = testing::ScratchFolder("rotation_estimator_mirror_ensemble");
+  torch::manual_seed(7);
+  RotationNetwork network(RotationNetworkConfig::Compact());
+  SaveRotationWeights(network, (folder / "plain.pt").string(), {});
+  nlohmann::json sidecar = ReadWeightsSidecar(SidecarPath((folder / "plain.pt").string())).json;
+  sidecar["mirror_ensemble"] = true;
+  sidecar["sigma_calibration"] = {{"scale", 2.0}, {"offset_deg", 1.0}, {"calibrated", true}, {"mirror_ensemble", true}};
+  fs::copy_file(folder / "plain.pt", folder / "mirror.pt");
+  WriteRotationSidecar((folder / "mirror.pt").string(), sidecar);
+
+  const cv::Mat panorama = testing::SyntheticPanorama(3);
+  const auto add_crops = [&](RotationEstimator& estimator) {
+    for (const int yaw : {0, 60, 150}) {
+      const cv::Mat crop = RenderPerspectiveCrop(panorama, {double(yaw), 10.0}, 128, 90.0);
+      cv::Mat mirrored;
+      cv::flip(crop, mirrored, 1);
+      estimator.AddImage("yaw" + std::to_string(yaw), crop);
+      estimator.AddImage("mirrored" + std::to_string(yaw), mirrored);
+    }
+  };
+  const std::vector<std::pair<std::string, std::string>> pairs = {
+      {"yaw0", "yaw60"}, {"yaw60", "yaw150"}, {"mirrored0", "mirrored60"}, {"mirrored60", "mirrored150"}};
+  RotationEstimator plain((folder / "plain.pt").string()), mirror((folder / "mirror.pt").string());
+  add_crops(plain);
+  add_crops(mirror);
+  EXPECT_EQ(mirror.num_embeddings_computed(), 6);
+  EXPECT_TRUE(mirror.calibration().calibrated);
+  const std::vector<RotationEstimate> by_plain = plain.EstimatePairs(pairs), by_mirror = mirror.EstimatePairs(pairs);
+  for (size_t k = 0; k < 2; ++k) {
+    EXPECT_TRUE(IsSameRotation(by_mirror[k].cam2_from_cam1, MirroredPairRotation(by_mirror[k + 2].cam2_from_cam1),
+                               1e-3))
+        << "pair " << k;
+    EXPECT_NEAR(by_mirror[k].swap_disagreement_deg, by_mirror[k + 2].swap_disagreement_deg, 1e-3);
+    EXPECT_NEAR(by_mirror[k].sigma_deg, 2.0 * (by_mirror[k].swap_disagreement_deg + 1.0), 1e-9);
+    const QuaternionWxyz& crops = by_plain[k].cam2_from_cam1;
+    const QuaternionWxyz mirrored_back = MirroredPairRotation(by_plain[k + 2].cam2_from_cam1);
+    const double apart_deg = GeodesicErrorDeg(crops, mirrored_back);
+    ASSERT_GT(apart_deg, 1e-2) << "an untrained network should not be mirror-symmetric";
+    EXPECT_LE(GeodesicErrorDeg(by_mirror[k].cam2_from_cam1, crops), apart_deg + 1e-6) << "pair " << k;
+    EXPECT_LE(GeodesicErrorDeg(by_mirror[k].cam2_from_cam1, mirrored_back), apart_deg + 1e-6) << "pair " << k;
+    EXPECT_GE(by_mirror[k].swap_disagreement_deg, 0.5 * apart_deg - 1e-6) << "pair " << k;
+  }
+
+  sidecar["sigma_calibration"]["mirror_ensemble"] = false;
+  WriteRotationSidecar((folder / "mirror.pt").string(), sidecar);
+  EXPECT_FALSE(RotationEstimator((folder / "mirror.pt").string()).calibration().calibrated);
+  sidecar["mirror_ensemble"] = "yes";
+  WriteRotationSidecar((folder / "mirror.pt").string(), sidecar);
+  testing::ExpectErrorMentions([&] { RotationEstimator((folder / "mirror.pt").string()); },
+                               {"mirror.pt.json", "mirror_ensemble must be true or false"});
 }
 
 // With an overlap specialist named in the sidecar, each pair whose estimate turns by at most its angle gets

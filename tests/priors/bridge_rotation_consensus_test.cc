@@ -71,7 +71,9 @@ TEST(BridgeRotationConsensus, NoiseAndOutliersAreSeparated) {
     // of the noisy pairs, only the tail beyond 3 sigma (about 3 %) may be.
     int rejected_inliers = 0;
     for (size_t k = 0; k < bridge.pairs.size(); ++k) {
-      if (bridge.is_outlier[k]) EXPECT_FALSE(consensus.is_inlier[k]) << "seed " << seed << " pair " << k;
+      if (bridge.is_outlier[k]) {
+        EXPECT_FALSE(consensus.is_inlier[k]) << "seed " << seed << " pair " << k;
+      }
       rejected_inliers += !bridge.is_outlier[k] && !consensus.is_inlier[k];
     }
     EXPECT_LE(rejected_inliers, 3) << "seed " << seed;
