@@ -10,17 +10,22 @@
 # estimate (model/weights_sidecar.h). Its sigma is calibrated on the validation pairs routed to it. Without
 # it, a compact_overlap.pt shipped before is removed. Weights whose priors would make the bridger's candidate
 # vote decide wrong on simulated bridges of the A/B validation pairs (bridge_vote_calibrator
-# --require_safe_default) are not shipped.
-#   scripts/ship_weights.sh [--overlap_specialist SPECIALIST.pt --max_predicted_angle_deg DEG] WEIGHTS.pt [MORE.pt ...]
+# --require_safe_default) are not shipped. --mirror_ensemble specialist (or both) ships the overlap
+# specialist (or both networks) with the sidecar's mirror_ensemble (model/rotation_estimator.h: each pair
+# also estimated on the mirrored crops), calibrated so; default none.
+#   scripts/ship_weights.sh [--overlap_specialist SPECIALIST.pt --max_predicted_angle_deg DEG]
+#     [--mirror_ensemble none|specialist|both] WEIGHTS.pt [MORE.pt ...]
 set -euo pipefail
 cd "$(dirname "$0")/.."
-usage="usage: $0 [--overlap_specialist SPECIALIST.pt --max_predicted_angle_deg DEG] WEIGHTS.pt [MORE.pt ...]"
-specialist="" max_angle=""
+usage="usage: $0 [--overlap_specialist SPECIALIST.pt --max_predicted_angle_deg DEG] [--mirror_ensemble none|specialist|both]"`
+  `" WEIGHTS.pt [MORE.pt ...]"
+specialist="" max_angle="" mirror=none
 while [[ $# -gt 0 && $1 == --* ]]; do
   [[ $# -ge 2 ]] || { echo "$usage" >&2; exit 2; }
   case $1 in
     --overlap_specialist) specialist=$2 ;;
     --max_predicted_angle_deg) max_angle=$2 ;;
+    --mirror_ensemble) mirror=$2 ;;
     *) echo "$1: unknown option; $usage" >&2; exit 2 ;;
   esac
   shift 2
@@ -28,6 +33,10 @@ done
 [[ $# -ge 1 ]] || { echo "$usage" >&2; exit 2; }
 [[ -z $specialist && -z $max_angle ]] || [[ -n $specialist && -n $max_angle ]] ||
   { echo "--overlap_specialist and --max_predicted_angle_deg go together; $usage" >&2; exit 2; }
+[[ $mirror =~ ^(none|specialist|both)$ ]] ||
+  { echo "--mirror_ensemble $mirror: must be none, specialist or both" >&2; exit 2; }
+[[ $mirror != specialist || -n $specialist ]] ||
+  { echo "--mirror_ensemble specialist needs --overlap_specialist" >&2; exit 2; }
 if [[ -n $max_angle ]]; then
   /usr/bin/python3 -c "import sys; a = float(sys.argv[1]); sys.exit(0 if 0 < a <= 180 else 1)" "$max_angle" 2>/dev/null ||
     { echo "--max_predicted_angle_deg $max_angle: must be a number in (0, 180]" >&2; exit 2; }
@@ -54,11 +63,20 @@ if [[ $# -gt 1 ]]; then
   candidate=$out/average.pt
   OMP_NUM_THREADS=$threads "$bin" rotation_model_averager --input_paths "$(IFS=,; echo "$*")" --output_path "$candidate"
 fi
-calibrate() {  # WEIGHTS MANIFEST NAME: $out/NAME.pt (+ .json), calibrated on MANIFEST
-  OMP_WAIT_POLICY=passive "$bin" rotation_model_evaluator --manifest "$2" --weights "$1" --num_threads "$threads" \
-    --calibrate 1 --calibrated_weights_path "$out/$3.pt" --output_path "$out/$3_calibration" >/dev/null
+calibrate() {  # WEIGHTS MANIFEST NAME MIRROR(0|1): $out/NAME.pt (+ .json), with that mirror ensemble, calibrated on MANIFEST
+  cp "$1" "$out/${3}_input.pt"
+  /usr/bin/python3 - "$1.json" "$out/${3}_input.pt.json" "$4" <<'PY'
+import json, sys
+sidecar = json.load(open(sys.argv[1]))
+sidecar["mirror_ensemble"] = sys.argv[3] == "1"
+json.dump(sidecar, open(sys.argv[2], "w"), indent=2, ensure_ascii=False)
+open(sys.argv[2], "a").write("\n")
+PY
+  OMP_WAIT_POLICY=passive "$bin" rotation_model_evaluator --manifest "$2" --weights "$out/${3}_input.pt" \
+    --num_threads "$threads" --calibrate 1 --calibrated_weights_path "$out/$3.pt" --output_path "$out/$3_calibration" \
+    >/dev/null
 }
-calibrate "$candidate" "$val" calibrated
+calibrate "$candidate" "$val" calibrated "$([[ $mirror == both ]] && echo 1 || echo 0)"
 if [[ -n $specialist ]]; then
   # The validation pairs the shipped weights route (their estimate's angle, from the calibration run).
   /usr/bin/python3 - "$val" "$out/calibrated_calibration/predictions.csv" "$max_angle" "$out/routed_val.csv" <<'PY'
@@ -78,7 +96,7 @@ with open(target, "w", newline="") as f:
             writer.writerow(row)
 print(f"[ship_weights] {len(routed)} of {len(rows)} validation pairs routed to the overlap specialist")
 PY
-  calibrate "$specialist" "$out/routed_val.csv" specialist
+  calibrate "$specialist" "$out/routed_val.csv" specialist "$([[ $mirror == none ]] && echo 0 || echo 1)"
   /usr/bin/python3 - "$out/calibrated.pt.json" "$(basename "$shipped_specialist")" "$max_angle" <<'PY'
 import json, sys
 path, weights, max_angle = sys.argv[1], sys.argv[2], float(sys.argv[3])
@@ -108,5 +126,6 @@ fi
 cp "$out/calibrated.pt" "$shipped.tmp" && cp "$out/calibrated.pt.json" "$shipped.json.tmp"
 mv "$shipped.tmp" "$shipped" && mv "$shipped.json.tmp" "$shipped.json"
 [[ -n $specialist ]] || rm -f "$shipped_specialist" "$shipped_specialist.json"
-echo "[ship_weights] $shipped (+ .json): $*, calibrated on $val${specialist:+; overlap specialist $specialist as $shipped_specialist at <= $max_angle deg}"
+echo "[ship_weights] $shipped (+ .json): $*, mirror ensemble: $mirror, calibrated on $val${specialist:+; overlap specialist"`
+  `" $specialist as $shipped_specialist at <= $max_angle deg}"
 bash scripts/accuracy_report.sh
