@@ -116,29 +116,24 @@ void WriteCalibratedWeights(const std::string& weights_path, const std::string& 
   WriteRotationSidecar(target, sidecar);
 }
 
-// The reliability of the network's sigma, after fitting the calibration when asked to.
+// The reliability of the network's sigma, after fitting the calibration when asked to. Without fitting, of
+// each estimate's own sigma: with an overlap specialist, its pairs carry its calibration.
 std::string SigmaCalibrationMarkdown(MethodPredictions& network, const std::string& weights_path,
                                      const std::string& manifest_path, const MethodComparisonOptions& options) {
   std::vector<double> errors;
   for (const EvaluatedPair& pair : network.evaluated) errors.push_back(pair.error_deg);
-  SigmaCalibration calibration = network.calibration;
-  if (options.calibrate) {
-    calibration = FitSigmaCalibration(network.disagreement_deg, errors);
-    calibration.mirror_ensemble = network.sidecar.value("mirror_ensemble", false);
+  if (!options.calibrate) {
+    return std::string("\nReliability of σ (") + (network.calibration.calibrated ? "calibrated" : "uncalibrated") +
+           "):\n\n" + ReliabilityMarkdown(ReliabilityCurveOfSigmas(network.sigma_deg, errors));
   }
-  std::string markdown;
-  if (options.calibrate) {
-    network.sidecar["sigma_calibration"] = calibration.ToJson();
-    network.sidecar["sigma_calibration"]["manifest_digest"] = FileDigest(manifest_path);
-    network.sidecar["sigma_calibration"]["weights_digest"] = FileDigest(weights_path);
-    markdown = "\nσ calibration (fitted on these pairs, written with the weights to " +
-               options.calibrated_weights_path + "): scale " + std::to_string(calibration.scale) + ", offset " +
-               std::to_string(calibration.offset_deg) + "°\n\n";
-  } else {
-    markdown =
-        std::string("\nReliability of σ (") + (calibration.calibrated ? "calibrated" : "uncalibrated") + "):\n\n";
-  }
-  return markdown + ReliabilityMarkdown(ReliabilityCurve(calibration, network.disagreement_deg, errors));
+  SigmaCalibration calibration = FitSigmaCalibration(network.disagreement_deg, errors);
+  calibration.mirror_ensemble = network.sidecar.value("mirror_ensemble", false);
+  network.sidecar["sigma_calibration"] = calibration.ToJson();
+  network.sidecar["sigma_calibration"]["manifest_digest"] = FileDigest(manifest_path);
+  network.sidecar["sigma_calibration"]["weights_digest"] = FileDigest(weights_path);
+  return "\nσ calibration (fitted on these pairs, written with the weights to " + options.calibrated_weights_path +
+         "): scale " + std::to_string(calibration.scale) + ", offset " + std::to_string(calibration.offset_deg) +
+         "°\n\n" + ReliabilityMarkdown(ReliabilityCurve(calibration, network.disagreement_deg, errors));
 }
 
 }  // namespace

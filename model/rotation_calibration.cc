@@ -79,9 +79,16 @@ SigmaCalibration FitSigmaCalibration(const std::vector<double>& disagreement_deg
 std::vector<ReliabilityBin> ReliabilityCurve(const SigmaCalibration& calibration,
                                              const std::vector<double>& disagreement_deg,
                                              const std::vector<double>& error_deg, int num_bins) {
-  std::vector<size_t> order(disagreement_deg.size());
+  std::vector<double> sigma_deg;
+  for (const double d : disagreement_deg) sigma_deg.push_back(calibration.SigmaDeg(d));
+  return ReliabilityCurveOfSigmas(sigma_deg, error_deg, num_bins);
+}
+
+std::vector<ReliabilityBin> ReliabilityCurveOfSigmas(const std::vector<double>& sigma_deg,
+                                                     const std::vector<double>& error_deg, int num_bins) {
+  std::vector<size_t> order(sigma_deg.size());
   std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return disagreement_deg[a] < disagreement_deg[b]; });
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return sigma_deg[a] < sigma_deg[b]; });
   std::vector<ReliabilityBin> bins;
   for (int b = 0; b < num_bins; ++b) {
     const size_t begin = order.size() * b / num_bins, end = order.size() * (b + 1) / num_bins;
@@ -89,7 +96,7 @@ std::vector<ReliabilityBin> ReliabilityCurve(const SigmaCalibration& calibration
     ReliabilityBin bin;
     std::vector<double> errors;
     for (size_t k = begin; k < end; ++k) {
-      bin.mean_sigma_deg += calibration.SigmaDeg(disagreement_deg[order[k]]);
+      bin.mean_sigma_deg += sigma_deg[order[k]];
       errors.push_back(error_deg[order[k]]);
     }
     bin.count = static_cast<int>(end - begin);

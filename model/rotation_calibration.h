@@ -42,6 +42,9 @@ SigmaCalibration FitSigmaCalibration(const std::vector<double>& disagreement_deg
 std::vector<ReliabilityBin> ReliabilityCurve(const SigmaCalibration& calibration,
                                              const std::vector<double>& disagreement_deg,
                                              const std::vector<double>& error_deg, int num_bins = 5);
+// The same of sigmas as given (e.g. each estimate's own, where a routed estimator has two calibrations).
+std::vector<ReliabilityBin> ReliabilityCurveOfSigmas(const std::vector<double>& sigma_deg,
+                                                     const std::vector<double>& error_deg, int num_bins = 5);
 
 std::string ReliabilityMarkdown(const std::vector<ReliabilityBin>& bins);
 

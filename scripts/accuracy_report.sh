@@ -47,6 +47,8 @@ if stages and "--init_backbone_weights" in stages[0]["command"]:
 if "averaged_from" in sidecar:  # rotation_model_averager: the stages are those of its last input
     earlier = len(sidecar["averaged_from"]) - 1
     text += "; averaged with %d earlier weights file%s of that campaign" % (earlier, "s" * (earlier != 1))
+if sidecar.get("mirror_ensemble"):
+    text += "; run on the crops and on their mirror images (mirror_ensemble, model/rotation_estimator.h)"
 print(text)' "$1.json"
 }
 mkdir -p docs
