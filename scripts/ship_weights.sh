@@ -63,20 +63,24 @@ if [[ $# -gt 1 ]]; then
   candidate=$out/average.pt
   OMP_NUM_THREADS=$threads "$bin" rotation_model_averager --input_paths "$(IFS=,; echo "$*")" --output_path "$candidate"
 fi
-calibrate() {  # WEIGHTS MANIFEST NAME MIRROR(0|1): $out/NAME.pt (+ .json), with that mirror ensemble, calibrated on MANIFEST
-  cp "$1" "$out/${3}_input.pt"
-  /usr/bin/python3 - "$1.json" "$out/${3}_input.pt.json" "$4" <<'PY'
+set_sidecar_field() {  # SOURCE.json TARGET.json KEY JSON_VALUE: SOURCE with KEY set, written to TARGET
+  /usr/bin/python3 - "$@" <<'PY'
 import json, sys
-sidecar = json.load(open(sys.argv[1]))
-sidecar["mirror_ensemble"] = sys.argv[3] == "1"
-json.dump(sidecar, open(sys.argv[2], "w"), indent=2, ensure_ascii=False)
-open(sys.argv[2], "a").write("\n")
+source, target, key, value = sys.argv[1:]
+sidecar = json.load(open(source))
+sidecar[key] = json.loads(value)
+json.dump(sidecar, open(target, "w"), indent=2, ensure_ascii=False)
+open(target, "a").write("\n")
 PY
+}
+calibrate() {  # WEIGHTS MANIFEST NAME MIRROR(true|false): $out/NAME.pt (+ .json), with that mirror ensemble, calibrated on MANIFEST
+  cp "$1" "$out/${3}_input.pt"
+  set_sidecar_field "$1.json" "$out/${3}_input.pt.json" mirror_ensemble "$4"
   OMP_WAIT_POLICY=passive "$bin" rotation_model_evaluator --manifest "$2" --weights "$out/${3}_input.pt" \
     --num_threads "$threads" --calibrate 1 --calibrated_weights_path "$out/$3.pt" --output_path "$out/$3_calibration" \
     >/dev/null
 }
-calibrate "$candidate" "$val" calibrated "$([[ $mirror == both ]] && echo 1 || echo 0)"
+calibrate "$candidate" "$val" calibrated "$([[ $mirror == both ]] && echo true || echo false)"
 if [[ -n $specialist ]]; then
   # The validation pairs the shipped weights route (their estimate's angle, from the calibration run).
   /usr/bin/python3 - "$val" "$out/calibrated_calibration/predictions.csv" "$max_angle" "$out/routed_val.csv" <<'PY'
@@ -96,15 +100,11 @@ with open(target, "w", newline="") as f:
             writer.writerow(row)
 print(f"[ship_weights] {len(routed)} of {len(rows)} validation pairs routed to the overlap specialist")
 PY
-  calibrate "$specialist" "$out/routed_val.csv" specialist "$([[ $mirror == none ]] && echo 0 || echo 1)"
-  /usr/bin/python3 - "$out/calibrated.pt.json" "$(basename "$shipped_specialist")" "$max_angle" <<'PY'
-import json, sys
-path, weights, max_angle = sys.argv[1], sys.argv[2], float(sys.argv[3])
-sidecar = json.load(open(path))
-sidecar["overlap_specialist"] = {"weights": weights, "max_predicted_angle_deg": max_angle}
-json.dump(sidecar, open(path, "w"), indent=2, ensure_ascii=False)
-open(path, "a").write("\n")
-PY
+  calibrate "$specialist" "$out/routed_val.csv" specialist "$([[ $mirror == none ]] && echo false || echo true)"
+  routing=$(/usr/bin/python3 -c 'import json, sys
+print(json.dumps({"weights": sys.argv[1], "max_predicted_angle_deg": float(sys.argv[2])}))' \
+    "$(basename "$shipped_specialist")" "$max_angle")
+  set_sidecar_field "$out/calibrated.pt.json" "$out/calibrated.pt.json" overlap_specialist "$routing"
   # Beside the calibrated weights under the name their sidecar gives it, so that the pair runs from $out.
   cp "$out/specialist.pt" "$out/$(basename "$shipped_specialist")"
   cp "$out/specialist.pt.json" "$out/$(basename "$shipped_specialist").json"
