@@ -123,11 +123,11 @@ std::string SigmaCalibrationMarkdown(MethodPredictions& network, const std::stri
   std::vector<double> errors;
   for (const EvaluatedPair& pair : network.evaluated) errors.push_back(pair.error_deg);
   if (!options.calibrate) {
-    return std::string("\nReliability of σ (") + (network.calibration.calibrated ? "calibrated" : "uncalibrated") +
+    return std::string("\nReliability of σ (") + (network.sigma_calibrated ? "calibrated" : "uncalibrated") +
            "):\n\n" + ReliabilityMarkdown(ReliabilityCurveOfSigmas(network.sigma_deg, errors));
   }
   SigmaCalibration calibration = FitSigmaCalibration(network.disagreement_deg, errors);
-  calibration.mirror_ensemble = network.sidecar.value("mirror_ensemble", false);
+  calibration.mirror_ensemble = network.mirror_ensemble;
   network.sidecar["sigma_calibration"] = calibration.ToJson();
   network.sidecar["sigma_calibration"]["manifest_digest"] = FileDigest(manifest_path);
   network.sidecar["sigma_calibration"]["weights_digest"] = FileDigest(weights_path);
@@ -170,7 +170,7 @@ MethodPredictions PredictWithNetwork(const std::string& weights_path, const std:
     keys.emplace_back(pair.image1_path, pair.image2_path);
   }
   MethodPredictions method{"network " + estimator.weights_id(), {}, {}, {}, {}, estimator.sidecar(),
-                           estimator.calibration()};
+                           estimator.calibration().calibrated, estimator.mirror_ensemble()};
   const std::vector<RotationEstimate> estimates = estimator.EstimatePairs(keys);
   for (size_t k = 0; k < pairs.size(); ++k) {
     AddPrediction(pairs[k], true, estimates[k].cam2_from_cam1, &method, estimates[k].sigma_deg,
@@ -180,7 +180,7 @@ MethodPredictions PredictWithNetwork(const std::string& weights_path, const std:
 }
 
 MethodPredictions PredictWithSift(const std::vector<PairRecord>& pairs, double crop_fov_deg) {
-  MethodPredictions method{"SIFT+RANSAC", {}, {}, {}, {}, nullptr, {}};
+  MethodPredictions method{"SIFT+RANSAC", {}, {}, {}, {}, nullptr};
   for (const PairRecord& pair : pairs) {
     const cv::Mat image1 = ReadColorImage(pair.image1_path), image2 = ReadColorImage(pair.image2_path);
     const SiftRotationEstimate estimate =
@@ -201,8 +201,7 @@ MethodPredictions PredictWithDenseCorrVol(const std::string& weights_path, const
       {},
       {},
       {},
-      nullptr,
-      {}};
+      nullptr};
   for (size_t k = 0; k < pairs.size(); ++k) AddPrediction(pairs[k], true, predicted[k], &method);
   return method;
 }
@@ -217,7 +216,7 @@ bool IsComparisonMethod(const std::string& name) {
 
 MethodPredictions PredictReference(const std::string& name, const std::vector<PairRecord>& pairs, uint64_t seed) {
   if (!IsReferenceMethod(name)) throw std::invalid_argument("not a reference method: '" + name + "'");
-  MethodPredictions method{name, {}, {}, {}, {}, nullptr, {}};
+  MethodPredictions method{name, {}, {}, {}, {}, nullptr};
   std::mt19937_64 random(seed);
   std::uniform_real_distribution<double> yaw(-180.0, 180.0);
   for (const PairRecord& pair : pairs) {
@@ -232,7 +231,7 @@ MethodPredictions PredictReference(const std::string& name, const std::vector<Pa
 }
 
 MethodPredictions PredictIdentity(const std::vector<PairRecord>& pairs) {
-  MethodPredictions method{"identity", {}, {}, {}, {}, nullptr, {}};
+  MethodPredictions method{"identity", {}, {}, {}, {}, nullptr};
   for (const PairRecord& pair : pairs) AddPrediction(pair, true, QuaternionWxyz(1, 0, 0, 0), &method);
   return method;
 }

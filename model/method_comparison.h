@@ -15,7 +15,6 @@
 #include "model/mixed_precision.h"
 #include "model/network_input.h"
 #include "model/pair_manifest.h"
-#include "model/rotation_calibration.h"
 #include "model/rotation_evaluation.h"
 
 namespace colmapx {
@@ -48,7 +47,8 @@ struct MethodPredictions {
   std::vector<QuaternionWxyz> predictions;
   std::vector<double> sigma_deg, disagreement_deg;  // NaN where the method has none
   nlohmann::json sidecar;                           // the network's weights sidecar (null for the others)
-  SigmaCalibration calibration;                     // the network's, as its estimator applies it
+  bool sigma_calibrated = false;                    // the network's sigma: calibrated, as its estimator applies it
+  bool mirror_ensemble = false;                     // the network's estimator also estimates the mirrored crops
 };
 
 MethodPredictions PredictWithNetwork(const std::string& weights_path, const std::vector<PairRecord>& pairs,

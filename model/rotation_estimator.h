@@ -50,6 +50,7 @@ class RotationEstimator {
   double fov_deg() const { return sidecar_.fov_deg; }
   const nlohmann::json& sidecar() const { return sidecar_.json; }
   const SigmaCalibration& calibration() const { return sidecar_.calibration; }
+  bool mirror_ensemble() const { return sidecar_.mirror_ensemble; }
   Precision precision() const { return precision_; }
   // "preset:digest" ("densecorrvol-preset:digest" for DenseCorrVol) of the weights file, the `source` of
   // the priors it writes; with an overlap specialist, "preset:digest+overlap:ITS_ID".

@@ -74,6 +74,22 @@ TEST(SigmaCalibrationCommand, WritesACalibratedCopyAndNeverTheInputWeights) {
   EXPECT_TRUE(sidecar.at("sigma_calibration").at("calibrated").get<bool>());
   EXPECT_EQ(sidecar.at("sigma_calibration").at("weights_digest"), weights_digest);
   EXPECT_EQ(sidecar.at("sigma_calibration").at("manifest_digest"), FileDigest(manifest));
+  EXPECT_FALSE(sidecar.at("sigma_calibration").at("mirror_ensemble").get<bool>());
+
+  // Fitted with the mirror ensemble, the calibration says so, and the estimator applies it only so.
+  const std::string mirrored = (folder / "mirrored.pt").string();
+  fs::copy_file(weights, mirrored);
+  nlohmann::json mirrored_sidecar = one_network;
+  mirrored_sidecar["mirror_ensemble"] = true;
+  WriteRotationSidecar(mirrored, mirrored_sidecar);
+  const std::string mirrored_calibrated = (folder / "mirrored_calibrated.pt").string();
+  const auto mirrored_done = RunCommand(evaluate_with(mirrored) + (folder / "mirrored_report").string() +
+                                        " --calibrated_weights_path " + mirrored_calibrated);
+  ASSERT_EQ(mirrored_done.exit_code, 0) << mirrored_done.output;
+  const WeightsSidecar read_back = ReadWeightsSidecar(SidecarPath(mirrored_calibrated));
+  EXPECT_TRUE(read_back.mirror_ensemble);
+  EXPECT_TRUE(read_back.calibration.calibrated);
+  EXPECT_TRUE(read_back.calibration.mirror_ensemble);
 }
 
 }  // namespace
