@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Regenerates docs/accuracy.md and docs/accuracy.csv: the seed paper's Table 1 layout for the shipped
 # weights, the shipped DenseCorrVol baseline (same data), SIFT + RANSAC and the identity on the
-# rendered test split, its -T variant and the real-panorama test split, with the sigma reliability curve.
+# rendered test split, its -T variant and the real-panorama test split, with the sigma reliability curve
+# (tables, and docs/accuracy_reliability.png: scripts/reliability_plot.py).
 # Expects the data of scripts/data/README.md under $COLMAP_EXTENDED_CACHE/data (default
 # /var/cache/colmap-extended/data) and a built colmap-extended.
 # The reference rows use each crop's true pitch with a relative yaw of 0, random or 180 deg: what a network
@@ -52,6 +53,13 @@ if sidecar.get("mirror_ensemble"):
 print(text)' "$1.json"
 }
 mkdir -p docs
+# The sigma reliability of the network rows of every split, as a picture.
+declare -A short=(["r${scenes}_test"]=rendered ["r${scenes}_test_T"]=-T [real_test]=real)
+curves=()
+for split in "${splits[@]}"; do
+  [ -f "$out/$split/predictions.csv" ] && curves+=("${short[$split]}=$out/$split/predictions.csv")
+done
+[[ ${#curves[@]} -gt 0 ]] && /usr/bin/python3 scripts/reliability_plot.py docs/accuracy_reliability.png "${curves[@]}"
 {
   echo "# Accuracy of the shipped rotation weights"
   echo
@@ -72,6 +80,13 @@ mkdir -p docs
   echo "None 3.15 / 62.0. Ours are trained on 2 CPU cores, a fraction of that budget: docs/training.md has the campaign behind them"
   echo "(its weights in model/weights/campaign/) and its learning curves."
   echo
+  if [[ ${#curves[@]} -gt 0 ]]; then
+    echo "The network's σ against the errors it comes with, per split (10 bins of equal count; the tables"
+    echo "\"Reliability of σ\" below have 5). Below the diagonal σ is too small:"
+    echo
+    echo "![reliability of sigma](accuracy_reliability.png)"
+    echo
+  fi
   for split in "${splits[@]}"; do
     echo "## ${heading[$split]}"
     echo
