@@ -30,12 +30,13 @@ TEST(SigmaCalibrationCommand, WritesACalibratedCopyAndNeverTheInputWeights) {
                        " --num_large 40 --num_small 40 --num_none 40")
                 .exit_code,
             0);
-  // A copy of the shipped weights (one network: the overlap specialist left out), so that nothing here can
-  // touch the repository's.
+  // A copy of the shipped weights (one network: the overlap specialist left out, without the mirror
+  // ensemble), so that nothing here can touch the repository's.
   const std::string weights = (folder / "weights.pt").string();
   fs::copy_file(ResolveWeightsPath(""), weights);
   nlohmann::json one_network = ReadWeightsSidecar(SidecarPath(ResolveWeightsPath(""))).json;
   one_network.erase("overlap_specialist");
+  one_network["mirror_ensemble"] = false;
   WriteRotationSidecar(weights, one_network);
   // The same weights routing to themselves as their overlap specialist: a pair of networks, refused.
   const std::string routed = (folder / "routed.pt").string();
