@@ -77,7 +77,7 @@ TEST(SigmaCalibrationCommand, WritesACalibratedCopyAndNeverTheInputWeights) {
   EXPECT_EQ(sidecar.at("sigma_calibration").at("manifest_digest"), FileDigest(manifest));
   EXPECT_FALSE(sidecar.at("sigma_calibration").at("mirror_ensemble").get<bool>());
 
-  // Fitted with the mirror ensemble, the calibration says so, and the estimator applies it only so.
+  // Fitted with the mirror ensemble, the calibration says so and is read back as calibrated.
   const std::string mirrored = (folder / "mirrored.pt").string();
   fs::copy_file(weights, mirrored);
   nlohmann::json mirrored_sidecar = one_network;
