@@ -11,6 +11,7 @@ add_library(colmapx_model
   fast_dropout.cc
   image_io.cc
   image_pair_rotation.cc
+  crop_manhattan_frame.cc
   memory_reuse.cc
   method_comparison.cc
   mixed_precision.cc
@@ -47,5 +48,5 @@ target_include_directories(colmapx_model PUBLIC ${PROJECT_SOURCE_DIR})
 # file alone, not on every file of the target.
 set_source_files_properties(shipped_weights.cc PROPERTIES
   COMPILE_DEFINITIONS COLMAPX_WEIGHTS_FOLDER="${PROJECT_SOURCE_DIR}/model/weights")
-target_link_libraries(colmapx_model PUBLIC colmapx_common ${TORCH_LIBRARIES} ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
+target_link_libraries(colmapx_model PUBLIC colmapx_common colmapx_priors ${TORCH_LIBRARIES} ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
 target_compile_options(colmapx_model PUBLIC ${TORCH_CXX_FLAGS})

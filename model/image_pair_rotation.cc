@@ -1,5 +1,7 @@
 #include "model/image_pair_rotation.h"
 
+#include <cmath>
+
 #include <torch/torch.h>
 
 #include "common/atomic_file.h"
@@ -17,6 +19,9 @@ namespace colmapx {
 void ImagePairRotationOptions::Check() const {
   CheckOptionNonNegative("focal_length1", focal_length1);
   CheckOptionNonNegative("focal_length2", focal_length2);
+  if (!(manhattan_snap_max_sigmas >= 0 && std::isfinite(manhattan_snap_max_sigmas))) {
+    ThrowInvalidOption("manhattan_snap_max_sigmas", "finite and >= 0", manhattan_snap_max_sigmas);
+  }
 }
 
 nlohmann::json EstimateImagePairRotation(const std::string& image_path1, const std::string& image_path2,
@@ -24,6 +29,7 @@ nlohmann::json EstimateImagePairRotation(const std::string& image_path1, const s
   if (!output_path.empty()) RequireOutputApartFromInputs(output_path, {image_path1, image_path2, options.weights});
   torch::set_num_threads(EffectiveNumThreads(options.num_threads));
   RotationEstimator estimator(ResolveWeightsPath(options.weights));
+  if (options.manhattan_snap_max_sigmas > 0) estimator.EnableManhattanSnap(options.manhattan_snap_max_sigmas);
   const int size = estimator.image_size();
   const double fov_deg = estimator.fov_deg();
   estimator.AddImage("1", NetworkCropOfImage(ReadColorImage(image_path1), size, fov_deg, options.focal_length1));
@@ -32,7 +38,7 @@ nlohmann::json EstimateImagePairRotation(const std::string& image_path1, const s
   const Eigen::Matrix3d R = RotationMatrixFromQuaternion(estimate.cam2_from_cam1);
   const Eigen::Vector3d ypr = YawPitchRollDegFromRelativeRotation(R);
   const QuaternionWxyz& q = estimate.cam2_from_cam1;
-  const nlohmann::json result = {
+  nlohmann::json result = {
       {"image1", image_path1},
       {"image2", image_path2},
       {"convention", "cam2_from_cam1: x_cam2 = R x_cam1, COLMAP camera axes (x right, y down, z forward)"},
@@ -44,6 +50,12 @@ nlohmann::json EstimateImagePairRotation(const std::string& image_path1, const s
       {"swap_disagreement_deg", estimate.swap_disagreement_deg},
       {"sigma_calibrated", estimator.calibration().calibrated},
       {"weights", estimator.weights_id()}};
+  if (options.manhattan_snap_max_sigmas > 0) {
+    const QuaternionWxyz& network = estimate.network_cam2_from_cam1;
+    result["manhattan_snap"] = {{"max_sigmas", options.manhattan_snap_max_sigmas},
+                                {"snapped", estimate.snapped_to_manhattan_frames},
+                                {"network_quaternion_wxyz", {network(0), network(1), network(2), network(3)}}};
+  }
   if (!output_path.empty()) WriteFileAtomically(output_path, result.dump(2) + "\n");
   return result;
 }

@@ -35,6 +35,9 @@ struct MethodComparisonOptions {
   std::string calibrated_weights_path;  // required with calibrate; must not be the input weights
   int num_threads = 2;                  // LibTorch threads; <= 0: all
   std::string precision = "fp32";       // the network's inference: fp32, or bf16 (mixed_precision.h)
+  // > 0: a second network row, its estimates moved onto the crops' Manhattan frames within this many sigmas
+  // (RotationEstimator::EnableManhattanSnap).
+  double manhattan_snap_max_sigmas = 0.0;
 
   // Throws std::invalid_argument naming the first bad value.
   void Check() const;
@@ -53,6 +56,11 @@ struct MethodPredictions {
 
 MethodPredictions PredictWithNetwork(const std::string& weights_path, const std::vector<PairRecord>& pairs,
                                      Precision precision = Precision::kFloat32);
+// The network's estimates as they are and moved onto the crops' Manhattan frames
+// (RotationEstimator::EnableManhattanSnap), from one pass: {network, network + Manhattan snap}.
+std::vector<MethodPredictions> PredictWithNetworkAndManhattanSnap(const std::string& weights_path,
+                                                                  const std::vector<PairRecord>& pairs,
+                                                                  Precision precision, double max_sigmas);
 MethodPredictions PredictWithSift(const std::vector<PairRecord>& pairs, double crop_fov_deg);
 MethodPredictions PredictWithDenseCorrVol(const std::string& weights_path, const std::vector<PairRecord>& pairs);
 MethodPredictions PredictIdentity(const std::vector<PairRecord>& pairs);

@@ -1,5 +1,7 @@
 #include "model/rotation_estimator.h"
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <stdexcept>
 
@@ -60,9 +62,18 @@ void RotationEstimator::LoadOverlapSpecialist(const std::string& weights_path) {
   weights_id_ += "+overlap:" + overlap_specialist_->weights_id();
 }
 
+void RotationEstimator::EnableManhattanSnap(double max_sigmas) {
+  if (!(max_sigmas > 0.0 && std::isfinite(max_sigmas))) {
+    throw std::invalid_argument("the Manhattan snap's max_sigmas must be a number > 0");
+  }
+  if (!embeddings_.empty()) throw std::logic_error("EnableManhattanSnap before the first AddImage");
+  manhattan_snap_max_sigmas_ = max_sigmas;
+}
+
 void RotationEstimator::ClearImages() {
   embeddings_.clear();
   mirrored_embeddings_.clear();
+  manhattan_frames_.clear();
   if (overlap_specialist_) overlap_specialist_->ClearImages();
 }
 
@@ -94,6 +105,9 @@ void RotationEstimator::AddImage(const std::string& key, const cv::Mat& crop_bgr
     mirrored_embeddings_[key] = Embed(NormalizeForNetwork(RgbTensorFromImage(mirrored).unsqueeze(0)));
   }
   ++num_embeddings_computed_;
+  if (manhattan_snap_max_sigmas_ > 0) {
+    manhattan_frames_[key] = CropManhattanFrame(crop_bgr, fov_deg(), CropManhattanFrameOptions());
+  }
   if (overlap_specialist_) overlap_specialist_->AddImage(key, crop_bgr);
 }
 
@@ -141,7 +155,25 @@ std::vector<RotationEstimate> RotationEstimator::EstimatePairs(
     }
   }
   if (overlap_specialist_) RouteToOverlapSpecialist(pairs, batch_size, &estimates);
+  for (RotationEstimate& estimate : estimates) estimate.network_cam2_from_cam1 = estimate.cam2_from_cam1;
+  if (manhattan_snap_max_sigmas_ > 0) SnapToManhattanFrames(pairs, &estimates);
   return estimates;
+}
+
+void RotationEstimator::SnapToManhattanFrames(const std::vector<std::pair<std::string, std::string>>& pairs,
+                                              std::vector<RotationEstimate>* estimates) const {
+  for (size_t k = 0; k < pairs.size(); ++k) {
+    RotationEstimate& estimate = (*estimates)[k];
+    const std::optional<ManhattanSnap> snap =
+        colmapx::SnapToManhattanFrames(RotationMatrixFromQuaternion(estimate.cam2_from_cam1),
+                                       manhattan_frames_.at(pairs[k].first), manhattan_frames_.at(pairs[k].second));
+    if (!snap || snap->angle_to_estimate_deg > std::min(kMaxManhattanSnapDeg,
+                                                         manhattan_snap_max_sigmas_ * estimate.sigma_deg)) {
+      continue;
+    }
+    estimate.cam2_from_cam1 = QuaternionFromRotationMatrix(snap->cam2_from_cam1);
+    estimate.snapped_to_manhattan_frames = true;
+  }
 }
 
 void RotationEstimator::RouteToOverlapSpecialist(const std::vector<std::pair<std::string, std::string>>& pairs,

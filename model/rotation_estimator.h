@@ -21,6 +21,7 @@
 
 #include "common/rotation_conventions.h"
 #include "model/dense_correlation_network.h"
+#include "model/crop_manhattan_frame.h"
 #include "model/mixed_precision.h"
 #include "model/rotation_calibration.h"
 #include "model/rotation_network.h"
@@ -35,6 +36,9 @@ struct RotationEstimate {
   // angle of its four members to their mean (which is that angle for two members).
   double swap_disagreement_deg = 0.0;
   bool from_overlap_specialist = false;
+  // The network's estimate; cam2_from_cam1 differs from it where the Manhattan snap moved it.
+  QuaternionWxyz network_cam2_from_cam1 = QuaternionWxyz(1, 0, 0, 0);
+  bool snapped_to_manhattan_frames = false;
 };
 
 class RotationEstimator {
@@ -61,6 +65,13 @@ class RotationEstimator {
   bool HasImage(const std::string& key) const { return embeddings_.count(key) > 0; }
   int64_t num_embeddings_computed() const { return num_embeddings_computed_; }
   void ClearImages();
+  // From now on each crop's Manhattan frame is estimated too, and every estimate moves to the nearest
+  // relative rotation the two crops' frames allow when that lies within `max_sigmas` of its sigma and
+  // kMaxManhattanSnapDeg (crop_manhattan_frame.h); sigma stays the network's. Before the first AddImage.
+  // Not for the bridger's candidate vote: a snapped estimate says no more than the network's about which
+  // quarter turn is right, and says it as if it were certain (plugin/README.md).
+  void EnableManhattanSnap(double max_sigmas);
+  double manhattan_snap_max_sigmas() const { return manhattan_snap_max_sigmas_; }
   // The overlap specialist's estimator (its weights as RotationEstimator reads them), or nullptr.
   const RotationEstimator* overlap_specialist() const { return overlap_specialist_.get(); }
 
@@ -82,6 +93,9 @@ class RotationEstimator {
   // Replaces the estimates that turn by at most the specialist's angle with the specialist's.
   void RouteToOverlapSpecialist(const std::vector<std::pair<std::string, std::string>>& pairs, int batch_size,
                                 std::vector<RotationEstimate>* estimates);
+  // EnableManhattanSnap's replacement of the estimates.
+  void SnapToManhattanFrames(const std::vector<std::pair<std::string, std::string>>& pairs,
+                             std::vector<RotationEstimate>* estimates) const;
 
   RotationNetwork network_{nullptr};           // cascaded-attention weights, or
   DenseCorrVolNetwork densecorrvol_{nullptr};  // DenseCorrVol weights
@@ -93,6 +107,8 @@ class RotationEstimator {
   std::map<std::string, torch::Tensor> embeddings_;  // batch of one along embedding_batch_dim_
   std::map<std::string, torch::Tensor> mirrored_embeddings_;  // of the mirrored crops (mirror ensemble)
   int64_t num_embeddings_computed_ = 0;
+  double manhattan_snap_max_sigmas_ = 0.0;                      // 0: no snap
+  std::map<std::string, GroupManhattanFrame> manhattan_frames_;  // with the snap
   std::unique_ptr<RotationEstimator> overlap_specialist_;
 };
 

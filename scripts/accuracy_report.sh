@@ -21,6 +21,7 @@ rm -rf "$out"
 # split folder -> heading; a split whose pairs are missing is skipped (and said so in the report)
 scenes=${ACCURACY_SCENES:-1000}
 threads=${ACCURACY_THREADS:-2}  # LibTorch threads of each evaluation
+snap_sigmas=${ACCURACY_MANHATTAN_SNAP_SIGMAS:-5}  # the "+ Manhattan snap" network row (0: none)
 splits=("r${scenes}_test" "r${scenes}_test_T" real_test)
 declare -A heading=(
   ["r${scenes}_test"]="Rendered test split (scenes never seen in training; both crops from one panorama)"
@@ -30,7 +31,8 @@ for split in "${splits[@]}"; do
   [ -f "$data/$split/pairs.csv" ] || continue
   "$bin" rotation_model_evaluator --manifest "$data/$split/pairs.csv" --weights "$weights" \
     --baselines densecorrvol,sift,identity,true_pitch_zero_yaw,true_pitch_random_yaw,true_pitch_yaw_180 \
-    --densecorrvol_weights "$densecorrvol" --num_threads "$threads" --output_path "$out/$split" >/dev/null
+    --densecorrvol_weights "$densecorrvol" --manhattan_snap_max_sigmas "$snap_sigmas" --num_threads "$threads" \
+    --output_path "$out/$split" >/dev/null
   # DenseCorrVol as the SfM side runs it (rotation_estimator.h): both orders averaged, calibrated sigma
   "$bin" rotation_model_evaluator --manifest "$data/$split/pairs.csv" --weights "$densecorrvol" --num_threads "$threads" \
     --output_path "$out/$split/estimator" >/dev/null
@@ -71,6 +73,9 @@ done
     echo "Pairs these weights estimate at ≤ ${specialist_angle}° are estimated by their overlap specialist \`$specialist_path\` ($(budget "$specialist_path")), its sigma calibrated on the validation pairs routed to it; the network rows are that pair of networks (\`model/weights_sidecar.h\`)."
   fi
   echo "Geodesic error of cam2_from_cam1 in degrees; Large < 45° ≤ Small ≤ 90° < None by the ground-truth angle."
+  if [[ $snap_sigmas != 0 ]]; then
+    echo "\"+ Manhattan snap\" is the same network's estimate moved onto the nearest rotation that the two crops' Manhattan frames allow (line segments' vanishing directions; 4 candidates a quarter turn apart about the vertical) where that lies within $snap_sigmas of its σ and 45° (\`model/crop_manhattan_frame.h\`): geometry, not the network; the network row above it is what the bridger's candidate vote uses."
+  fi
   echo "SIFT + RANSAC is summarized over the pairs it estimated (\"estimated\" column), as the seed paper reports it."
   echo "\"identity\" predicts no rotation: what a network that learned nothing would score (its error is the pair's angle)."
   echo "DenseCorrVol (\`$densecorrvol\`) is Cai et al.'s network at the compact backbone size, trained on the same pairs ($(budget "$densecorrvol")); docs/training.md compares the two at equal budgets."

@@ -29,10 +29,12 @@ add_executable(fast_tests
   model/attention_correspondence_test.cc
   model/attention_map_test.cc
   model/cpu_kernels_test.cc
+  model/crop_manhattan_frame_test.cc
   model/cube_map_test.cc
   model/dense_correlation_network_test.cc
   model/fast_dropout_test.cc
   model/image_io_test.cc
+  model/image_pair_rotation_test.cc
   model/memory_reuse_test.cc
   model/method_comparison_test.cc
   model/multihead_attention_test.cc

@@ -48,6 +48,9 @@ void AddImagePairRotationOptions(colmap::OptionManager& options, ImagePairRotati
   options.AddDefaultOption("focal_length1", &estimation->focal_length1, "pixels; 0: unknown");
   options.AddDefaultOption("focal_length2", &estimation->focal_length2, "pixels; 0: unknown");
   options.AddDefaultOption("num_threads", &estimation->num_threads, "LibTorch threads; -1: all");
+  options.AddDefaultOption("manhattan_snap_max_sigmas", &estimation->manhattan_snap_max_sigmas,
+                           "> 0: move the estimate onto the two images' Manhattan frames when within this many of "
+                           "its sigmas (and 45 deg); 0: the network's estimate");
 }
 
 void AddAttentionMapOptions(colmap::OptionManager& options, AttentionMapOptions* attention) {
@@ -76,6 +79,9 @@ void AddMethodComparisonOptions(colmap::OptionManager& options, MethodComparison
                            "with --calibrate: a copy of the weights with the calibration in its sidecar");
   options.AddDefaultOption("num_threads", &comparison->num_threads, "LibTorch threads; -1: all");
   options.AddDefaultOption("precision", &comparison->precision, "the network's inference: fp32 or bf16");
+  options.AddDefaultOption("manhattan_snap_max_sigmas", &comparison->manhattan_snap_max_sigmas,
+                           "> 0: a second network row, each estimate moved onto the crops' Manhattan frames when "
+                           "within this many of its sigmas (and 45 deg); 0: none");
 }
 
 void AddPanoramaPairOptions(colmap::OptionManager& options, PanoramaPairOptions* generation) {

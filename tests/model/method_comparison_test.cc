@@ -79,6 +79,13 @@ TEST(MethodComparison, OptionsCheck) {
   EXPECT_NO_THROW(options.Check());
   options.calibrate = false;
   testing::ExpectErrorMentions([&] { options.Check(); }, {"--calibrated_weights_path", "--calibrate 1"});
+  options.calibrated_weights_path.clear();
+  options.manhattan_snap_max_sigmas = -1.0;
+  testing::ExpectErrorMentions([&] { options.Check(); }, {"manhattan_snap_max_sigmas"});
+  options.manhattan_snap_max_sigmas = 5.0;
+  EXPECT_NO_THROW(options.Check());
+  options.network = false;
+  testing::ExpectErrorMentions([&] { options.Check(); }, {"--manhattan_snap_max_sigmas", "--network 1"});
 }
 
 }  // namespace

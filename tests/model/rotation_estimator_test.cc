@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
 
+#include "common/rotation_conventions.h"
+#include "model/crop_manhattan_frame.h"
 #include "model/panorama_crops.h"
 #include "model/panorama_pairs.h"
 #include "model/rotation_estimator.h"
@@ -38,6 +40,48 @@ TEST(RotationEstimator, EmbedsEachImageOnceAndReportsSymmetricEstimates) {
   EXPECT_GT(estimates[2].sigma_deg, 0.0);
   EXPECT_NEAR(estimates[0].cam2_from_cam1.norm(), 1.0, 1e-6);
   EXPECT_THROW(estimator.EstimatePairs({{"yaw0", "unknown"}}), std::invalid_argument);
+}
+
+// With the Manhattan snap (the shipped weights), the network's estimate is kept beside the snapped one and
+// equals what the estimator gives without the snap; a snapped estimate is the candidate of the two crops'
+// frames nearest to it, within the cap; the rest are the network's. The snap is enabled before the first
+// image or not at all.
+TEST(RotationEstimator, ManhattanSnapMovesEstimatesOntoTheCropsFramesAndKeepsTheNetworks) {
+  RotationEstimator plain(ResolveWeightsPath(""));
+  RotationEstimator snapping(ResolveWeightsPath(""));
+  EXPECT_THROW(snapping.EnableManhattanSnap(0.0), std::invalid_argument);
+  snapping.EnableManhattanSnap(1e6);  // only the 45 deg cap
+  const cv::Mat room = testing::BoxRoomPanorama();
+  const std::vector<CropView> views = {{0, 0}, {25, 10}, {-30, -10}, {140, 5}, {-120, 15}, {80, -20}};
+  std::vector<std::pair<std::string, std::string>> pairs;
+  for (size_t k = 0; k < views.size(); ++k) {
+    const cv::Mat crop = RenderPerspectiveCrop(room, views[k], 128, 90.0);
+    plain.AddImage(std::to_string(k), crop);
+    snapping.AddImage(std::to_string(k), crop);
+    for (size_t j = 0; j < k; ++j) pairs.emplace_back(std::to_string(j), std::to_string(k));
+  }
+  EXPECT_THROW(snapping.EnableManhattanSnap(5.0), std::logic_error);
+  const std::vector<RotationEstimate> expected = plain.EstimatePairs(pairs);
+  const std::vector<RotationEstimate> estimates = snapping.EstimatePairs(pairs);
+  int num_snapped = 0;
+  for (size_t p = 0; p < pairs.size(); ++p) {
+    EXPECT_TRUE(IsSameRotation(estimates[p].network_cam2_from_cam1, expected[p].cam2_from_cam1, 1e-3));
+    EXPECT_EQ(estimates[p].sigma_deg, expected[p].sigma_deg);
+    const Eigen::Matrix3d network_estimate = RotationMatrixFromQuaternion(expected[p].cam2_from_cam1);
+    const auto frame = [&](const std::string& key) {
+      return CropManhattanFrame(RenderPerspectiveCrop(room, views[std::stoi(key)], 128, 90.0), 90.0,
+                                CropManhattanFrameOptions());
+    };
+    const std::optional<ManhattanSnap> snap =
+        SnapToManhattanFrames(network_estimate, frame(pairs[p].first), frame(pairs[p].second));
+    ASSERT_TRUE(snap);
+    const bool within_cap = snap->angle_to_estimate_deg <= kMaxManhattanSnapDeg;
+    EXPECT_EQ(estimates[p].snapped_to_manhattan_frames, within_cap);
+    const Eigen::Matrix3d expected_rotation = within_cap ? snap->cam2_from_cam1 : network_estimate;
+    EXPECT_LT(GeodesicErrorDeg(RotationMatrixFromQuaternion(estimates[p].cam2_from_cam1), expected_rotation), 1e-4);
+    num_snapped += within_cap;
+  }
+  EXPECT_GT(num_snapped, 0);
 }
 
 // With the sidecar's mirror_ensemble, mirroring both crops mirrors the estimate (the four members are the

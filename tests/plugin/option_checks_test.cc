@@ -59,6 +59,11 @@ TEST(OptionChecks, EveryStructRefusesABadValueBeforeAnyWork) {
       {"rotation_estimator --image_path1 {F}/a.png --image_path2 {F}/b.png --output_path {F}/out.json "
        "--focal_length1 -5",
        "--focal_length1"},
+      {"rotation_estimator --image_path1 {F}/a.png --image_path2 {F}/b.png --output_path {F}/out.json "
+       "--manhattan_snap_max_sigmas -1",
+       "--manhattan_snap_max_sigmas"},
+      {"rotation_model_evaluator --manifest {F}/pairs.csv --output_path {F}/out --manhattan_snap_max_sigmas nan",
+       "--manhattan_snap_max_sigmas"},
       {"attention_map_renderer --image_path1 {F}/a.png --image_path2 {F}/b.png --output_path {F}/out.png "
        "--panel_size 0",
        "--panel_size"},

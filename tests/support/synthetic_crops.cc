@@ -1,5 +1,6 @@
 #include "tests/support/synthetic_crops.h"
 
+#include <cmath>
 #include <random>
 
 #include <opencv2/imgproc.hpp>
@@ -18,6 +19,35 @@ cv::Mat SyntheticPanorama(int seed, int width) {
     const cv::Point centre(rng.uniform(0, width), rng.uniform(0, width / 2));
     cv::circle(panorama, centre, rng.uniform(2, 14),
                cv::Scalar(rng.uniform(0, 255), rng.uniform(0, 255), rng.uniform(0, 255)), cv::FILLED);
+  }
+  return panorama;
+}
+
+cv::Mat BoxRoomPanorama(int width) {
+  // Distances from the camera to the faces: -x, +x, -y (ceiling), +y (floor), -z, +z; metres.
+  const double near_face[3] = {2.3, 1.4, 3.1}, far_face[3] = {3.7, 1.2, 2.2};
+  const cv::Vec3b colours[6][2] = {{{40, 60, 200}, {200, 210, 230}}, {{30, 150, 60}, {220, 230, 210}},
+                                   {{90, 90, 90}, {240, 240, 240}},  {{20, 60, 120}, {150, 170, 200}},
+                                   {{160, 40, 40}, {230, 200, 200}}, {{100, 30, 120}, {210, 190, 220}}};
+  cv::Mat panorama(width / 2, width, CV_8UC3);
+  for (int row = 0; row < panorama.rows; ++row) {
+    for (int column = 0; column < panorama.cols; ++column) {
+      const Eigen::Vector3d direction = PanoramaDirectionOfPixel(column, row, panorama.cols, panorama.rows);
+      int axis = 0;
+      double distance = 1e9;
+      for (int i = 0; i < 3; ++i) {
+        if (std::abs(direction(i)) < 1e-12) continue;
+        const double t = (direction(i) < 0 ? near_face[i] : far_face[i]) / std::abs(direction(i));
+        if (t < distance) {
+          distance = t;
+          axis = i;
+        }
+      }
+      const Eigen::Vector3d hit = distance * direction;
+      const int u = static_cast<int>(std::floor(hit((axis + 1) % 3) / 0.6 + 100));
+      const int v = static_cast<int>(std::floor(hit((axis + 2) % 3) / 0.45 + 100));
+      panorama.at<cv::Vec3b>(row, column) = colours[2 * axis + (direction(axis) > 0)][(u + v) % 2];
+    }
   }
   return panorama;
 }
