@@ -45,10 +45,12 @@ TEST_F(RoomTurnRotationAveraging, PriorsBetweenTheModelsGiveOneRotationFrame) {
       worst = std::max(worst, error);
     }
   }
-  // Within a group the models' own rotations hold (measured 0.16 deg). Across: nine priors of 5 deg per
-  // axis average to 5 / 3 deg per axis; 7 deg is the 99.9% quantile of the angle of such an error (chi
-  // with 3 degrees of freedom: 4.03 sigma). Measured: 2.5 deg.
-  EXPECT_LT(within, 0.3);
+  // Within a group the models' own rotations hold: measured 0.13-0.44 deg, as the stock reconstruction
+  // (multi-threaded, not the same from run to run) and the two-view edges that pull on it vary; a broken
+  // averaging is degrees off. Across: nine priors of 5 deg per axis average to 5 / 3 deg per axis; 7 deg
+  // is the 99.9% quantile of the angle of such an error (chi with 3 degrees of freedom: 4.03 sigma).
+  // Measured: 2.5 deg.
+  EXPECT_LT(within, 1.0);
   EXPECT_LT(across, 7.0);
   std::cout << "worst relative-rotation error: within groups " << within << " deg, across " << across << " deg\n";
 
