@@ -40,9 +40,9 @@ void CropManhattanFrameOptions::Check() const {
 
 GroupManhattanFrame CropManhattanFrame(const cv::Mat& crop_bgr, double fov_deg,
                                        const CropManhattanFrameOptions& options) {
-  const ManhattanFrameEstimate estimate =
-      EstimateManhattanFrame(
-      CropLineSegmentPlanes(crop_bgr, fov_deg, options.min_segment_length_px, options.lsd_scale), options.frame);
+  const std::vector<LineSegmentPlane> segments =
+      CropLineSegmentPlanes(crop_bgr, fov_deg, options.min_segment_length_px, options.lsd_scale);
+  const ManhattanFrameEstimate estimate = EstimateManhattanFrame(segments, options.frame);
   if (!estimate.found) {
     GroupManhattanFrame none;
     none.failure = estimate.failure;

@@ -20,8 +20,8 @@
 #include <opencv2/core.hpp>
 
 #include "common/rotation_conventions.h"
-#include "model/dense_correlation_network.h"
 #include "model/crop_manhattan_frame.h"
+#include "model/dense_correlation_network.h"
 #include "model/mixed_precision.h"
 #include "model/rotation_calibration.h"
 #include "model/rotation_network.h"
