@@ -2,6 +2,7 @@
 // command line spells it and the value it got. NaN fails every check.
 #pragma once
 
+#include <cmath>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -23,6 +24,10 @@ void CheckOptionPositive(const std::string& option, T value) {
 template <typename T>
 void CheckOptionNonNegative(const std::string& option, T value) {
   if (!(value >= 0)) ThrowInvalidOption(option, ">= 0", value);
+}
+
+inline void CheckOptionFiniteNonNegative(const std::string& option, double value) {
+  if (!(value >= 0 && std::isfinite(value))) ThrowInvalidOption(option, "finite and >= 0", value);
 }
 
 // lower <= value <= upper.

@@ -1,7 +1,5 @@
 #include "model/image_pair_rotation.h"
 
-#include <cmath>
-
 #include <torch/torch.h>
 
 #include "common/atomic_file.h"
@@ -19,9 +17,7 @@ namespace colmapx {
 void ImagePairRotationOptions::Check() const {
   CheckOptionNonNegative("focal_length1", focal_length1);
   CheckOptionNonNegative("focal_length2", focal_length2);
-  if (!(manhattan_snap_max_sigmas >= 0 && std::isfinite(manhattan_snap_max_sigmas))) {
-    ThrowInvalidOption("manhattan_snap_max_sigmas", "finite and >= 0", manhattan_snap_max_sigmas);
-  }
+  CheckOptionFiniteNonNegative("manhattan_snap_max_sigmas", manhattan_snap_max_sigmas);
 }
 
 nlohmann::json EstimateImagePairRotation(const std::string& image_path1, const std::string& image_path2,

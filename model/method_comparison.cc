@@ -67,11 +67,9 @@ std::vector<MethodPredictions> PredictWithEveryMethod(const std::vector<PairReco
                                                       const std::string& network_weights,
                                                       const MethodComparisonOptions& options) {
   std::vector<MethodPredictions> methods;
-  if (!network_weights.empty() && options.manhattan_snap_max_sigmas > 0) {
-    methods = PredictWithNetworkAndManhattanSnap(network_weights, pairs, PrecisionFromName(options.precision),
-                                                 options.manhattan_snap_max_sigmas);
-  } else if (!network_weights.empty()) {
-    methods.push_back(PredictWithNetwork(network_weights, pairs, PrecisionFromName(options.precision)));
+  if (!network_weights.empty()) {
+    methods = PredictWithNetwork(network_weights, pairs, PrecisionFromName(options.precision),
+                                 options.manhattan_snap_max_sigmas);
   }
   for (const std::string& name : SplitCommas(options.comparison_methods)) {
     if (name == "sift") {
@@ -158,9 +156,7 @@ void MethodComparisonOptions::Check() const {
                                   "' (available: " + kComparisonMethodNames + ")");
     }
   }
-  if (!(manhattan_snap_max_sigmas >= 0 && std::isfinite(manhattan_snap_max_sigmas))) {
-    ThrowInvalidOption("manhattan_snap_max_sigmas", "finite and >= 0", manhattan_snap_max_sigmas);
-  }
+  CheckOptionFiniteNonNegative("manhattan_snap_max_sigmas", manhattan_snap_max_sigmas);
   if (manhattan_snap_max_sigmas > 0 && !network) {
     throw std::invalid_argument("--manhattan_snap_max_sigmas needs the network (--network 1)");
   }
@@ -169,45 +165,31 @@ void MethodComparisonOptions::Check() const {
   }
 }
 
-namespace {
-
-std::vector<MethodPredictions> PredictWithEstimator(RotationEstimator* estimator, const std::vector<PairRecord>& pairs) {
+std::vector<MethodPredictions> PredictWithNetwork(const std::string& weights_path, const std::vector<PairRecord>& pairs,
+                                                  Precision precision, double manhattan_snap_max_sigmas) {
+  RotationEstimator estimator(weights_path, "", precision);
+  if (manhattan_snap_max_sigmas > 0) estimator.EnableManhattanSnap(manhattan_snap_max_sigmas);
   std::vector<std::pair<std::string, std::string>> keys;
   for (const PairRecord& pair : pairs) {
-    estimator->AddImage(pair.image1_path, ReadColorImage(pair.image1_path));
-    estimator->AddImage(pair.image2_path, ReadColorImage(pair.image2_path));
+    estimator.AddImage(pair.image1_path, ReadColorImage(pair.image1_path));
+    estimator.AddImage(pair.image2_path, ReadColorImage(pair.image2_path));
     keys.emplace_back(pair.image1_path, pair.image2_path);
   }
-  const std::vector<RotationEstimate> estimates = estimator->EstimatePairs(keys);
-  const bool snapped = estimator->manhattan_snap_max_sigmas() > 0;
+  const std::vector<RotationEstimate> estimates = estimator.EstimatePairs(keys);
+  const std::vector<bool> rows_snapped =
+      manhattan_snap_max_sigmas > 0 ? std::vector<bool>{false, true} : std::vector<bool>{false};
   std::vector<MethodPredictions> methods;
-  for (const bool moved : snapped ? std::vector<bool>{false, true} : std::vector<bool>{false}) {
-    MethodPredictions method{"network " + estimator->weights_id(), {}, {}, {}, {}, estimator->sidecar(),
-                             estimator->calibration().calibrated, estimator->mirror_ensemble()};
-    if (moved) method.name += " + Manhattan snap";
+  for (const bool snapped : rows_snapped) {
+    MethodPredictions method{"network " + estimator.weights_id(), {}, {}, {}, {}, estimator.sidecar(),
+                             estimator.calibration().calibrated, estimator.mirror_ensemble()};
+    if (snapped) method.name += " + Manhattan snap";
     for (size_t k = 0; k < pairs.size(); ++k) {
-      AddPrediction(pairs[k], true, moved ? estimates[k].cam2_from_cam1 : estimates[k].network_cam2_from_cam1,
+      AddPrediction(pairs[k], true, snapped ? estimates[k].cam2_from_cam1 : estimates[k].network_cam2_from_cam1,
                     &method, estimates[k].sigma_deg, estimates[k].swap_disagreement_deg);
     }
     methods.push_back(std::move(method));
   }
   return methods;
-}
-
-}  // namespace
-
-MethodPredictions PredictWithNetwork(const std::string& weights_path, const std::vector<PairRecord>& pairs,
-                                     Precision precision) {
-  RotationEstimator estimator(weights_path, "", precision);
-  return PredictWithEstimator(&estimator, pairs).front();
-}
-
-std::vector<MethodPredictions> PredictWithNetworkAndManhattanSnap(const std::string& weights_path,
-                                                                  const std::vector<PairRecord>& pairs,
-                                                                  Precision precision, double max_sigmas) {
-  RotationEstimator estimator(weights_path, "", precision);
-  estimator.EnableManhattanSnap(max_sigmas);
-  return PredictWithEstimator(&estimator, pairs);
 }
 
 MethodPredictions PredictWithSift(const std::vector<PairRecord>& pairs, double crop_fov_deg) {

@@ -54,13 +54,12 @@ struct MethodPredictions {
   bool mirror_ensemble = false;                     // the network's estimator also estimates the mirrored crops
 };
 
-MethodPredictions PredictWithNetwork(const std::string& weights_path, const std::vector<PairRecord>& pairs,
-                                     Precision precision = Precision::kFloat32);
-// The network's estimates as they are and moved onto the crops' Manhattan frames
-// (RotationEstimator::EnableManhattanSnap), from one pass: {network, network + Manhattan snap}.
-std::vector<MethodPredictions> PredictWithNetworkAndManhattanSnap(const std::string& weights_path,
-                                                                  const std::vector<PairRecord>& pairs,
-                                                                  Precision precision, double max_sigmas);
+// The network's estimates; with manhattan_snap_max_sigmas > 0 also the same estimates moved onto the
+// crops' Manhattan frames (RotationEstimator::EnableManhattanSnap), from one pass: {network, network +
+// Manhattan snap}.
+std::vector<MethodPredictions> PredictWithNetwork(const std::string& weights_path, const std::vector<PairRecord>& pairs,
+                                                  Precision precision = Precision::kFloat32,
+                                                  double manhattan_snap_max_sigmas = 0.0);
 MethodPredictions PredictWithSift(const std::vector<PairRecord>& pairs, double crop_fov_deg);
 MethodPredictions PredictWithDenseCorrVol(const std::string& weights_path, const std::vector<PairRecord>& pairs);
 MethodPredictions PredictIdentity(const std::vector<PairRecord>& pairs);

@@ -19,7 +19,8 @@ NUM_BINS = 10
 
 def network_rows(predictions_path):
     with open(predictions_path, newline="") as f:
-        rows = [r for r in csv.DictReader(f) if r["method"].startswith("network ") and not r["method"].endswith(" + Manhattan snap")
+        rows = [r for r in csv.DictReader(f)
+                if r["method"].startswith("network ") and not r["method"].endswith(" + Manhattan snap")
                 and r["has_estimate"] == "1"]
     if not rows:
         sys.exit(f"{predictions_path}: no network rows with an estimate")
