@@ -104,8 +104,8 @@ torch::Tensor RotationNetworkImpl::PairHead(const torch::Tensor& tokens1, const 
   return config.UsesYawPitchBins() ? DecodeYawPitchBins(output) : output;
 }
 
-torch::Tensor RotationNetworkImpl::PairOutput(const torch::Tensor& input_tokens1, const torch::Tensor& input_tokens2,
-                                              bool masked_encoder, const torch::Tensor& stop_matching_gradient) {
+torch::Tensor RotationNetworkImpl::PairFeatures(const torch::Tensor& input_tokens1, const torch::Tensor& input_tokens2,
+                                                bool masked_encoder, const torch::Tensor& stop_matching_gradient) {
   // LibTorch 1.13's CPU LayerNorm has no kernel for bf16 input with fp32 weights, and autocast does not cast
   // for it: under bf16 autocast only the backbone runs in bf16, these stages in their weights' type (fp32,
   // or bf16 after CastPairStagesTo for inference).
@@ -128,9 +128,15 @@ torch::Tensor RotationNetworkImpl::PairOutput(const torch::Tensor& input_tokens1
   const int64_t batch = tokens1.size(1);
   const torch::Tensor query = query_embedding(quaternion_query).expand({1, batch, config.model_dim});
   const torch::Tensor refined_tokens = DecoderForward(*decoder1, encoded, query);
-  const torch::Tensor refined_query = DecoderForward(*decoder2, query, refined_tokens).squeeze(0);
-  const torch::Tensor raw = head2(torch::relu(head1(refined_query))).to(torch::kFloat32);
-  if (config.UsesYawPitchBins()) return raw.view({batch, 3, config.angle_bins});
+  return DecoderForward(*decoder2, query, refined_tokens).squeeze(0);
+}
+
+torch::Tensor RotationNetworkImpl::PairOutput(const torch::Tensor& tokens1, const torch::Tensor& tokens2,
+                                              bool masked_encoder, const torch::Tensor& stop_matching_gradient) {
+  const AutocastGuard fp32(Precision::kFloat32);
+  const torch::Tensor features = PairFeatures(tokens1, tokens2, masked_encoder, stop_matching_gradient);
+  const torch::Tensor raw = head2(torch::relu(head1(features))).to(torch::kFloat32);
+  if (config.UsesYawPitchBins()) return raw.view({features.size(0), 3, config.angle_bins});
   return raw / raw.norm(2, 1, true).clamp_min(1e-12);
 }
 

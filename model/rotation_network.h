@@ -41,6 +41,9 @@ struct RotationNetworkImpl : torch::nn::Module {
   // projection, positions, Decoder-0). The forward values are the same.
   torch::Tensor PairOutput(const torch::Tensor& tokens1, const torch::Tensor& tokens2, bool masked_encoder = false,
                            const torch::Tensor& stop_matching_gradient = {});
+  // The refined quaternion query the head reads, (B, D): everything of PairOutput but the head.
+  torch::Tensor PairFeatures(const torch::Tensor& tokens1, const torch::Tensor& tokens2, bool masked_encoder = false,
+                             const torch::Tensor& stop_matching_gradient = {});
   torch::Tensor ForwardOutput(const torch::Tensor& images1, const torch::Tensor& images2,
                               const torch::Tensor& stop_matching_gradient = {});
   torch::Tensor forward(const torch::Tensor& images1, const torch::Tensor& images2);  // (B, 4) quaternions

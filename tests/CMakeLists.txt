@@ -165,3 +165,7 @@ add_executable(bench_dropout bench/bench_dropout.cc)
 target_link_libraries(bench_dropout PRIVATE colmapx_model)
 add_executable(bench_python_comparison bench/bench_python_comparison.cc)
 target_link_libraries(bench_python_comparison PRIVATE colmapx_model)
+
+# Probes write what a network computes for a script to analyse (scripts/none_yaw_probe.sh); not run by CTest.
+add_executable(pair_feature_dump probes/pair_feature_dump.cc)
+target_link_libraries(pair_feature_dump PRIVATE colmapx_model)
