@@ -3,6 +3,8 @@ include(GoogleTest)
 
 find_program(DEBIAN_COLMAP colmap PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
+# Debian's, with the numpy and PIL the project installs (another python3 on PATH may lack them).
+find_program(DEBIAN_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
 set(COLMAPX_SCENES ${CMAKE_BINARY_DIR}/scenes)
 
 add_library(colmapx_test_support STATIC support/ground_truth_priors.cc support/synthetic_crops.cc
@@ -166,6 +168,13 @@ target_link_libraries(bench_dropout PRIVATE colmapx_model)
 add_executable(bench_python_comparison bench/bench_python_comparison.cc)
 target_link_libraries(bench_python_comparison PRIVATE colmapx_model)
 
-# Probes write what a network computes for a script to analyse (scripts/none_yaw_probe.sh); not run by CTest.
+# Probes write what a network computes for a script to analyse (scripts/none_yaw_probe.sh); the test ties
+# the dump to the estimator.
 add_executable(pair_feature_dump probes/pair_feature_dump.cc)
 target_link_libraries(pair_feature_dump PRIVATE colmapx_model)
+add_test(NAME pair_feature_dump_agrees_with_the_estimator
+         COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/probes/pair_feature_dump_test.py
+                 $<TARGET_FILE:pair_feature_dump> $<TARGET_FILE:colmap-extended>
+                 ${PROJECT_SOURCE_DIR}/model/weights/compact.pt ${CMAKE_BINARY_DIR}/test_scratch/pair_feature_dump)
+set_tests_properties(pair_feature_dump_agrees_with_the_estimator PROPERTIES LABELS "fast;full"
+                     ENVIRONMENT OMP_NUM_THREADS=1)
