@@ -131,13 +131,16 @@ torch::Tensor RotationNetworkImpl::PairFeatures(const torch::Tensor& input_token
   return DecoderForward(*decoder2, query, refined_tokens).squeeze(0);
 }
 
-torch::Tensor RotationNetworkImpl::PairOutput(const torch::Tensor& tokens1, const torch::Tensor& tokens2,
-                                              bool masked_encoder, const torch::Tensor& stop_matching_gradient) {
+torch::Tensor RotationNetworkImpl::HeadOutput(const torch::Tensor& features) {
   const AutocastGuard fp32(Precision::kFloat32);
-  const torch::Tensor features = PairFeatures(tokens1, tokens2, masked_encoder, stop_matching_gradient);
   const torch::Tensor raw = head2(torch::relu(head1(features))).to(torch::kFloat32);
   if (config.UsesYawPitchBins()) return raw.view({features.size(0), 3, config.angle_bins});
   return raw / raw.norm(2, 1, true).clamp_min(1e-12);
+}
+
+torch::Tensor RotationNetworkImpl::PairOutput(const torch::Tensor& tokens1, const torch::Tensor& tokens2,
+                                              bool masked_encoder, const torch::Tensor& stop_matching_gradient) {
+  return HeadOutput(PairFeatures(tokens1, tokens2, masked_encoder, stop_matching_gradient));
 }
 
 torch::Tensor RotationNetworkImpl::ForwardOutput(const torch::Tensor& images1, const torch::Tensor& images2,

@@ -44,6 +44,8 @@ struct RotationNetworkImpl : torch::nn::Module {
   // The refined quaternion query the head reads, (B, D): everything of PairOutput but the head.
   torch::Tensor PairFeatures(const torch::Tensor& tokens1, const torch::Tensor& tokens2, bool masked_encoder = false,
                              const torch::Tensor& stop_matching_gradient = {});
+  // The head on those features: PairOutput = HeadOutput(PairFeatures(...)).
+  torch::Tensor HeadOutput(const torch::Tensor& features);
   torch::Tensor ForwardOutput(const torch::Tensor& images1, const torch::Tensor& images2,
                               const torch::Tensor& stop_matching_gradient = {});
   torch::Tensor forward(const torch::Tensor& images1, const torch::Tensor& images2);  // (B, 4) quaternions

@@ -3,8 +3,6 @@
 // head's hidden layer and its output quaternion, written as one float32 row per pair to a .npy file, with
 // the pair ids beside it (OUTPUT.ids). scripts/none_yaw_probe.sh trains classifiers on them.
 //   pair_feature_dump WEIGHTS MANIFEST CLASSES(Large,Small,None) OUTPUT.npy
-#include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <set>
 #include <sstream>
@@ -13,6 +11,7 @@
 
 #include <torch/torch.h>
 
+#include "common/atomic_file.h"
 #include "model/image_io.h"
 #include "model/network_input.h"
 #include "model/pair_manifest.h"
@@ -24,7 +23,7 @@ namespace {
 torch::Tensor PairRow(RotationNetworkImpl& network, const torch::Tensor& tokens1, const torch::Tensor& tokens2) {
   const torch::Tensor features = network.PairFeatures(tokens1, tokens2);
   const torch::Tensor hidden = torch::relu(network.head1(features));
-  return torch::cat({features, hidden, network.PairOutput(tokens1, tokens2)}, 1);
+  return torch::cat({features, hidden, network.HeadOutput(features)}, 1);
 }
 
 std::string NpyHeader(int64_t rows, int64_t columns) {
@@ -35,16 +34,6 @@ std::string NpyHeader(int64_t rows, int64_t columns) {
   header += '\n';
   const uint16_t length = static_cast<uint16_t>(header.size());
   return std::string("\x93NUMPY\x01\x00", 8) + std::string(reinterpret_cast<const char*>(&length), 2) + header;
-}
-
-void WriteAtomically(const std::string& path, const std::string& content) {
-  const std::string temporary = path + ".tmp";
-  {
-    std::ofstream file(temporary, std::ios::binary);
-    file.write(content.data(), static_cast<std::streamsize>(content.size()));
-    if (!file) throw std::runtime_error(temporary + ": cannot write");
-  }
-  if (std::rename(temporary.c_str(), path.c_str()) != 0) throw std::runtime_error(path + ": cannot rename into place");
 }
 
 void Run(const std::string& weights, const std::string& manifest, const std::string& classes,
@@ -72,8 +61,8 @@ void Run(const std::string& weights, const std::string& manifest, const std::str
   const torch::Tensor matrix = torch::cat(rows, 0).to(torch::kFloat32).contiguous();
   std::string content = NpyHeader(matrix.size(0), matrix.size(1));
   content.append(reinterpret_cast<const char*>(matrix.data_ptr<float>()), matrix.numel() * sizeof(float));
-  WriteAtomically(output + ".ids", ids);
-  WriteAtomically(output, content);
+  WriteFileAtomically(output + ".ids", ids);
+  WriteFileAtomically(output, content);
   std::cout << "[pair_feature_dump] " << output << ": " << matrix.size(0) << " pairs x " << matrix.size(1) << "\n";
 }
 
